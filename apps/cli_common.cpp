@@ -1,0 +1,31 @@
+#include "cli_common.h"
+
+#include <exception>
+#include <iostream>
+
+#include "plots/errors.h"
+
+namespace plots::cli {
+
+int run_guarded(const std::string& tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::cerr << tool << ": error: " << e.what() << "\n";
+    return kUsageError;
+  } catch (const EnvironmentContractError& e) {
+    std::cerr << tool << ": environment error: " << e.what() << "\n";
+    return kInternalError;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": internal error: " << e.what() << "\n";
+    return kInternalError;
+  }
+}
+
+std::string join(const std::vector<std::string>& names, const std::string& separator) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
+  return text;
+}
+
+}  // namespace plots::cli

@@ -1,0 +1,136 @@
+// plots-run: learn one registered environment's demonstration with one agent
+// and report the result.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "plots/plots.h"
+
+namespace {
+
+constexpr const char* kDescription =
+    "Learn an open-loop action plan that reproduces a demonstrated observation sequence.\n\n"
+    "Examples:\n"
+    "  plots-run --env island --agent sketch\n"
+    "  plots-run --env gem --agent bps --seed 7 --json\n"
+    "  plots-run --env island --agent bps --demo my_island.json --max-episodes 500\n"
+    "  plots-run --list\n\n"
+    "Exit codes: 0 learned; 1 not learned within budget, or no plan exists;\n"
+    "            2 usage or input error; 3 environment contract violation or internal error.";
+
+struct Options {
+  std::string environment = "island";
+  std::string agent = "bps";
+  std::uint64_t seed = 1;
+  std::uint64_t max_episodes = 100000;
+  std::string demo_file;
+  int hypotheses = 0;
+  bool json = false;
+  bool render = false;
+  bool quiet = false;
+  bool list = false;
+};
+
+void print_list(const plots::Registry& registry) {
+  std::cout << "environments:\n";
+  for (const auto& name : registry.environment_names()) {
+    std::printf("  %-16s %s\n", name.c_str(), registry.environment(name).description.c_str());
+  }
+  std::cout << "agents:\n";
+  for (const auto& name : registry.agent_names()) {
+    std::printf("  %-16s %s\n", name.c_str(), registry.agent(name).description.c_str());
+  }
+}
+
+void print_summary(const plots::LearnResult& result, const std::string& demo_source) {
+  std::printf("environment  %s (H = %zu, demo %s)\n", result.environment.c_str(), result.horizon, demo_source.c_str());
+  std::printf("agent        %s (seed %llu)\n", result.agent.c_str(), static_cast<unsigned long long>(result.seed));
+  std::printf("result       %s\n", plots::describe(result.outcome).c_str());
+  std::printf("episodes     %llu\n", static_cast<unsigned long long>(result.episodes));
+  std::printf("steps        %llu\n", static_cast<unsigned long long>(result.steps));
+  std::printf("backtracks   %lld\n", result.backtracks);
+  std::printf("wall time    %.3f s\n", result.wall_seconds);
+  const char* label = result.learned() ? "plan" : "longest matched prefix";
+  std::printf("%s (%zu actions):\n ", label, result.plan.size());
+  for (const auto& name : result.plan_names) std::printf(" %s", name.c_str());
+  std::printf("\n");
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{kDescription, "plots-run"};
+  Options options;
+  app.add_option("--env", options.environment, "registered environment (see --list)")->capture_default_str();
+  app.add_option("--agent", options.agent, "registered agent (see --list)")->capture_default_str();
+  app.add_option("--seed", options.seed, "seed of the agent's random choices")->capture_default_str();
+  app.add_option("--max-episodes", options.max_episodes, "episode budget")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--demo", options.demo_file, "demonstration JSON file (default: the environment's committed demo)");
+  app.add_option("--hypotheses", options.hypotheses, "active hypotheses N1 for hypothesis-tracking agents (0 = default)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--json", options.json, "print the result as JSON");
+  app.add_flag("--render", options.render, "draw the initial state and the state the plan reaches");
+  app.add_flag("--quiet", options.quiet, "print nothing; the exit code tells the outcome");
+  app.add_flag("--list", options.list, "list registered environments and agents, then exit");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return plots::cli::kUsageError;
+  }
+
+  const plots::Registry& registry = plots::Registry::builtin();
+  if (options.list) {
+    print_list(registry);
+    return plots::cli::kLearned;
+  }
+
+  const plots::EnvironmentEntry& environment = registry.environment(options.environment);
+  const plots::AgentEntry& agent_entry = registry.agent(options.agent);
+  plots::Demonstration demo = options.demo_file.empty() ? registry.default_demo(options.environment)
+                                                        : plots::load_demonstration(options.demo_file);
+  if (demo.environment != options.environment) {
+    throw plots::InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but --env is '" +
+                            options.environment + "'");
+  }
+  const std::string demo_source = demo.source;
+
+  plots::RunnerOptions runner_options;
+  runner_options.seed = options.seed;
+  runner_options.max_episodes = options.max_episodes;
+  runner_options.record_curve = false;
+  plots::EpisodeRunner runner(environment.make, std::move(demo), runner_options);
+
+  plots::AgentConfig config;
+  config.hypotheses = options.hypotheses;
+  auto agent = agent_entry.make(config);
+  plots::LearnResult result = runner.learn(*agent, options.agent);
+
+  if (!options.quiet) {
+    if (options.json) {
+      std::cout << plots::to_json(result) << "\n";
+    } else {
+      print_summary(result, demo_source);
+    }
+    if (options.render) {
+      auto view = environment.make();
+      view->reset();
+      std::cout << "\ninitial state:\n" << view->render();
+      for (plots::Action action : result.plan) view->step(action);
+      std::cout << "\nafter the " << (result.learned() ? "plan" : "matched prefix") << ":\n" << view->render();
+    }
+  }
+  return result.learned() ? plots::cli::kLearned : plots::cli::kNotLearned;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return plots::cli::run_guarded("plots-run", [&] { return run(argc, argv); });
+}

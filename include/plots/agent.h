@@ -1,0 +1,70 @@
+// The learner interface. An agent proposes the action for the current step
+// and hears whether it reproduced the demonstrated observation. It never
+// sees the demonstrator's actions (the demonstration holds none) and it
+// never holds an environment: the EpisodeRunner resets and steps, and counts
+// every episode and step, so an agent cannot learn for free.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "plots/demonstration.h"
+#include "plots/environment.h"
+#include "plots/rng.h"
+
+namespace plots {
+
+// What an agent is told about the task before learning. The demonstrated
+// observations themselves stay with the runner, which judges every step.
+struct Task {
+  int num_actions = 0;
+  std::vector<std::string> action_names;
+  std::size_t horizon = 0;        // number of actions in the procedure
+  SketchAnnotation structure;     // the demo's sketch and alignment, if any
+  std::string demo_source;        // for error messages ("needs a sketch: FILE has none")
+};
+
+// Counters an agent reports about its own work, e.g. "backtracks" or
+// "hypotheses_created". Names are snake_case; values are totals.
+using AgentStats = std::map<std::string, long long>;
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+
+  // Called once before the first episode. Throws InputError if the task
+  // lacks something the agent needs (a sketch, an alignment), naming the
+  // demo source.
+  virtual void start(const Task& task) = 0;
+
+  // Called before every episode. Returns false when the agent has
+  // established that no plan reproduces the demonstration (its search space
+  // is exhausted); the runner then stops without resetting again.
+  virtual bool begin_episode() = 0;
+
+  // The action to take at 0-based `step`, having seen `observation` (the
+  // environment's current one: the reset observation for step 0). All
+  // randomness must come from `rng`, which the runner seeds.
+  virtual Action propose(std::size_t step, const Observation& observation, Rng& rng) = 0;
+
+  // The outcome of the action just proposed: the observation it produced and
+  // whether that equals the demonstrated one. After a mismatch the episode
+  // ends; after a match at the last step the procedure is learned.
+  virtual void observe(std::size_t step, Action action, const Observation& next, bool matched) = 0;
+
+  // Counters for the result; "backtracks" is reported in LearnResult.
+  virtual AgentStats stats() const { return {}; }
+};
+
+// Options a user can set on any agent from the command line. Agents ignore
+// the ones that do not concern them.
+struct AgentConfig {
+  // Active hypotheses for hypothesis-tracking agents (PLOTS-Sketch's N1);
+  // 0 means the agent's documented default.
+  int hypotheses = 0;
+};
+
+}  // namespace plots

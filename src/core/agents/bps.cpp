@@ -1,0 +1,14 @@
+// Registers plain Backtracking Procedure Search, the baseline every PLOTS
+// agent extends.
+#include "plots/plan_search.h"
+#include "plots/registry.h"
+
+namespace plots::registrars {
+
+void register_bps_agent(Registry& registry) {
+  registry.add(AgentEntry{"bps",
+                          "Backtracking Procedure Search: uniform among untried actions, backtracks at dead ends",
+                          [](const AgentConfig&) { return std::make_unique<PlanSearchAgent>(); }});
+}
+
+}  // namespace plots::registrars

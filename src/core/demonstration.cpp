@@ -1,0 +1,187 @@
+#include "plots/demonstration.h"
+
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "demonstration_json.h"
+#include "json_fields.h"
+#include "plots/data_files.h"
+
+namespace plots {
+
+void SketchAnnotation::validate(std::size_t horizon, const std::string& where) const {
+  if (sketch) {
+    if (sketch->empty()) throw InputError(detail::at(where, "sketch") + " is empty; omit it instead");
+    if (sketch->size() > horizon) {
+      throw InputError(detail::at(where, "sketch") + " has " + std::to_string(sketch->size()) +
+                       " elements but the procedure has only " + std::to_string(horizon) +
+                       " actions; every sketch element needs at least one action");
+    }
+    for (std::size_t j = 0; j < sketch->size(); ++j) {
+      if ((*sketch)[j].empty()) throw InputError(detail::at(where, detail::indexed("sketch", j)) + " is an empty label");
+    }
+  }
+  if (alignment) {
+    if (!sketch) throw InputError(detail::at(where, "alignment") + " is given without a sketch");
+    if (alignment->size() != sketch->size()) {
+      throw InputError(detail::at(where, "alignment") + " has " + std::to_string(alignment->size()) +
+                       " entries but the sketch has " + std::to_string(sketch->size()));
+    }
+    for (std::size_t j = 0; j < alignment->size(); ++j) {
+      const std::size_t start = (*alignment)[j];
+      const std::string field = detail::indexed("alignment", j);
+      if (j == 0 && start != 0) {
+        throw InputError(detail::at(where, field) + " is " + std::to_string(start) +
+                         "; the first sketch element must start at action 0");
+      }
+      if (j > 0 && start <= (*alignment)[j - 1]) {
+        throw InputError(detail::at(where, field) + " is " + std::to_string(start) +
+                         ", not greater than the previous start " + std::to_string((*alignment)[j - 1]) +
+                         "; starts must be strictly increasing");
+      }
+      if (start >= horizon) {
+        throw InputError(detail::at(where, field) + " is " + std::to_string(start) +
+                         ", out of range for a procedure of " + std::to_string(horizon) + " actions");
+      }
+    }
+  }
+}
+
+namespace detail {
+
+SketchAnnotation parse_sketch_annotation(const nlohmann::json& document, const std::string& source) {
+  SketchAnnotation structure;
+  if (auto it = document.find("sketch"); it != document.end() && !it->is_null()) {
+    expect_array(*it, source, "sketch");
+    std::vector<std::string> sketch;
+    for (std::size_t j = 0; j < it->size(); ++j) sketch.push_back(expect_string((*it)[j], source, indexed("sketch", j)));
+    structure.sketch = std::move(sketch);
+  }
+  if (auto it = document.find("alignment"); it != document.end() && !it->is_null()) {
+    expect_array(*it, source, "alignment");
+    std::vector<std::size_t> alignment;
+    for (std::size_t j = 0; j < it->size(); ++j) {
+      const long long start = expect_integer((*it)[j], source, indexed("alignment", j));
+      if (start < 0) throw InputError(at(source, indexed("alignment", j)) + " is negative (" + std::to_string(start) + ")");
+      alignment.push_back(static_cast<std::size_t>(start));
+    }
+    structure.alignment = std::move(alignment);
+  }
+  return structure;
+}
+
+std::string sketch_annotation_lines(const SketchAnnotation& structure) {
+  std::string text;
+  if (structure.sketch) text += "  \"sketch\": " + nlohmann::json(*structure.sketch).dump() + ",\n";
+  if (structure.alignment) text += "  \"alignment\": " + nlohmann::json(*structure.alignment).dump() + ",\n";
+  return text;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot open '" + temporary + "' for writing");
+    out << text;
+    out.flush();
+    if (!out) throw InputError(path + ": writing '" + temporary + "' failed");
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw InputError(path + ": cannot move the new file into place");
+  }
+}
+
+}  // namespace detail
+
+Demonstration parse_demonstration(const std::string& json_text, const std::string& source) {
+  const nlohmann::json document = detail::parse_json(json_text, source);
+  detail::expect_object(document, source, "(top level)");
+
+  Demonstration demo;
+  demo.source = source;
+  demo.environment = detail::expect_string(detail::require(document, "environment", source), source, "environment");
+
+  const nlohmann::json& observations = detail::require(document, "observations", source);
+  detail::expect_array(observations, source, "observations");
+  if (observations.empty()) throw InputError(detail::at(source, "observations") + " is empty; it must hold at least the initial observation and one more");
+  if (observations.size() < 2) throw InputError(detail::at(source, "observations") + " holds only the initial observation; a procedure needs at least one action");
+
+  for (std::size_t t = 0; t < observations.size(); ++t) {
+    const std::string field = detail::indexed("observations", t);
+    const nlohmann::json& row = observations[t];
+    detail::expect_array(row, source, field);
+    if (row.empty()) throw InputError(detail::at(source, field) + " is an empty observation");
+    if (t > 0 && row.size() != observations[0].size()) {
+      throw InputError(detail::at(source, field) + " has " + std::to_string(row.size()) +
+                       " values but observations[0] has " + std::to_string(observations[0].size()));
+    }
+    Observation observation;
+    observation.reserve(row.size());
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      const std::string cell = detail::indexed(field, i);
+      const long long value = detail::expect_integer(row[i], source, cell);
+      if (value < std::numeric_limits<std::int32_t>::min() || value > std::numeric_limits<std::int32_t>::max()) {
+        throw InputError(detail::at(source, cell) + " = " + std::to_string(value) + " does not fit a 32-bit observation value");
+      }
+      observation.push_back(static_cast<std::int32_t>(value));
+    }
+    demo.observations.push_back(std::move(observation));
+  }
+
+  demo.structure = detail::parse_sketch_annotation(document, source);
+  demo.structure.validate(demo.horizon(), source);
+  return demo;
+}
+
+Demonstration load_demonstration(const std::string& path) {
+  return parse_demonstration(read_text_file(path), path);
+}
+
+std::string demonstration_to_json(const Demonstration& demo) {
+  std::string text = "{\n";
+  text += "  \"environment\": " + nlohmann::json(demo.environment).dump() + ",\n";
+  text += detail::sketch_annotation_lines(demo.structure);
+  text += "  \"observations\": [\n";
+  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
+    text += "    " + nlohmann::json(demo.observations[t]).dump();
+    text += (t + 1 < demo.observations.size()) ? ",\n" : "\n";
+  }
+  text += "  ]\n}\n";
+  return text;
+}
+
+void save_demonstration(const Demonstration& demo, const std::string& path) {
+  detail::write_file_atomically(path, demonstration_to_json(demo));
+}
+
+void check_fits(const Demonstration& demo, Environment& environment) {
+  const std::size_t size = environment.observation_size();
+  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
+    if (demo.observations[t].size() != size) {
+      throw InputError(detail::at(demo.source, detail::indexed("observations", t)) + " has " +
+                       std::to_string(demo.observations[t].size()) + " values but environment '" +
+                       demo.environment + "' observes " + std::to_string(size));
+    }
+  }
+  if (environment.reset() != demo.observations[0]) {
+    throw InputError(detail::at(demo.source, "observations[0]") +
+                     " is not the initial observation of environment '" + demo.environment +
+                     "': the demonstration must start where reset() starts");
+  }
+}
+
+Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
+                                   const std::vector<Action>& expert_plan, SketchAnnotation structure) {
+  Demonstration demo;
+  demo.environment = environment_name;
+  demo.source = "<recorded " + environment_name + " expert>";
+  demo.observations = rollout(environment, expert_plan);
+  demo.structure = std::move(structure);
+  demo.structure.validate(demo.horizon(), demo.source);
+  return demo;
+}
+
+}  // namespace plots

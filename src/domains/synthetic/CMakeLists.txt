@@ -1,0 +1,2 @@
+target_sources(plots PRIVATE synthetic_chain.cpp)
+plots_add_registrar(register_synthetic_chains)

@@ -1,0 +1,52 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One Catch2 main for every test executable, compiled once.
+add_library(plots_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(plots_catch_main PUBLIC Catch2::Catch2)
+
+# Tests mirror the source tree: every folder holding *_test.cpp files becomes
+# one executable (tests/domains/craft -> plots_tests_domains_craft), so a new
+# component's tests join the suite without editing this file.
+file(GLOB_RECURSE plots_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+set(plots_test_dirs "")
+foreach(source IN LISTS plots_test_sources)
+  get_filename_component(dir ${source} DIRECTORY)
+  list(APPEND plots_test_dirs ${dir})
+endforeach()
+list(REMOVE_DUPLICATES plots_test_dirs)
+
+foreach(dir IN LISTS plots_test_dirs)
+  file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${dir})
+  if(relative MATCHES "^consumer")
+    continue()
+  endif()
+  string(REPLACE "/" "_" suffix ${relative})
+  set(target plots_tests_${suffix})
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  add_executable(${target} ${sources} $<TARGET_OBJECTS:plots_catch_main>)
+  plots_warnings(${target})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE plots::plots Catch2::Catch2 nlohmann_json::nlohmann_json)
+  target_compile_definitions(${target} PRIVATE
+    PLOTS_RUN_PATH="$<TARGET_FILE:plots-run>"
+    PLOTS_DEMOS_PATH="$<TARGET_FILE:plots-demos>"
+    PLOTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLOTS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  add_dependencies(${target} plots-run plots-demos)
+  catch_discover_tests(${target} TEST_PREFIX "${relative}: " PROPERTIES TIMEOUT 300)
+endforeach()
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+
+# A user's project built against the *installed* package: find_package(plots),
+# its own environment through the public headers only, learned with BPS.
+if(NOT PLOTS_SANITIZE)
+  add_test(NAME "consumer: find_package(plots) from the installed tree"
+    COMMAND ${CMAKE_COMMAND}
+      -DPLOTS_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties("consumer: find_package(plots) from the installed tree" PROPERTIES TIMEOUT 300)
+endif()

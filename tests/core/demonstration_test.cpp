@@ -1,0 +1,89 @@
+// The demonstration loader refuses bad input with a message naming the file,
+// the field and the position, and round-trips what it writes.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "plots/domains/synthetic_chain.h"
+#include "support/test_support.h"
+
+using namespace plots;
+
+namespace {
+
+// The InputError message for `json`, or "" if it was accepted.
+std::string rejection(const std::string& json) {
+  try {
+    parse_demonstration(json, "demo.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* const kGood = R"({"environment": "chain", "sketch": ["b1", "b2"], "alignment": [0, 2],
+                              "observations": [[0], [1], [2], [3]]})";
+
+}  // namespace
+
+TEST_CASE("A well-formed demonstration parses, initial observation included") {
+  const Demonstration demo = parse_demonstration(kGood, "demo.json");
+  CHECK(demo.environment == "chain");
+  CHECK(demo.observations.size() == 4);
+  CHECK(demo.horizon() == 3);
+  CHECK(*demo.sketch() == std::vector<std::string>{"b1", "b2"});
+  CHECK(*demo.alignment() == std::vector<std::size_t>{0, 2});
+}
+
+TEST_CASE("Bad demonstrations are refused with file, field and position") {
+  using Catch::Contains;
+  CHECK_THAT(rejection("{\"environment\": \"chain\", \"observations\": [[0], [1]"), Contains("demo.json") && Contains("malformed JSON"));
+  CHECK_THAT(rejection("[1, 2]"), Contains("must be an object"));
+  CHECK_THAT(rejection(R"({"observations": [[0], [1]]})"), Contains("'environment' is missing"));
+  CHECK_THAT(rejection(R"({"environment": 3, "observations": [[0], [1]]})"), Contains("'environment' must be a string, found integer"));
+  CHECK_THAT(rejection(R"({"environment": "chain"})"), Contains("'observations' is missing"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": []})"), Contains("'observations' is empty"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0]]})"), Contains("only the initial observation"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], 1]})"), Contains("'observations[1]' must be an array"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1, 2]]})"), Contains("'observations[1]' has 2 values"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1.5]]})"), Contains("'observations[1][0]' must be an integer, found number"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1]], "sketch": "b1"})"), Contains("'sketch' must be an array"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1]], "sketch": ["b1", "b2"]})"),
+             Contains("'sketch' has 2 elements but the procedure has only 1 actions"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "alignment": [0]})"),
+             Contains("'alignment' is given without a sketch"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2], [3]], "sketch": ["a", "b", "c"], "alignment": [0, 2, 2]})"),
+             Contains("'alignment[2]'") && Contains("strictly increasing"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [0, 2]})"),
+             Contains("'alignment[1]' is 2, out of range"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [1, 2]})"),
+             Contains("'alignment[0]'") && Contains("start at action 0"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [0]})"),
+             Contains("'alignment' has 1 entries but the sketch has 2"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [0, -1]})"),
+             Contains("'alignment[1]' is negative"));
+}
+
+TEST_CASE("A demonstration of the wrong shape for its environment is refused") {
+  SyntheticChain chain(ChainSpec{});
+  Demonstration demo = parse_demonstration(R"({"environment": "chain", "observations": [[0, 0], [1, 0]]})", "wide.json");
+  CHECK_THROWS_WITH(check_fits(demo, chain), Catch::Contains("wide.json") && Catch::Contains("observations[0]") &&
+                                                  Catch::Contains("has 2 values but environment 'chain' observes 1"));
+}
+
+TEST_CASE("A missing file is named in the error") {
+  CHECK_THROWS_WITH(load_demonstration("/nonexistent/demo.json"), Catch::Contains("/nonexistent/demo.json"));
+}
+
+TEST_CASE("Saved demonstrations load back identically") {
+  ChainSpec spec;
+  spec.sketch = {"b1", "b2", "b1"};
+  const Demonstration demo = SyntheticChain(spec).record("chain-sketch");
+  const std::string path = plots::testing::scratch_path("roundtrip.json");
+  save_demonstration(demo, path);
+  const Demonstration loaded = load_demonstration(path);
+  CHECK(loaded.observations == demo.observations);
+  CHECK(loaded.sketch() == demo.sketch());
+  CHECK(loaded.alignment() == demo.alignment());
+  CHECK(demonstration_to_json(loaded) == demonstration_to_json(demo));
+}

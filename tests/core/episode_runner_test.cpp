@@ -1,0 +1,97 @@
+// The runner is the one component that counts: every reset is an episode,
+// every step() is a step, and it ends an episode at the first mismatch.
+#include <catch2/catch.hpp>
+
+#include "plots/domains/synthetic_chain.h"
+#include "support/test_support.h"
+
+using namespace plots;
+
+namespace {
+
+// Plays a fixed script of episodes and records what it was told.
+class ScriptedAgent final : public Agent {
+ public:
+  explicit ScriptedAgent(std::vector<std::vector<Action>> episodes) : episodes_(std::move(episodes)) {}
+  void start(const Task& task) override { task_ = task; }
+  bool begin_episode() override {
+    ++episode_;
+    return true;
+  }
+  Action propose(std::size_t step, const Observation&, Rng&) override {
+    const auto& script = episodes_[std::min(episode_ - 1, episodes_.size() - 1)];
+    return script[std::min(step, script.size() - 1)];
+  }
+  void observe(std::size_t step, Action, const Observation&, bool matched) override {
+    heard.emplace_back(step, matched);
+  }
+
+  Task task_;
+  std::vector<std::pair<std::size_t, bool>> heard;
+
+ private:
+  std::vector<std::vector<Action>> episodes_;
+  std::size_t episode_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("The runner counts resets and steps and ends an episode at the first mismatch") {
+  ChainSpec spec;
+  spec.num_actions = 3;
+  spec.horizon = 4;
+  SyntheticChain chain(spec);
+  const std::vector<Action> expert = chain.expert_plan();
+  const Demonstration demo = chain.record("chain");
+  const Action wrong_at_1 = (expert[1] + 1) % 3;
+
+  // Episode 1 fails at step 1 (2 steps), episode 2 plays the expert plan (4 steps).
+  ScriptedAgent agent({{expert[0], wrong_at_1, expert[2], expert[3]}, expert});
+  EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, demo);
+  const LearnResult result = runner.learn(agent, "scripted");
+
+  CHECK(result.learned());
+  CHECK(result.episodes == 2);
+  CHECK(result.steps == 6);
+  CHECK(result.plan == expert);
+  CHECK(result.matched_per_episode == std::vector<std::uint32_t>{1, 4});
+  CHECK(agent.heard == std::vector<std::pair<std::size_t, bool>>{{0, true}, {1, false}, {0, true}, {1, true}, {2, true}, {3, true}});
+  // The agent is told the task's shape and structure, never the actions.
+  CHECK(agent.task_.num_actions == 3);
+  CHECK(agent.task_.horizon == 4);
+  CHECK(agent.task_.action_names == std::vector<std::string>{"a0", "a1", "a2"});
+}
+
+TEST_CASE("An agent proposing an out-of-range action is refused by the environment") {
+  ChainSpec spec;
+  spec.num_actions = 3;
+  spec.horizon = 4;
+  SyntheticChain chain(spec);
+  ScriptedAgent agent(std::vector<std::vector<Action>>{{7}});
+  EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, chain.record("chain"));
+  CHECK_THROWS_AS(runner.learn(agent, "scripted"), ActionOutOfRange);
+}
+
+TEST_CASE("A demo that does not start at the environment's initial observation is refused") {
+  ChainSpec spec;
+  Demonstration demo = SyntheticChain(spec).record("chain");
+  demo.observations[0] = {5};
+  demo.source = "shifted.json";
+  try {
+    EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, demo);
+    FAIL("accepted a demo with the wrong initial observation");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("shifted.json") && Catch::Contains("observations[0]") &&
+                             Catch::Contains("initial observation"));
+  }
+}
+
+TEST_CASE("LearnResult serialises to JSON with its counts and plan") {
+  ChainSpec spec;
+  spec.horizon = 10;
+  const LearnResult result = plots::testing::learn_with(
+      [spec] { return std::make_unique<SyntheticChain>(spec); }, SyntheticChain(spec).record("chain"), "bps", 1);
+  const std::string json = to_json(result, true);
+  CHECK_THAT(json, Catch::Contains("\"outcome\": \"learned\"") && Catch::Contains("\"episodes\": " + std::to_string(result.episodes)) &&
+                       Catch::Contains("\"plan_names\"") && Catch::Contains("\"matched_per_episode\""));
+}
