@@ -1,0 +1,100 @@
+// The Piano domain (paper, section "Environments" and Figure 1): a
+// five-fingered hand plays the right-hand figure of the opening of Bach's
+// Prelude in C major (BWV 846) on the white keys of an 88-key piano. The
+// agent presses fingers and moves the wrist or the thumb; it hears only the
+// note played (or silence), never sees the hand. Different hand positions
+// sound the same, so a learner can match several notes from a wrong position
+// and then find no finger for the next one: the partially observable domain,
+// where plan search must backtrack. docs/piano.md describes the hand
+// geometry, the music and the sketch.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plots/demonstration.h"
+#include "plots/environment.h"
+
+namespace plots {
+
+enum PianoAction : Action {
+  kPianoPressThumb = 0,
+  kPianoPressIndex,
+  kPianoPressMiddle,
+  kPianoPressRing,
+  kPianoPressLittle,
+  kPianoWristUp,     // the whole hand one white key up
+  kPianoWristDown,   // the whole hand one white key down
+  kPianoThumbDown,   // the thumb alone stretches one white key further down
+  kPianoThumbUp,     // the thumb comes back one white key towards the hand
+  kPianoNumActions
+};
+
+// The one observation value that is not a note: nothing sounded. Notes are
+// MIDI numbers, 21 (A0) .. 108 (C8), so 0 never names a key.
+inline constexpr std::int32_t kPianoSilence = 0;
+
+// Where the hand is. Keys are white-key indices, 0 = A0 .. 51 = C8. The
+// index, middle, ring and little fingers rest over the four white keys
+// above `thumb_rest` (thumb_rest + 1 .. thumb_rest + 4); the thumb is at
+// thumb_rest + thumb_offset, with thumb_offset in [kMinThumbOffset, 0]: it can
+// reach down, never up under the index finger.
+struct PianoHand {
+  static constexpr int kMinThumbOffset = -2;  // three thumb positions: the paper's "range of 3"
+  static constexpr int kWhiteKeys = 52;
+
+  int thumb_rest = 0;
+  int thumb_offset = 0;
+
+  // The white key under finger 0 (thumb) .. 4 (little).
+  int key_of(int finger) const { return finger == 0 ? thumb_rest + thumb_offset : thumb_rest + finger; }
+  bool operator==(const PianoHand& other) const {
+    return thumb_rest == other.thumb_rest && thumb_offset == other.thumb_offset;
+  }
+  bool operator!=(const PianoHand& other) const { return !(*this == other); }
+};
+
+// MIDI number of a white-key index (0 -> 21 = A0, 23 -> 60 = C4).
+std::int32_t white_key_midi(int white_key);
+// "C4", "G#5"... for a MIDI number; "-" for kPianoSilence.
+std::string piano_note_name(std::int32_t midi);
+
+class PianoEnvironment final : public Environment {
+ public:
+  PianoEnvironment();
+
+  int num_actions() const override { return kPianoNumActions; }
+  std::string action_name(Action action) const override;
+  std::size_t observation_size() const override { return 1; }
+  Observation reset() override;
+  // The notes played since reset and the keyboard with the hand on it.
+  std::string render() const override;
+
+  // The hand (hidden from agents, who only hear; tests use it to show
+  // aliasing).
+  const PianoHand& hand() const { return hand_; }
+  // The start position: thumb on G4, fingers over B4 C5 D5 E5, ready for m. 1.
+  static PianoHand initial_hand();
+
+ protected:
+  Observation apply(Action action) override;
+
+ private:
+  PianoHand hand_;
+  std::vector<std::int32_t> heard_;  // every observation since reset, for render()
+};
+
+// The demonstrator's actions: only the demo recorder and the tests that
+// check it use them; agents never see them.
+std::vector<Action> piano_expert_plan();
+
+// The sketch (20 figures and the 4 hand moves, L = 24) and its oracle
+// alignment.
+SketchAnnotation piano_structure();
+
+// The demonstration of the expert plan, as committed in data/demos/piano.json.
+Demonstration record_piano_demonstration();
+
+}  // namespace plots

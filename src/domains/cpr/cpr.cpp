@@ -1,0 +1,318 @@
+#include "plots/domains/cpr.h"
+
+#include <sstream>
+
+#include "plots/registry.h"
+
+namespace plots {
+
+namespace {
+
+constexpr std::array<const char*, kCprNumActions> kActionNames = {
+    "kneel",          "stand_up",          "tap_shoulders",  "call_911",    "check_pulse",    "check_breathing",
+    "place_hands_on_chest", "place_hands_on_abdomen", "push", "release", "remove_hands", "tilt_head",
+    "lift_chin",      "lower_head",        "pinch_nose",     "release_nose", "seal_mouth",    "give_breath",
+    "lift_mouth",     "sweep_mouth",       "roll_onto_side", "roll_onto_back", "raise_legs"};
+
+// The procedure's arithmetic (docs/cpr.md). The Red Cross asks for 30
+// compressions and 2 breaths per cycle, but three such cycles take
+// 3 * (1 + 2*30 + 8) = 207 actions, more than the paper's H = 197. With 28
+// compressions a cycle is 1 + 56 + 8 = 65 actions, three cycles 195, and the
+// closing reassessment (lift the mouth, check for breathing) brings H to 197.
+// No exact sketch of 3 + 3 identical elements can have H = 197 (3 does not
+// divide 197), so those 2 closing actions sit at the end of the last breaths
+// element, where they cost a sketch-following agent least.
+constexpr int kCompressionsPerCycle = 28;
+constexpr int kCycles = 3;
+
+std::vector<Action> compressions_subtask() {
+  std::vector<Action> actions{kCprPlaceHandsOnChest};
+  for (int i = 0; i < kCompressionsPerCycle; ++i) {
+    actions.push_back(kCprPush);
+    actions.push_back(kCprRelease);
+  }
+  return actions;
+}
+
+std::vector<Action> breaths_subtask() {
+  // Open the airway and hold it open, then two breaths; between them the
+  // rescuer lifts the mouth to let the chest fall. After the second breath
+  // the next cycle's place_hands_on_chest lifts the mouth.
+  return {kCprTiltHead, kCprLiftChin, kCprPinchNose, kCprSealMouth,
+          kCprGiveBreath, kCprLiftMouth, kCprSealMouth, kCprGiveBreath};
+}
+
+std::vector<Action> closing_reassessment() { return {kCprLiftMouth, kCprCheckBreathing}; }
+
+std::string describe_hands(CprHands hands) {
+  switch (hands) {
+    case CprHands::at_sides: return "at the sides";
+    case CprHands::on_chest: return "on the centre of the chest";
+    case CprHands::on_abdomen: return "on the abdomen (too low)";
+    case CprHands::on_head: return "on forehead and chin";
+    case CprHands::on_neck: return "on the neck (feeling for a pulse)";
+    case CprHands::on_shoulders: return "on the shoulders";
+    case CprHands::holding_phone: return "holding a phone (calling 911)";
+    case CprHands::in_mouth: return "in the patient's mouth (finger sweep)";
+  }
+  return "?";
+}
+
+std::string describe_face(CprFace face) {
+  switch (face) {
+    case CprFace::upright: return "upright";
+    case CprFace::sealed_over_mouth: return "mouth sealed over the patient's mouth";
+    case CprFace::ear_to_mouth: return "ear to the patient's mouth, watching the chest";
+  }
+  return "?";
+}
+
+std::string describe_chest(CprChest chest) {
+  switch (chest) {
+    case CprChest::at_rest: return "at rest";
+    case CprChest::compressed: return "compressed";
+    case CprChest::raised: return "raised (breath in)";
+  }
+  return "?";
+}
+
+}  // namespace
+
+CprEnvironment::CprEnvironment() = default;
+
+std::string CprEnvironment::action_name(Action action) const {
+  if (action < 0 || action >= kCprNumActions) throw ActionOutOfRange("cpr: no action " + std::to_string(action));
+  return kActionNames[static_cast<std::size_t>(action)];
+}
+
+Observation CprEnvironment::reset() {
+  // The scene is checked and help is called: the rescuer kneels beside the
+  // patient, who lies on the back, hands at the sides, ready to start.
+  state_ = State{};
+  last_action_ = -1;
+  steps_ = 0;
+  return observe();
+}
+
+Observation CprEnvironment::observe() const {
+  Observation observation(kCprNumFeatures);
+  observation[kCprPosture] = static_cast<std::int32_t>(state_.posture);
+  observation[kCprHands] = static_cast<std::int32_t>(state_.hands);
+  observation[kCprChest] = static_cast<std::int32_t>(state_.chest);
+  observation[kCprHead] = static_cast<std::int32_t>(state_.head);
+  observation[kCprChin] = static_cast<std::int32_t>(state_.chin);
+  observation[kCprNose] = static_cast<std::int32_t>(state_.nose);
+  observation[kCprFace] = static_cast<std::int32_t>(state_.face);
+  observation[kCprPatient] = static_cast<std::int32_t>(state_.patient);
+  observation[kCprLegs] = static_cast<std::int32_t>(state_.legs);
+  return observation;
+}
+
+void CprEnvironment::move_hands(CprHands to) {
+  if (state_.hands == to) return;
+  if (state_.hands == CprHands::on_head) {
+    // Head tilt, chin lift and the pinch are held by the hands.
+    state_.head = CprHead::neutral;
+    state_.chin = CprChin::down;
+    state_.nose = CprNose::open;
+  }
+  if (state_.hands == CprHands::on_chest && state_.chest == CprChest::compressed) state_.chest = CprChest::at_rest;
+  state_.hands = to;
+}
+
+void CprEnvironment::move_face(CprFace to) {
+  if (state_.face == to) return;
+  if (state_.face == CprFace::sealed_over_mouth && state_.chest == CprChest::raised) state_.chest = CprChest::at_rest;
+  state_.face = to;
+}
+
+Observation CprEnvironment::apply(Action action) {
+  // Every rule keeps the state what a camera sees: an action whose
+  // precondition fails changes nothing (the rescuer fumbles), so it shows as
+  // a repeated observation, never as a hidden change.
+  const bool kneeling = state_.posture == CprPosture::kneeling;
+  const bool on_back = state_.patient == CprPatient::on_back;
+  switch (static_cast<CprAction>(action)) {
+    case kCprKneel:
+      state_.posture = CprPosture::kneeling;
+      break;
+    case kCprStandUp:
+      move_hands(CprHands::at_sides);
+      move_face(CprFace::upright);
+      state_.posture = CprPosture::standing;
+      break;
+    case kCprTapShoulders:
+      if (kneeling) move_hands(CprHands::on_shoulders);
+      break;
+    case kCprCall911:
+      move_hands(CprHands::holding_phone);
+      break;
+    case kCprCheckPulse:
+      if (kneeling) move_hands(CprHands::on_neck);
+      break;
+    case kCprCheckBreathing:
+      if (kneeling) move_face(CprFace::ear_to_mouth);
+      break;
+    case kCprPlaceHandsOnChest:
+      // Arms straight over the chest: the face comes up off the patient.
+      if (kneeling && on_back && state_.hands != CprHands::on_chest) {
+        move_hands(CprHands::on_chest);
+        move_face(CprFace::upright);
+      }
+      break;
+    case kCprPlaceHandsOnAbdomen:
+      if (kneeling && on_back && state_.hands != CprHands::on_abdomen) {
+        move_hands(CprHands::on_abdomen);
+        move_face(CprFace::upright);
+      }
+      break;
+    case kCprPush:
+      // Pushing on the abdomen moves nothing the camera reads as a compression.
+      if (kneeling && on_back && state_.hands == CprHands::on_chest && state_.chest == CprChest::at_rest) {
+        state_.chest = CprChest::compressed;
+      }
+      break;
+    case kCprRelease:
+      if (state_.chest == CprChest::compressed) state_.chest = CprChest::at_rest;
+      break;
+    case kCprRemoveHands:
+      move_hands(CprHands::at_sides);
+      break;
+    case kCprTiltHead:
+      if (kneeling && on_back) {
+        move_hands(CprHands::on_head);
+        state_.head = CprHead::tilted_back;
+      }
+      break;
+    case kCprLiftChin:
+      // The chin lift only opens the airway once the head is back.
+      if (state_.hands == CprHands::on_head && state_.head == CprHead::tilted_back) state_.chin = CprChin::lifted;
+      break;
+    case kCprLowerHead:
+      if (state_.hands == CprHands::on_head) {
+        state_.head = CprHead::neutral;
+        state_.chin = CprChin::down;
+      }
+      break;
+    case kCprPinchNose:
+      if (state_.hands == CprHands::on_head) state_.nose = CprNose::pinched;
+      break;
+    case kCprReleaseNose:
+      state_.nose = CprNose::open;
+      break;
+    case kCprSealMouth:
+      // Not while leaning over the chest with straight arms.
+      if (kneeling && on_back && state_.hands != CprHands::on_chest && state_.hands != CprHands::on_abdomen) {
+        move_face(CprFace::sealed_over_mouth);
+      }
+      break;
+    case kCprGiveBreath:
+      // Air reaches the lungs only through an open airway with the nose
+      // closed; otherwise it escapes and the chest does not rise.
+      if (state_.face == CprFace::sealed_over_mouth && state_.chest == CprChest::at_rest &&
+          state_.head == CprHead::tilted_back && state_.chin == CprChin::lifted && state_.nose == CprNose::pinched) {
+        state_.chest = CprChest::raised;
+      }
+      break;
+    case kCprLiftMouth:
+      move_face(CprFace::upright);
+      break;
+    case kCprSweepMouth:
+      if (kneeling && on_back) {
+        move_face(CprFace::upright);
+        move_hands(CprHands::in_mouth);
+      }
+      break;
+    case kCprRollOntoSide:
+      if (kneeling && on_back) {
+        move_face(CprFace::upright);
+        move_hands(CprHands::at_sides);
+        state_.patient = CprPatient::on_side;
+        state_.legs = CprLegs::flat;
+      }
+      break;
+    case kCprRollOntoBack:
+      if (kneeling && !on_back) {
+        move_hands(CprHands::at_sides);
+        state_.patient = CprPatient::on_back;
+      }
+      break;
+    case kCprRaiseLegs:
+      // Both hands lift the legs (the shock position, wrong here).
+      if (kneeling && on_back) {
+        move_face(CprFace::upright);
+        move_hands(CprHands::at_sides);
+        state_.legs = CprLegs::raised;
+      }
+      break;
+    case kCprNumActions:
+      break;
+  }
+  last_action_ = action;
+  ++steps_;
+  return observe();
+}
+
+std::string CprEnvironment::render() const {
+  std::ostringstream text;
+  text << "after " << steps_ << " actions"
+       << (last_action_ >= 0 ? " (last: " + action_name(last_action_) + ")" : std::string()) << "\n";
+  text << "  rescuer: " << (state_.posture == CprPosture::kneeling ? "kneeling" : "standing") << ", hands "
+       << describe_hands(state_.hands) << ", face " << describe_face(state_.face) << "\n";
+  text << "  patient: on the " << (state_.patient == CprPatient::on_back ? "back" : "side") << ", chest "
+       << describe_chest(state_.chest) << ", head " << (state_.head == CprHead::tilted_back ? "tilted back" : "neutral")
+       << ", chin " << (state_.chin == CprChin::lifted ? "lifted" : "down") << ", nose "
+       << (state_.nose == CprNose::pinched ? "pinched" : "open") << ", legs "
+       << (state_.legs == CprLegs::raised ? "raised" : "flat") << "\n";
+  return text.str();
+}
+
+std::vector<Action> cpr_expert_plan() {
+  const std::vector<Action> compressions = compressions_subtask();
+  const std::vector<Action> breaths = breaths_subtask();
+  std::vector<Action> plan;
+  for (int cycle = 0; cycle < kCycles; ++cycle) {
+    plan.insert(plan.end(), compressions.begin(), compressions.end());
+    plan.insert(plan.end(), breaths.begin(), breaths.end());
+  }
+  const std::vector<Action> closing = closing_reassessment();
+  plan.insert(plan.end(), closing.begin(), closing.end());
+  return plan;
+}
+
+SketchAnnotation cpr_structure() {
+  const std::size_t compressions = compressions_subtask().size();
+  const std::size_t breaths = breaths_subtask().size();
+  SketchAnnotation structure;
+  std::vector<std::string> sketch;
+  std::vector<std::size_t> alignment;
+  std::size_t start = 0;
+  for (int cycle = 0; cycle < kCycles; ++cycle) {
+    sketch.push_back("compressions");
+    alignment.push_back(start);
+    start += compressions;
+    sketch.push_back("breaths");
+    alignment.push_back(start);
+    start += breaths;
+  }
+  structure.sketch = sketch;
+  structure.alignment = alignment;
+  return structure;
+}
+
+Demonstration record_cpr_demonstration() {
+  CprEnvironment environment;
+  return record_demonstration("cpr", environment, cpr_expert_plan(), cpr_structure());
+}
+
+namespace registrars {
+
+void register_cpr(Registry& registry) {
+  registry.add(EnvironmentEntry{
+      "cpr",
+      "CPR (Red Cross steps): 23 actions, Markov camera observations, H = 197, sketch (compressions, breaths) x 3",
+      [] { return std::make_unique<CprEnvironment>(); }, "cpr.json", [] { return record_cpr_demonstration(); }});
+}
+
+}  // namespace registrars
+}  // namespace plots
