@@ -10,7 +10,6 @@
 // docs/cpr.md describes the state, the actions and the arithmetic behind H.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>

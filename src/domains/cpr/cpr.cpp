@@ -1,5 +1,6 @@
 #include "plots/domains/cpr.h"
 
+#include <array>
 #include <sstream>
 
 #include "plots/registry.h"
@@ -9,10 +10,12 @@ namespace plots {
 namespace {
 
 constexpr std::array<const char*, kCprNumActions> kActionNames = {
-    "kneel",          "stand_up",          "tap_shoulders",  "call_911",    "check_pulse",    "check_breathing",
-    "place_hands_on_chest", "place_hands_on_abdomen", "push", "release", "remove_hands", "tilt_head",
-    "lift_chin",      "lower_head",        "pinch_nose",     "release_nose", "seal_mouth",    "give_breath",
-    "lift_mouth",     "sweep_mouth",       "roll_onto_side", "roll_onto_back", "raise_legs"};
+    "kneel",          "stand_up",    "tap_shoulders",        "call_911",
+    "check_pulse",    "check_breathing", "place_hands_on_chest", "place_hands_on_abdomen",
+    "push",           "release",     "remove_hands",         "tilt_head",
+    "lift_chin",      "lower_head",  "pinch_nose",           "release_nose",
+    "seal_mouth",     "give_breath", "lift_mouth",           "sweep_mouth",
+    "roll_onto_side", "roll_onto_back", "raise_legs"};
 
 // The procedure's arithmetic (docs/cpr.md). The Red Cross asks for 30
 // compressions and 2 breaths per cycle, but three such cycles take
