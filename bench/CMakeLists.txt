@@ -1,0 +1,7 @@
+# Wall-clock benchmarks (Google Benchmark, the distribution's libbenchmark-dev).
+# Built by default, run on demand: build/bench/plots-microbench. They are not
+# part of ctest: timings belong in docs/benchmarks.md, not in assertions.
+find_package(benchmark REQUIRED)
+add_executable(plots-microbench microbench.cpp)
+plots_warnings(plots-microbench)
+target_link_libraries(plots-microbench PRIVATE plots::plots benchmark::benchmark)

@@ -1,0 +1,359 @@
+#include <algorithm>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "plots/agents/baselines.h"
+#include "plots/errors.h"
+#include "plots/registry.h"
+
+namespace plots {
+
+std::string describe(StateKey key) {
+  switch (key) {
+    case StateKey::observation: return "observation";
+    case StateKey::step: return "step";
+    case StateKey::action_history: return "action history";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// What one state's table says about one action: not tried yet, left the
+// demonstrated trajectory (the one terminal state every off-trajectory
+// observation is grouped into, reward 0), or matched (reward 1) and led to
+// the state with this index.
+constexpr std::int32_t kUntried = -2;
+constexpr std::int32_t kTerminal = -1;
+
+struct StateRow {
+  std::vector<std::int32_t> successor;  // per action
+  int untried = 0;
+};
+
+StateKey finer(StateKey key) { return key == StateKey::observation ? StateKey::step : StateKey::action_history; }
+
+}  // namespace
+
+struct TabularAgent::Model {
+  TabularRule rule = TabularRule::rmax;
+  StateKey first_key = StateKey::observation;
+  StateKey key = StateKey::observation;
+  int num_actions = 0;
+  std::size_t horizon = 0;
+
+  std::vector<StateRow> states;
+  std::unordered_map<Observation, std::int32_t, ObservationHash> state_of_observation;  // key: observation
+  std::vector<std::int32_t> state_of_step;                                            // key: step
+  std::int32_t root = -1;     // the state at step 0, once known
+  std::int32_t current = -1;  // the state the current episode stands in
+
+  // Everything seen, kept while the key can still be refined so the tables
+  // can be rebuilt under a finer key: the observation at each step of the
+  // trajectory (the same in every episode that got there, since it matched
+  // the demonstration) and every episode's actions, all of which matched
+  // except possibly the last.
+  bool logging = true;
+  std::vector<Observation> trajectory;
+  std::vector<bool> trajectory_known;
+  std::vector<Action> logged_actions;
+  std::vector<std::size_t> episode_begin;
+  std::vector<bool> episode_last_matched;
+
+  // RMax+ values V(state, t). A value below the most still obtainable
+  // (H - t) means no untried action is reachable within the horizon, so it
+  // can never change and is kept; others hold while the model is unchanged.
+  struct CachedValue {
+    long value;
+    std::uint64_t model_version;
+    bool permanent;
+  };
+  std::unordered_map<std::uint64_t, CachedValue> value_cache;
+  std::uint64_t model_version = 0;
+
+  std::vector<Action> candidates;  // scratch for choose()
+
+  long long refinements = 0;
+  long long contradictions = 0;
+  long long known_state_actions = 0;
+
+  std::int32_t new_state() {
+    states.push_back(StateRow{std::vector<std::int32_t>(static_cast<std::size_t>(num_actions), kUntried), num_actions});
+    return static_cast<std::int32_t>(states.size() - 1);
+  }
+
+  // The state of the trajectory at `step`, whose observation is
+  // `observation`, under the observation or step key; created if new.
+  std::int32_t trajectory_state(std::size_t step, const Observation& observation) {
+    if (key == StateKey::observation) {
+      auto [it, fresh] = state_of_observation.try_emplace(observation, -1);
+      if (fresh) it->second = new_state();
+      return it->second;
+    }
+    if (state_of_step[step] < 0) state_of_step[step] = new_state();
+    return state_of_step[step];
+  }
+
+  std::int32_t make_root() {
+    if (key == StateKey::action_history) return new_state();
+    return trajectory_state(0, trajectory[0]);
+  }
+
+  enum class Fit { consistent, contradiction };
+
+  // Records that `action` at `step` in `state` matched (leading to `next`)
+  // or left the trajectory. Returns the successor state, or a contradiction
+  // if the table already says otherwise.
+  std::pair<Fit, std::int32_t> record(std::int32_t state, std::size_t step, Action action, bool matched,
+                                      const Observation& next) {
+    const std::size_t a = static_cast<std::size_t>(action);
+    const std::int32_t known = states[static_cast<std::size_t>(state)].successor[a];
+    if (known == kUntried) {
+      std::int32_t successor = kTerminal;
+      if (matched) successor = key == StateKey::action_history ? new_state() : trajectory_state(step + 1, next);
+      StateRow& row = states[static_cast<std::size_t>(state)];  // new_state() may have moved the rows
+      row.successor[a] = successor;
+      --row.untried;
+      ++known_state_actions;
+      ++model_version;
+      return {Fit::consistent, successor};
+    }
+    if (!matched) return {known == kTerminal ? Fit::consistent : Fit::contradiction, kTerminal};
+    if (known == kTerminal) return {Fit::contradiction, kTerminal};
+    if (key == StateKey::observation) {
+      // The same observation and action led to a different observation.
+      auto it = state_of_observation.find(next);
+      if (it == state_of_observation.end() || it->second != known) return {Fit::contradiction, kTerminal};
+    }
+    return {Fit::consistent, known};
+  }
+
+  // Rebuilds the tables from the log under `key`, moving to finer keys while
+  // the log contradicts the key. Leaves `current` at the state the last
+  // logged episode reached.
+  void rebuild() {
+    for (;;) {
+      states.clear();
+      state_of_observation.clear();
+      state_of_step.assign(horizon + 1, -1);
+      value_cache.clear();
+      ++model_version;
+      known_state_actions = 0;
+      root = make_root();
+
+      bool contradicted = false;
+      std::int32_t state = root;
+      for (std::size_t e = 0; e < episode_begin.size() && !contradicted; ++e) {
+        const std::size_t begin = episode_begin[e];
+        const std::size_t end = e + 1 < episode_begin.size() ? episode_begin[e + 1] : logged_actions.size();
+        state = root;
+        for (std::size_t i = begin; i < end; ++i) {
+          const std::size_t step = i - begin;
+          const bool matched = i + 1 < end || episode_last_matched[e];
+          static const Observation kNone;
+          auto [fit, successor] = record(state, step, logged_actions[i], matched, matched ? trajectory[step + 1] : kNone);
+          if (fit == Fit::contradiction) {
+            contradicted = true;
+            break;
+          }
+          if (matched) state = successor;
+        }
+      }
+      if (!contradicted) {
+        current = state;
+        break;
+      }
+      ++contradictions;
+      refine_key();
+    }
+    if (key == StateKey::action_history) stop_logging();
+  }
+
+  void refine_key() {
+    if (key == StateKey::action_history) {
+      throw EnvironmentContractError(
+          "tabular baseline: the same actions from reset gave different outcomes; the environment is not deterministic");
+    }
+    key = finer(key);
+    ++refinements;
+  }
+
+  // Under the action-history key no further refinement is possible, so the
+  // log is no longer needed.
+  void stop_logging() {
+    logging = false;
+    std::vector<Action>().swap(logged_actions);
+    std::vector<std::size_t>().swap(episode_begin);
+    std::vector<bool>().swap(episode_last_matched);
+    std::vector<Observation>().swap(trajectory);
+    std::vector<bool>().swap(trajectory_known);
+    state_of_observation.clear();
+  }
+
+  // RMax+'s optimistic value of standing in `state` at `step`: the reward
+  // still obtainable if every untried action paid 1 on every remaining step
+  // (H - t), otherwise the best through known matches.
+  long value(std::int32_t state, std::size_t step) {
+    if (step >= horizon) return 0;
+    const long most = static_cast<long>(horizon - step);
+    const StateRow& row = states[static_cast<std::size_t>(state)];
+    if (row.untried > 0) return most;
+    const std::uint64_t cache_key = static_cast<std::uint64_t>(state) * (horizon + 1) + step;
+    if (auto it = value_cache.find(cache_key);
+        it != value_cache.end() && (it->second.permanent || it->second.model_version == model_version)) {
+      return it->second.value;
+    }
+    long best = 0;
+    for (std::int32_t successor : row.successor) {
+      if (successor < 0) continue;
+      best = std::max(best, 1 + value(successor, step + 1));
+      if (best == most) break;
+    }
+    value_cache[cache_key] = CachedValue{best, model_version, best < most};
+    return best;
+  }
+
+  Action choose(std::size_t step, Rng& rng) {
+    const StateRow& row = states[static_cast<std::size_t>(current)];
+    candidates.clear();
+    if (row.untried > 0) {
+      // RMax+: an untried action's value H - t is the most possible, and
+      // ties go to it. UCB+: an unpulled arm's bound is infinite.
+      for (Action a = 0; a < num_actions; ++a) {
+        if (row.successor[static_cast<std::size_t>(a)] == kUntried) candidates.push_back(a);
+      }
+    } else if (rule == TabularRule::ucb) {
+      // Every interval has shrunk to its single observed reward: the best
+      // arms are those that matched.
+      for (Action a = 0; a < num_actions; ++a) {
+        if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
+      }
+    } else {
+      long best = -1;
+      for (Action a = 0; a < num_actions; ++a) {
+        const std::int32_t successor = row.successor[static_cast<std::size_t>(a)];
+        if (successor < 0) continue;
+        const long q = 1 + value(successor, step + 1);
+        if (q > best) {
+          best = q;
+          candidates.clear();
+        }
+        if (q == best) candidates.push_back(a);
+      }
+    }
+    // A state where, as far as the table knows, every action leaves the
+    // trajectory: any choice is as good (and the episode ends).
+    if (candidates.empty()) {
+      for (Action a = 0; a < num_actions; ++a) candidates.push_back(a);
+    }
+    return candidates[uniform_index(rng, candidates.size())];
+  }
+};
+
+TabularAgent::TabularAgent(TabularRule rule, StateKey first_key) : model_(std::make_unique<Model>()) {
+  model_->rule = rule;
+  model_->first_key = first_key;
+}
+
+TabularAgent::~TabularAgent() = default;
+
+void TabularAgent::start(const Task& task) {
+  if (task.num_actions <= 0) throw InputError("tabular baseline: the environment has no actions");
+  Model& m = *model_;
+  const TabularRule rule = m.rule;
+  const StateKey first_key = m.first_key;
+  m = Model{};
+  m.rule = rule;
+  m.first_key = first_key;
+  m.key = first_key;
+  m.num_actions = task.num_actions;
+  m.horizon = task.horizon;
+  m.state_of_step.assign(m.horizon + 1, -1);
+  m.trajectory.assign(m.horizon + 1, Observation{});
+  m.trajectory_known.assign(m.horizon + 1, false);
+  // Under the observation key the root waits for the first observation.
+  if (m.key != StateKey::observation) m.root = m.make_root();
+  if (m.key == StateKey::action_history) m.stop_logging();
+}
+
+bool TabularAgent::begin_episode() {
+  Model& m = *model_;
+  if (m.root >= 0) {
+    // The table says no plan reaches the end. Under a coarse key that may be
+    // the key's fault (aliased states), so refine; under the action history
+    // it is a proof.
+    while (m.value(m.root, 0) < static_cast<long>(m.horizon)) {
+      if (m.key == StateKey::action_history) return false;
+      m.refine_key();
+      m.rebuild();
+    }
+  }
+  m.current = m.root;
+  if (m.logging) {
+    m.episode_begin.push_back(m.logged_actions.size());
+    m.episode_last_matched.push_back(false);
+  }
+  return true;
+}
+
+Action TabularAgent::propose(std::size_t step, const Observation& observation, Rng& rng) {
+  Model& m = *model_;
+  if (step == 0) {
+    if (m.logging && !m.trajectory_known[0]) {
+      m.trajectory[0] = observation;
+      m.trajectory_known[0] = true;
+    }
+    if (m.root < 0) m.root = m.make_root();
+    m.current = m.root;
+  }
+  return m.choose(step, rng);
+}
+
+void TabularAgent::observe(std::size_t step, Action action, const Observation& next, bool matched) {
+  Model& m = *model_;
+  if (m.logging) {
+    m.logged_actions.push_back(action);
+    m.episode_last_matched.back() = matched;
+    if (matched && !m.trajectory_known[step + 1]) {
+      m.trajectory[step + 1] = next;
+      m.trajectory_known[step + 1] = true;
+    }
+  }
+  auto [fit, successor] = m.record(m.current, step, action, matched, next);
+  if (fit == Model::Fit::contradiction) {
+    ++m.contradictions;
+    m.refine_key();
+    m.rebuild();  // replays this episode too, so `current` is where it now stands
+    return;
+  }
+  if (matched) m.current = successor;
+}
+
+AgentStats TabularAgent::stats() const {
+  const Model& m = *model_;
+  return {{"state_key_level", static_cast<long long>(m.key)},
+          {"state_key_refinements", m.refinements},
+          {"contradictions", m.contradictions},
+          {"model_states", static_cast<long long>(m.states.size())},
+          {"known_state_actions", m.known_state_actions}};
+}
+
+StateKey TabularAgent::state_key() const { return model_->key; }
+
+namespace registrars {
+
+void register_tabular_baselines(Registry& registry) {
+  registry.add(AgentEntry{"rmax",
+                          "RMax+ (paper baseline): tabular model-based, optimistic untried actions, plans through its "
+                          "model; states keyed by observation, refined when aliasing shows",
+                          [](const AgentConfig&) { return std::make_unique<TabularAgent>(TabularRule::rmax); }});
+  registry.add(AgentEntry{"ucb",
+                          "UCB+ (paper baseline): one bandit per state, every arm once, then the best; states keyed "
+                          "as for rmax",
+                          [](const AgentConfig&) { return std::make_unique<TabularAgent>(TabularRule::ucb); }});
+}
+
+}  // namespace registrars
+}  // namespace plots
