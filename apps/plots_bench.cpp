@@ -87,7 +87,9 @@ constexpr const char* kDescription =
     "  plots-bench --envs chain --agents bps,rmax --seeds 3 --json runs.json --plot curves.png\n\n"
     "Every run's result depends only on its seed; every CSV column but the last (wall_seconds) is the\n"
     "same for any --jobs. A progress bar is drawn on stderr when stderr is a terminal.\n"
-    "--plot needs Python 3 with matplotlib: $PLOTS_PYTHON if set, else /usr/bin/python3, else python3.\n\n"
+    "--plot writes the curve data as JSON and runs plot_curves.py on it (from the source tree's scripts/,\n"
+    "else the installed share/plots/scripts/; $PLOTS_PLOT_SCRIPT overrides) with Python 3 and matplotlib:\n"
+    "$PLOTS_PYTHON if set, else /usr/bin/python3, else python3.\n\n"
     "Exit codes: 0 the benchmark ran (whether or not every run learned); 2 usage or input error;\n"
     "            3 an environment broke its contract, the plot script failed, or an internal error.";
 

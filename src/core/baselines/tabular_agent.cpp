@@ -46,6 +46,7 @@ struct TabularAgent::Model {
 
   std::vector<StateRow> states;
   std::unordered_map<Observation, std::int32_t, ObservationHash> state_of_observation;  // key: observation
+  std::vector<const Observation*> observation_of_state;  // key: observation; points into the map's keys
   std::vector<std::int32_t> state_of_step;                                            // key: step
   std::int32_t root = -1;     // the state at step 0, once known
   std::int32_t current = -1;  // the state the current episode stands in
@@ -89,7 +90,11 @@ struct TabularAgent::Model {
   std::int32_t trajectory_state(std::size_t step, const Observation& observation) {
     if (key == StateKey::observation) {
       auto [it, fresh] = state_of_observation.try_emplace(observation, -1);
-      if (fresh) it->second = new_state();
+      if (fresh) {
+        it->second = new_state();
+        observation_of_state.resize(states.size(), nullptr);
+        observation_of_state[static_cast<std::size_t>(it->second)] = &it->first;  // map nodes do not move
+      }
       return it->second;
     }
     if (state_of_step[step] < 0) state_of_step[step] = new_state();
@@ -122,10 +127,8 @@ struct TabularAgent::Model {
     }
     if (!matched) return {known == kTerminal ? Fit::consistent : Fit::contradiction, kTerminal};
     if (known == kTerminal) return {Fit::contradiction, kTerminal};
-    if (key == StateKey::observation) {
-      // The same observation and action led to a different observation.
-      auto it = state_of_observation.find(next);
-      if (it == state_of_observation.end() || it->second != known) return {Fit::contradiction, kTerminal};
+    if (key == StateKey::observation && *observation_of_state[static_cast<std::size_t>(known)] != next) {
+      return {Fit::contradiction, kTerminal};  // the same observation and action led elsewhere
     }
     return {Fit::consistent, known};
   }
@@ -137,6 +140,7 @@ struct TabularAgent::Model {
     for (;;) {
       states.clear();
       state_of_observation.clear();
+      observation_of_state.clear();
       state_of_step.assign(horizon + 1, -1);
       value_cache.clear();
       ++model_version;
@@ -190,6 +194,7 @@ struct TabularAgent::Model {
     std::vector<Observation>().swap(trajectory);
     std::vector<bool>().swap(trajectory_known);
     state_of_observation.clear();
+    observation_of_state.clear();
   }
 
   // RMax+'s optimistic value of standing in `state` at `step`: the reward
@@ -231,16 +236,23 @@ struct TabularAgent::Model {
         if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
       }
     } else {
-      long best = -1;
       for (Action a = 0; a < num_actions; ++a) {
-        const std::int32_t successor = row.successor[static_cast<std::size_t>(a)];
-        if (successor < 0) continue;
-        const long q = 1 + value(successor, step + 1);
-        if (q > best) {
-          best = q;
-          candidates.clear();
+        if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
+      }
+      // Only a choice between matching actions needs their values (and
+      // computing them for a lone one would cost a walk down the plan).
+      if (candidates.size() > 1) {
+        const std::vector<Action> matching = candidates;
+        candidates.clear();
+        long best = -1;
+        for (Action a : matching) {
+          const long q = 1 + value(row.successor[static_cast<std::size_t>(a)], step + 1);
+          if (q > best) {
+            best = q;
+            candidates.clear();
+          }
+          if (q == best) candidates.push_back(a);
         }
-        if (q == best) candidates.push_back(a);
       }
     }
     // A state where, as far as the table knows, every action leaves the
