@@ -5,9 +5,34 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
+#include "plots/continuous/continuous.h"
 #include "plots/plots.h"
 
 namespace {
+
+// The continuous counterpart of the loop body below (continuous demos have
+// their own format: a tolerance, real values). Returns 1 if the committed
+// demo is stale, else 0.
+int write_or_check_continuous(const plots::ContinuousEnvironmentEntry& entry, const std::string& output_dir,
+                              bool write) {
+  if (!entry.record_demo || entry.demo_file.empty()) return 0;
+  const plots::ContinuousDemonstration demo = entry.record_demo();
+  const std::string path = output_dir + "/" + entry.demo_file;
+  if (write) {
+    plots::save_continuous_demonstration(demo, path);
+    std::cout << "wrote " << path << " (H = " << demo.horizon() << ")\n";
+    return 0;
+  }
+  std::string committed;
+  try {
+    committed = plots::read_text_file(path);
+  } catch (const plots::InputError&) {
+    committed.clear();
+  }
+  const bool stale = committed != plots::continuous_demonstration_to_json(demo);
+  std::cout << (stale ? "stale  " : "ok     ") << path << "\n";
+  return stale ? 1 : 0;
+}
 
 int run(int argc, char** argv) {
   CLI::App app{
@@ -31,11 +56,19 @@ int run(int argc, char** argv) {
   }
 
   const plots::Registry& registry = plots::Registry::builtin();
-  if (names.empty()) names = registry.environment_names();
+  if (names.empty()) {
+    names = registry.environment_names();
+    const std::vector<std::string> continuous = registry.continuous_environment_names();
+    names.insert(names.end(), continuous.begin(), continuous.end());
+  }
   if (output_dir.empty()) output_dir = plots::data_path("demos");
 
   int stale = 0;
   for (const std::string& name : names) {
+    if (registry.has_continuous_environment(name)) {
+      stale += write_or_check_continuous(registry.continuous_environment(name), output_dir, write);
+      continue;
+    }
     const plots::EnvironmentEntry& entry = registry.environment(name);
     if (!entry.record_demo || entry.demo_file.empty()) continue;
     const plots::Demonstration demo = entry.record_demo();

@@ -12,6 +12,9 @@
 #include <vector>
 
 #include "plots/agent.h"
+#include "plots/continuous/demonstration.h"
+#include "plots/continuous/environment.h"
+#include "plots/continuous/learner.h"
 #include "plots/demonstration.h"
 #include "plots/environment.h"
 
@@ -37,6 +40,26 @@ struct AgentEntry {
   AgentFactory make;
 };
 
+// Continuous environments and learners (src/continuous/) have entries of
+// their own, listed by their own names, so that tools and the discrete
+// conformance suite iterating environment_names() see only discrete ones.
+// An environment name is unique across both kinds.
+struct ContinuousEnvironmentEntry {
+  std::string name;
+  std::string description;
+  ContinuousEnvironmentFactory make;
+  std::string demo_file;  // relative to the data directory's demos/ folder
+  std::function<ContinuousDemonstration()> record_demo;
+};
+
+using ContinuousLearnerFactory = std::function<std::unique_ptr<ContinuousLearner>(const ContinuousLearnerConfig&)>;
+
+struct ContinuousLearnerEntry {
+  std::string name;
+  std::string description;
+  ContinuousLearnerFactory make;
+};
+
 class Registry {
  public:
   // Everything shipped with plots.
@@ -56,9 +79,29 @@ class Registry {
   // The committed demo of a registered environment, loaded and checked.
   Demonstration default_demo(const std::string& environment_name) const;
 
+  // --- continuous environments and learners ---
+  // Throws Error on a duplicate name (an environment name may not be taken
+  // by a discrete environment either).
+  void add(ContinuousEnvironmentEntry entry);
+  void add(ContinuousLearnerEntry entry);
+
+  bool has_continuous_environment(const std::string& name) const;
+
+  // Throw InputError listing the valid names when `name` is unknown.
+  const ContinuousEnvironmentEntry& continuous_environment(const std::string& name) const;
+  const ContinuousLearnerEntry& continuous_learner(const std::string& name) const;
+
+  std::vector<std::string> continuous_environment_names() const;  // sorted
+  std::vector<std::string> continuous_learner_names() const;      // sorted
+
+  // The committed demo of a registered continuous environment, loaded and checked.
+  ContinuousDemonstration default_continuous_demo(const std::string& environment_name) const;
+
  private:
   std::map<std::string, EnvironmentEntry> environments_;
   std::map<std::string, AgentEntry> agents_;
+  std::map<std::string, ContinuousEnvironmentEntry> continuous_environments_;
+  std::map<std::string, ContinuousLearnerEntry> continuous_learners_;
 };
 
 }  // namespace plots

@@ -23,6 +23,9 @@ std::string joined(const std::vector<std::string>& names) {
 
 void Registry::add(EnvironmentEntry entry) {
   if (!entry.make) throw Error("registry: environment '" + entry.name + "' has no factory");
+  if (continuous_environments_.count(entry.name)) {
+    throw Error("registry: environment '" + entry.name + "' is already registered as a continuous environment");
+  }
   const std::string name = entry.name;
   if (!environments_.emplace(name, std::move(entry)).second) {
     throw Error("registry: environment '" + name + "' is registered twice");
@@ -56,6 +59,65 @@ Demonstration Registry::default_demo(const std::string& environment_name) const 
   const EnvironmentEntry& entry = environment(environment_name);
   if (entry.demo_file.empty()) throw InputError("environment '" + environment_name + "' has no committed demonstration");
   Demonstration demo = load_demonstration(data_path("demos/" + entry.demo_file));
+  if (demo.environment != environment_name) {
+    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
+                     environment_name + "'");
+  }
+  return demo;
+}
+
+// --- continuous environments and learners ---
+
+void Registry::add(ContinuousEnvironmentEntry entry) {
+  if (!entry.make) throw Error("registry: continuous environment '" + entry.name + "' has no factory");
+  const std::string name = entry.name;
+  if (environments_.count(name)) {
+    throw Error("registry: continuous environment '" + name + "' is already registered as a discrete environment");
+  }
+  if (!continuous_environments_.emplace(name, std::move(entry)).second) {
+    throw Error("registry: continuous environment '" + name + "' is registered twice");
+  }
+}
+
+void Registry::add(ContinuousLearnerEntry entry) {
+  if (!entry.make) throw Error("registry: continuous learner '" + entry.name + "' has no factory");
+  const std::string name = entry.name;
+  if (!continuous_learners_.emplace(name, std::move(entry)).second) {
+    throw Error("registry: continuous learner '" + name + "' is registered twice");
+  }
+}
+
+bool Registry::has_continuous_environment(const std::string& name) const {
+  return continuous_environments_.count(name) != 0;
+}
+
+const ContinuousEnvironmentEntry& Registry::continuous_environment(const std::string& name) const {
+  auto it = continuous_environments_.find(name);
+  if (it == continuous_environments_.end()) {
+    throw InputError("unknown continuous environment '" + name + "'; registered continuous environments: " +
+                     joined(continuous_environment_names()));
+  }
+  return it->second;
+}
+
+const ContinuousLearnerEntry& Registry::continuous_learner(const std::string& name) const {
+  auto it = continuous_learners_.find(name);
+  if (it == continuous_learners_.end()) {
+    throw InputError("unknown continuous learner '" + name + "'; registered continuous learners: " +
+                     joined(continuous_learner_names()));
+  }
+  return it->second;
+}
+
+std::vector<std::string> Registry::continuous_environment_names() const { return sorted_names(continuous_environments_); }
+std::vector<std::string> Registry::continuous_learner_names() const { return sorted_names(continuous_learners_); }
+
+ContinuousDemonstration Registry::default_continuous_demo(const std::string& environment_name) const {
+  const ContinuousEnvironmentEntry& entry = continuous_environment(environment_name);
+  if (entry.demo_file.empty()) {
+    throw InputError("continuous environment '" + environment_name + "' has no committed demonstration");
+  }
+  ContinuousDemonstration demo = load_continuous_demonstration(data_path("demos/" + entry.demo_file));
   if (demo.environment != environment_name) {
     throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
                      environment_name + "'");

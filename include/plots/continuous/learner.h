@@ -1,0 +1,120 @@
+// The continuous learner interface. An optimiser such as COBYLA evaluates
+// its objective many times per demonstrated step, and every evaluation is an
+// episode: reset, replay the learned prefix, try the candidate action. So
+// instead of proposing one action at a time (plots::Agent), a continuous
+// learner is handed an EpisodeOracle by the runner. The oracle's only
+// operation runs one counted episode for a given action sequence and says
+// how close each observation came to the demonstration; the learner never
+// holds the environment, never sees the demonstrated observations, and
+// cannot run an episode the runner does not count.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plots/agent.h"
+#include "plots/continuous/environment.h"
+#include "plots/demonstration.h"
+#include "plots/errors.h"
+#include "plots/rng.h"
+
+namespace plots {
+
+// What a learner is told before it starts. The demonstrated observations
+// stay with the runner, which judges every episode.
+struct ContinuousTask {
+  ActionBounds bounds;                     // the action box
+  std::vector<std::string> action_names;   // one per action component
+  std::size_t observation_dimension = 0;
+  std::size_t horizon = 0;                 // number of actions in the procedure
+  double tolerance = 0.0;                  // l2 distance within which a step matches
+  SketchAnnotation structure;              // the demo's sketch and alignment, if any
+  std::string demo_source;                 // for error messages
+
+  std::size_t action_dimension() const { return static_cast<std::size_t>(bounds.lower.size()); }
+};
+
+// What one episode showed. The episode stops after the first action whose
+// observation is not within tolerance, as a discrete episode ends at the
+// first mismatch, so observations.size() is matched or matched + 1.
+struct EpisodeReport {
+  // observations[i] is the observation after action i.
+  std::vector<ContinuousObservation> observations;
+  // distances[i] = ||observations[i] - demonstrated observation i + 1||_2.
+  std::vector<double> distances;
+  // Number of leading actions whose observation was within tolerance.
+  std::size_t matched = 0;
+  // True when this episode reproduced the whole demonstration.
+  bool complete = false;
+};
+
+// Thrown by EpisodeOracle::run_episode when no episode may run any more:
+// the episode budget is spent, or an earlier episode already reproduced the
+// whole demonstration. The runner catches it and ends the learning run, so
+// a learner may simply let it propagate.
+class NoEpisodesLeft : public Error {
+ public:
+  using Error::Error;
+};
+
+// The learner's only access to the environment. Constructed by the runner
+// for one learning run and valid only during ContinuousLearner::search; it
+// resets, steps and counts.
+class EpisodeOracle {
+ public:
+  EpisodeOracle(const EpisodeOracle&) = delete;
+  EpisodeOracle& operator=(const EpisodeOracle&) = delete;
+
+  // Runs one counted episode: reset, then `actions` in order, stopping after
+  // the first one that misses the tolerance. `actions` must hold between 1
+  // and horizon() actions, each inside the bounds (ActionOutOfRange
+  // otherwise, before anything is counted). Throws NoEpisodesLeft when
+  // episodes_remaining() is 0 or the demonstration is already reproduced.
+  EpisodeReport run_episode(const std::vector<ContinuousAction>& actions);
+
+  std::uint64_t episodes_used() const;
+  std::uint64_t episodes_remaining() const;
+  std::size_t horizon() const;
+
+ private:
+  friend class ContinuousEpisodeRunner;
+  struct State;
+  explicit EpisodeOracle(State& state) : state_(state) {}
+  State& state_;
+};
+
+// Options a user can set on any continuous learner; 0 means the learner's
+// documented default.
+struct ContinuousLearnerConfig {
+  // Objective evaluations (episodes) one step's search may spend before it
+  // counts as failed.
+  std::size_t evaluations_per_step = 0;
+  // Back-ups (re-solving the previous step from another start) allowed in
+  // one learning run before the learner gives up.
+  std::size_t max_backups = 0;
+};
+
+class ContinuousLearner {
+ public:
+  virtual ~ContinuousLearner() = default;
+
+  // Called once before any episode. Throws InputError if the task lacks
+  // something the learner needs (a sketch, an alignment), naming the demo
+  // source.
+  virtual void start(const ContinuousTask& task) = 0;
+
+  // Searches for a plan by running episodes through `oracle`, and returns
+  // when an episode has reproduced the whole demonstration or the learner
+  // gives up. It must terminate: every path through it either runs an
+  // episode (of which there are finitely many) or gets closer to returning.
+  // All randomness comes from `rng`, which the runner seeds.
+  virtual void search(EpisodeOracle& oracle, Rng& rng) = 0;
+
+  // Counters for the result, e.g. "backtracks" (back-ups) or
+  // "seeded_starts". Names are snake_case; values are totals.
+  virtual AgentStats stats() const { return {}; }
+};
+
+}  // namespace plots

@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""Episodes to learn a continuous demo with cobyla and cobyla-sketch over many seeds.
+
+Usage: arm_study.py [--run PATH] [--env arm] [--seeds N] [--tolerance EPS] [--figure OUT.png]
+
+Runs `plots-run --env ENV --agent A --seed S --json` for every learner A and
+seed S = 1..N, and prints, per learner, how many runs learned, the mean and
+sample standard deviation of the episodes to learn, and the episodes spent on
+steps whose subtask occurred earlier in the sketch ("repeated" steps, where
+cobyla-sketch has a hypothesis) and on the other steps; then the ratio of the
+means. With --figure it draws the mean episodes per step of both learners
+(matplotlib; on Debian, /usr/bin/python3 has python3-matplotlib).
+"""
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+
+LEARNERS = ("cobyla", "cobyla-sketch")
+
+
+def repeated_steps(sketch, alignment, horizon):
+    """Steps at an offset that an earlier element with the same label also has."""
+    repeated = [False] * horizon
+    ends = list(alignment[1:]) + [horizon]
+    for j, label in enumerate(sketch):
+        for offset in range(ends[j] - alignment[j]):
+            for earlier in range(j):
+                if sketch[earlier] == label and offset < ends[earlier] - alignment[earlier]:
+                    repeated[alignment[j] + offset] = True
+    return repeated
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--run", default="build/apps/plots-run", help="the plots-run binary")
+    parser.add_argument("--env", default="arm")
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--tolerance", type=float)
+    parser.add_argument("--demo", help="demonstration file (default: the committed one)")
+    parser.add_argument("--figure", help="draw mean episodes per step into this PNG")
+    args = parser.parse_args()
+
+    demo_path = args.demo
+    if demo_path is None:
+        demo_path = "data/demos/%s.json" % args.env
+    with open(demo_path, encoding="utf-8") as handle:
+        demo = json.load(handle)
+    horizon = len(demo["observations"]) - 1
+    repeated = repeated_steps(demo.get("sketch") or [], demo.get("alignment") or [0], horizon)
+
+    results = {}
+    for learner in LEARNERS:
+        runs = []
+        for seed in range(1, args.seeds + 1):
+            command = [args.run, "--env", args.env, "--agent", learner, "--seed", str(seed), "--json"]
+            if args.tolerance is not None:
+                command += ["--tolerance", repr(args.tolerance)]
+            if args.demo:
+                command += ["--demo", args.demo]
+            completed = subprocess.run(command, capture_output=True, text=True)
+            if completed.returncode not in (0, 1):
+                sys.stderr.write(completed.stderr)
+                return 2
+            runs.append(json.loads(completed.stdout))
+        results[learner] = runs
+
+    print("command: " + " ".join(sys.argv))
+    print(f"{args.env}: H = {horizon}, {sum(repeated)} repeated steps, tolerance "
+          f"{results[LEARNERS[0]][0]['tolerance']}, seeds 1..{args.seeds}")
+    means = {}
+    for learner, runs in results.items():
+        episodes = [run["episodes"] for run in runs]
+        learned = sum(run["learned"] for run in runs)
+        on_repeated = [sum(n for n, r in zip(run["episodes_per_step"], repeated) if r) for run in runs]
+        on_first = [sum(n for n, r in zip(run["episodes_per_step"], repeated) if not r) for run in runs]
+        backtracks = sum(run["backtracks"] for run in runs)
+        means[learner] = statistics.mean(episodes)
+        means[learner + ":repeated"] = statistics.mean(on_repeated)
+        print(f"  {learner:14s} learned {learned}/{len(runs)}  episodes mean {statistics.mean(episodes):7.1f}  "
+              f"sd {statistics.stdev(episodes):6.1f}  min {min(episodes)}  max {max(episodes)}  "
+              f"| repeated steps {statistics.mean(on_repeated):6.1f} (sd {statistics.stdev(on_repeated):5.1f})  "
+              f"other steps {statistics.mean(on_first):6.1f} (sd {statistics.stdev(on_first):5.1f})  "
+              f"backtracks {backtracks}")
+    print(f"  ratio of mean episodes, cobyla-sketch / cobyla: {means['cobyla-sketch'] / means['cobyla']:.3f}")
+    if means["cobyla:repeated"] > 0:
+        print(f"  ratio on repeated steps only:                   "
+              f"{means['cobyla-sketch:repeated'] / means['cobyla:repeated']:.3f}")
+
+    if args.figure:
+        try:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+        except ImportError as error:
+            sys.stderr.write(f"arm_study.py: --figure needs matplotlib ({error}); run with /usr/bin/python3\n")
+            return 3
+        fig, axes = plt.subplots(figsize=(9, 3.8), dpi=120)
+        width = 0.4
+        steps = range(horizon)
+        for k, learner in enumerate(LEARNERS):
+            runs = results[learner]
+            per_step = [statistics.mean(run["episodes_per_step"][t] for run in runs) for t in steps]
+            axes.bar([t + (k - 0.5) * width for t in steps], per_step, width, label=f"{learner} (mean {means[learner]:.0f} episodes)")
+        for t in steps:
+            if repeated[t]:
+                axes.axvspan(t - 0.5, t + 0.5, color="#eeeeee", zorder=0)
+        sketch = demo.get("sketch") or []
+        alignment = demo.get("alignment") or []
+        top = axes.get_ylim()[1] * 1.3  # room for the labels and the legend
+        axes.set_ylim(0, top)
+        for j, label in enumerate(sketch):
+            axes.axvline(alignment[j] - 0.5, color="#999999", linewidth=0.8)
+            axes.text(alignment[j] - 0.3, top * 0.95, label, fontsize=8, va="top")
+        axes.set_xlabel("step (shaded: a step whose subtask occurred earlier)")
+        axes.set_ylabel("episodes (mean over seeds)")
+        axes.set_title(f"{args.env}: episodes spent per step, {args.seeds} seeds")
+        axes.legend(fontsize=8, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 0.86))
+        fig.tight_layout()
+        fig.savefig(args.figure)
+        print(f"figure: {args.figure}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,239 @@
+#include "plots/continuous/cobyla.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include <nlopt.hpp>
+
+#include "plots/registry.h"
+
+namespace plots {
+
+CobylaLearner::CobylaLearner(CobylaOptions options) : options_(options) {
+  if (options_.evaluations_per_step < 1) throw InputError("cobyla: evaluations_per_step must be at least 1");
+  for (double fraction : {options_.random_start_step, options_.seeded_start_step}) {
+    if (!(fraction > 0.0 && fraction <= 1.0)) throw InputError("cobyla: initial step fractions must lie in (0, 1]");
+  }
+}
+
+void CobylaLearner::start(const ContinuousTask& task) {
+  task_ = task;
+  stats_ = {{"searches", 0},      {"seeded_starts", 0}, {"random_starts", 0}, {"seeded_first_try", 0},
+            {"backtracks", 0},    {"gave_up", 0},       {"evaluations", 0}};
+  sketch_element_of_step_.clear();
+  if (!options_.seed_from_sketch) return;
+  if (!task.structure.sketch) {
+    throw InputError(task.demo_source + " has no sketch; cobyla-sketch needs a sketch with an alignment (use cobyla)");
+  }
+  if (!task.structure.alignment) {
+    throw InputError(task.demo_source + " has a sketch but no alignment; cobyla-sketch needs both (use cobyla)");
+  }
+  const std::vector<std::size_t>& alignment = *task.structure.alignment;
+  sketch_element_of_step_.assign(task.horizon, 0);
+  for (std::size_t j = 0; j < alignment.size(); ++j) {
+    const std::size_t end = j + 1 < alignment.size() ? alignment[j + 1] : task.horizon;
+    for (std::size_t t = alignment[j]; t < end; ++t) sketch_element_of_step_[t] = j;
+  }
+}
+
+std::optional<ContinuousAction> CobylaLearner::hypothesis_start(std::size_t step,
+                                                                const std::vector<ContinuousAction>& plan) const {
+  if (!options_.seed_from_sketch) return std::nullopt;
+  const std::vector<std::string>& sketch = *task_.structure.sketch;
+  const std::vector<std::size_t>& alignment = *task_.structure.alignment;
+  const std::size_t element = sketch_element_of_step_[step];
+  const std::size_t offset = step - alignment[element];
+  // The latest earlier instance of the same subtask: its actions were
+  // learned in the circumstances most like the present ones.
+  for (std::size_t earlier = element; earlier-- > 0;) {
+    if (sketch[earlier] != sketch[element]) continue;
+    const std::size_t length = alignment[earlier + 1] - alignment[earlier];
+    const std::size_t position = alignment[earlier] + offset;
+    if (offset < length && position < plan.size()) return plan[position];
+  }
+  return std::nullopt;
+}
+
+ContinuousAction CobylaLearner::random_start(Rng& rng) const {
+  ContinuousAction action(task_.bounds.lower.size());
+  for (Eigen::Index i = 0; i < action.size(); ++i) {
+    action[i] = task_.bounds.lower[i] + uniform_unit(rng) * (task_.bounds.upper[i] - task_.bounds.lower[i]);
+  }
+  return action;
+}
+
+namespace {
+
+struct StepSearch {
+  // Inputs.
+  EpisodeOracle* oracle = nullptr;
+  const ActionBounds* bounds = nullptr;
+  std::vector<ContinuousAction> actions;  // the learned prefix, then the candidate
+  // Outcome.
+  bool accepted = false;         // an episode matched this step within tolerance
+  bool complete = false;         // ... and with it the whole demonstration
+  bool out_of_episodes = false;  // the runner's budget is spent
+  ContinuousAction accepted_action;
+  long long evaluations = 0;
+  std::exception_ptr error;      // an exception from the oracle, kept across NLopt
+};
+
+// The objective COBYLA minimises: the distance, at this step, between the
+// observation the candidate reaches and the demonstrated one. One call is
+// one episode. NLopt swallows exceptions thrown here (turning them into a
+// bare "nlopt failure"), so errors are kept in the StepSearch and rethrown
+// after optimize() returns; nlopt::forced_stop ends the search early.
+double step_distance(const std::vector<double>& x, std::vector<double>& /*gradient: COBYLA uses none*/, void* data) {
+  StepSearch& search = *static_cast<StepSearch*>(data);
+  if (search.oracle->episodes_remaining() == 0) {
+    search.out_of_episodes = true;
+    throw nlopt::forced_stop();
+  }
+  ContinuousAction& candidate = search.actions.back();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Eigen::Index k = static_cast<Eigen::Index>(i);
+    // COBYLA keeps to the bounds, but clamping guards against the last bit of
+    // rounding in its trust-region arithmetic.
+    candidate[k] = std::clamp(x[i], search.bounds->lower[k], search.bounds->upper[k]);
+  }
+  const std::size_t step = search.actions.size() - 1;
+  EpisodeReport report;
+  try {
+    report = search.oracle->run_episode(search.actions);
+  } catch (...) {
+    search.error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
+  ++search.evaluations;
+  if (report.matched < step) {
+    search.error = std::make_exception_ptr(EnvironmentContractError(
+        "cobyla: the learned prefix matched before but not now (step " + std::to_string(report.matched) +
+        "); the environment is not deterministic"));
+    throw nlopt::forced_stop();
+  }
+  if (report.matched > step) {
+    search.accepted = true;
+    search.complete = report.complete;
+    search.accepted_action = candidate;
+    throw nlopt::forced_stop();
+  }
+  return report.distances[step];
+}
+
+}  // namespace
+
+void CobylaLearner::search(EpisodeOracle& oracle, Rng& rng) {
+  const std::size_t horizon = task_.horizon;
+  const std::size_t dimension = task_.action_dimension();
+  std::vector<ContinuousAction> plan;
+  // failed_starts[t]: searches at step t that failed since the learner last
+  // arrived there. The first search may start from the hypothesis; a retry
+  // starts elsewhere.
+  std::vector<std::size_t> failed_starts(horizon, 0);
+  std::size_t backups = 0;
+
+  while (plan.size() < horizon) {
+    const std::size_t step = plan.size();
+    if (oracle.episodes_remaining() == 0) return;
+
+    std::optional<ContinuousAction> start;
+    if (failed_starts[step] == 0) start = hypothesis_start(step, plan);
+    const bool seeded = start.has_value();
+    if (!seeded) start = random_start(rng);
+    ++stats_[seeded ? "seeded_starts" : "random_starts"];
+    ++stats_["searches"];
+
+    StepSearch search;
+    search.oracle = &oracle;
+    search.bounds = &task_.bounds;
+    search.actions = plan;
+    search.actions.push_back(*start);
+
+    nlopt::opt optimiser(nlopt::LN_COBYLA, static_cast<unsigned>(dimension));
+    std::vector<double> lower(dimension), upper(dimension), initial_step(dimension), tiny(dimension), x(dimension);
+    const double fraction = seeded ? options_.seeded_start_step : options_.random_start_step;
+    for (std::size_t i = 0; i < dimension; ++i) {
+      const Eigen::Index k = static_cast<Eigen::Index>(i);
+      lower[i] = task_.bounds.lower[k];
+      upper[i] = task_.bounds.upper[k];
+      const double range = upper[i] - lower[i];
+      initial_step[i] = range > 0.0 ? fraction * range : 1.0;
+      // Stop when the trust region has shrunk far below anything that moves
+      // the observation: COBYLA has converged away from the demonstration.
+      tiny[i] = range > 0.0 ? 1e-7 * range : 1e-12;
+      x[i] = (*start)[k];
+    }
+    optimiser.set_lower_bounds(lower);
+    optimiser.set_upper_bounds(upper);
+    optimiser.set_initial_step(initial_step);
+    optimiser.set_xtol_abs(tiny);
+    const std::uint64_t budget = std::min<std::uint64_t>(options_.evaluations_per_step, oracle.episodes_remaining());
+    optimiser.set_maxeval(static_cast<int>(budget));
+    optimiser.set_min_objective(step_distance, &search);
+    double distance = std::numeric_limits<double>::infinity();
+    try {
+      optimiser.optimize(x, distance);
+    } catch (const nlopt::forced_stop&) {
+      // accepted, out of episodes, or an error kept in `search`
+    } catch (const nlopt::roundoff_limited&) {
+      // COBYLA cannot make progress: a failed search like any other
+    } catch (const std::exception& e) {
+      if (!search.error) throw Error(std::string("cobyla: NLopt failed: ") + e.what());
+    }
+    if (search.error) std::rethrow_exception(search.error);
+    stats_["evaluations"] += search.evaluations;
+
+    if (search.accepted) {
+      if (seeded && search.evaluations == 1) ++stats_["seeded_first_try"];
+      if (search.complete) return;
+      plan.push_back(search.accepted_action);
+      if (step + 1 < horizon) failed_starts[step + 1] = 0;
+      continue;
+    }
+    if (search.out_of_episodes || oracle.episodes_remaining() == 0) return;
+
+    // This step cannot be matched from here within the budget. The previous
+    // step may have left the arm in a posture from which it is out of reach,
+    // so re-solve that step from another start — a bounded number of times.
+    ++failed_starts[step];
+    if (backups == options_.max_backups) {
+      stats_["gave_up"] = 1;
+      return;
+    }
+    ++backups;
+    ++stats_["backtracks"];
+    if (step > 0) {
+      plan.pop_back();
+      ++failed_starts[step - 1];
+      failed_starts[step] = 0;
+    }
+  }
+}
+
+AgentStats CobylaLearner::stats() const { return stats_; }
+
+std::unique_ptr<ContinuousLearner> make_cobyla_learner(bool seed_from_sketch, const ContinuousLearnerConfig& config) {
+  CobylaOptions options;
+  options.seed_from_sketch = seed_from_sketch;
+  if (config.evaluations_per_step > 0) options.evaluations_per_step = config.evaluations_per_step;
+  if (config.max_backups > 0) options.max_backups = config.max_backups;
+  return std::make_unique<CobylaLearner>(options);
+}
+
+namespace registrars {
+
+void register_cobyla_learners(Registry& registry) {
+  registry.add(ContinuousLearnerEntry{
+      "cobyla", "COBYLA action search per step from random starts, with bounded back-ups",
+      [](const ContinuousLearnerConfig& config) { return make_cobyla_learner(false, config); }});
+  registry.add(ContinuousLearnerEntry{
+      "cobyla-sketch",
+      "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask (needs "
+      "sketch + alignment)",
+      [](const ContinuousLearnerConfig& config) { return make_cobyla_learner(true, config); }});
+}
+
+}  // namespace registrars
+}  // namespace plots

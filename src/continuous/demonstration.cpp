@@ -1,0 +1,173 @@
+#include "plots/continuous/demonstration.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/demonstration_json.h"
+#include "core/json_fields.h"
+#include "plots/data_files.h"
+
+namespace plots {
+
+namespace {
+
+std::string number(double value) {
+  std::ostringstream text;
+  text.precision(17);
+  text << value;
+  return text.str();
+}
+
+// nlohmann::json prints a double in the shortest form that parses back to
+// the same double, which is what makes save-then-load bit-exact.
+std::string json_number(double value) { return nlohmann::json(value).dump(); }
+
+std::string json_vector(const Eigen::VectorXd& values) {
+  std::string text = "[";
+  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + json_number(values[i]);
+  return text + "]";
+}
+
+void check_finite(double value, const std::string& source, const std::string& field) {
+  if (!std::isfinite(value)) {
+    throw InputError(detail::at(source, field) + " is " + number(value) + "; observation values must be finite numbers");
+  }
+}
+
+}  // namespace
+
+void check_tolerance(double tolerance, const std::string& where) {
+  if (!std::isfinite(tolerance) || tolerance <= 0.0) {
+    throw InputError(where + " is " + number(tolerance) +
+                     "; the tolerance (an l2 distance) must be a positive finite number");
+  }
+}
+
+void ContinuousDemonstration::validate() const {
+  if (observations.empty()) {
+    throw InputError(detail::at(source, "observations") + " is empty; it must hold at least the initial observation and one more");
+  }
+  if (observations.size() < 2) {
+    throw InputError(detail::at(source, "observations") + " holds only the initial observation; a procedure needs at least one action");
+  }
+  const Eigen::Index dimension = observations[0].size();
+  for (std::size_t t = 0; t < observations.size(); ++t) {
+    const std::string field = detail::indexed("observations", t);
+    if (observations[t].size() == 0) throw InputError(detail::at(source, field) + " is an empty observation");
+    if (observations[t].size() != dimension) {
+      throw InputError(detail::at(source, field) + " has " + std::to_string(observations[t].size()) +
+                       " values but observations[0] has " + std::to_string(dimension));
+    }
+    for (Eigen::Index i = 0; i < dimension; ++i) {
+      check_finite(observations[t][i], source, detail::indexed(field, static_cast<std::size_t>(i)));
+    }
+  }
+  check_tolerance(tolerance, detail::at(source, "tolerance"));
+  structure.validate(horizon(), source);
+}
+
+ContinuousDemonstration parse_continuous_demonstration(const std::string& json_text, const std::string& source) {
+  nlohmann::json document;
+  try {
+    document = detail::parse_json(json_text, source);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // nlohmann refuses a literal beyond double's range (1e999) with
+    // out_of_range rather than parse_error; it would be an infinite value.
+    throw InputError(source + ": a number is out of range (infinite values are not allowed): " + e.what());
+  }
+  detail::expect_object(document, source, "(top level)");
+
+  ContinuousDemonstration demo;
+  demo.source = source;
+  demo.environment = detail::expect_string(detail::require(document, "environment", source), source, "environment");
+  demo.tolerance = detail::expect_number(detail::require(document, "tolerance", source), source, "tolerance");
+  check_tolerance(demo.tolerance, detail::at(source, "tolerance"));
+
+  const nlohmann::json& observations = detail::require(document, "observations", source);
+  detail::expect_array(observations, source, "observations");
+  for (std::size_t t = 0; t < observations.size(); ++t) {
+    const std::string field = detail::indexed("observations", t);
+    const nlohmann::json& row = observations[t];
+    detail::expect_array(row, source, field);
+    if (row.empty()) throw InputError(detail::at(source, field) + " is an empty observation");
+    if (t > 0 && row.size() != observations[0].size()) {
+      throw InputError(detail::at(source, field) + " has " + std::to_string(row.size()) +
+                       " values but observations[0] has " + std::to_string(observations[0].size()));
+    }
+    ContinuousObservation observation(static_cast<Eigen::Index>(row.size()));
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      const std::string cell = detail::indexed(field, i);
+      observation[static_cast<Eigen::Index>(i)] = detail::expect_number(row[i], source, cell);
+      check_finite(observation[static_cast<Eigen::Index>(i)], source, cell);
+    }
+    demo.observations.push_back(std::move(observation));
+  }
+
+  demo.structure = detail::parse_sketch_annotation(document, source);
+  demo.validate();
+  return demo;
+}
+
+ContinuousDemonstration load_continuous_demonstration(const std::string& path) {
+  return parse_continuous_demonstration(read_text_file(path), path);
+}
+
+std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo) {
+  std::string text = "{\n";
+  text += "  \"environment\": " + nlohmann::json(demo.environment).dump() + ",\n";
+  text += "  \"tolerance\": " + json_number(demo.tolerance) + ",\n";
+  text += detail::sketch_annotation_lines(demo.structure);
+  text += "  \"observations\": [\n";
+  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
+    text += "    " + json_vector(demo.observations[t]);
+    text += (t + 1 < demo.observations.size()) ? ",\n" : "\n";
+  }
+  text += "  ]\n}\n";
+  return text;
+}
+
+void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path) {
+  demo.validate();  // never write a file that would be refused on reading
+  detail::write_file_atomically(path, continuous_demonstration_to_json(demo));
+}
+
+void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& environment) {
+  const std::size_t dimension = environment.observation_dimension();
+  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
+    if (static_cast<std::size_t>(demo.observations[t].size()) != dimension) {
+      throw InputError(detail::at(demo.source, detail::indexed("observations", t)) + " has " +
+                       std::to_string(demo.observations[t].size()) + " values but environment '" + demo.environment +
+                       "' observes " + std::to_string(dimension));
+    }
+  }
+  const ContinuousObservation initial = environment.reset();
+  if (static_cast<std::size_t>(initial.size()) != dimension) {
+    throw EnvironmentContractError("environment '" + demo.environment + "': reset() returned " +
+                                   std::to_string(initial.size()) + " values but observation_dimension() is " +
+                                   std::to_string(dimension));
+  }
+  const double distance = (initial - demo.observations[0]).norm();
+  if (!(distance <= demo.tolerance)) {
+    throw InputError(detail::at(demo.source, "observations[0]") + " is " + number(distance) +
+                     " away from the initial observation of environment '" + demo.environment +
+                     "' (tolerance " + number(demo.tolerance) + "): the demonstration must start where reset() starts");
+  }
+}
+
+ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
+                                                        ContinuousEnvironment& environment,
+                                                        const std::vector<ContinuousAction>& expert_plan,
+                                                        double tolerance, SketchAnnotation structure) {
+  ContinuousDemonstration demo;
+  demo.environment = environment_name;
+  demo.source = "<recorded " + environment_name + " expert>";
+  demo.tolerance = tolerance;
+  demo.observations = continuous_rollout(environment, expert_plan);
+  demo.structure = std::move(structure);
+  demo.validate();
+  return demo;
+}
+
+}  // namespace plots

@@ -1,0 +1,182 @@
+// The Box2D arm and the conformance checks every registered continuous
+// environment gets: reset gives the demo's first observation, the same plan
+// gives bit-identical observations (twice, and on another instance), actions
+// out of bounds are refused, the committed demo is what the expert plan
+// regenerates.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "plots/continuous/continuous.h"
+#include "support/test_support.h"
+
+using namespace plots;
+using Catch::Contains;
+
+namespace {
+
+std::vector<ContinuousAction> random_plan(const ActionBounds& bounds, std::size_t length, std::uint64_t seed) {
+  Rng rng = make_rng(seed, 0x74657374ull);  // "test"
+  std::vector<ContinuousAction> plan;
+  for (std::size_t t = 0; t < length; ++t) {
+    ContinuousAction action(bounds.lower.size());
+    for (Eigen::Index i = 0; i < action.size(); ++i) {
+      action[i] = bounds.lower[i] + uniform_unit(rng) * (bounds.upper[i] - bounds.lower[i]);
+    }
+    plan.push_back(action);
+  }
+  return plan;
+}
+
+bool identical(const std::vector<ContinuousObservation>& a, const std::vector<ContinuousObservation>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    if (a[t].size() != b[t].size() || a[t] != b[t]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("Every registered continuous environment conforms") {
+  const Registry& registry = Registry::builtin();
+  REQUIRE(!registry.continuous_environment_names().empty());
+  for (const std::string& name : registry.continuous_environment_names()) {
+    SECTION(name) {
+      const ContinuousEnvironmentEntry& entry = registry.continuous_environment(name);
+      auto environment = entry.make();
+      const ContinuousDemonstration demo = registry.default_continuous_demo(name);
+
+      // reset gives the demonstration's first observation, bit for bit, every time
+      CHECK(environment->reset() == demo.observations.front());
+      CHECK(environment->reset() == demo.observations.front());
+      check_fits(demo, *environment);
+
+      const ActionBounds bounds = environment->action_bounds();
+      check_action_bounds(bounds, name);
+      for (std::size_t i = 0; i < environment->action_dimension(); ++i) {
+        CHECK(!environment->action_component_name(i).empty());
+      }
+
+      // the same plan gives bit-identical observations, twice and on a second instance
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const auto plan = random_plan(bounds, demo.horizon(), seed);
+        const auto first = continuous_rollout(*environment, plan);
+        CHECK(identical(continuous_rollout(*environment, plan), first));
+        auto other = entry.make();
+        CHECK(identical(continuous_rollout(*other, plan), first));
+        for (const auto& observation : first) {
+          CHECK(static_cast<std::size_t>(observation.size()) == environment->observation_dimension());
+        }
+      }
+
+      // actions out of bounds, non-finite or of the wrong length are refused
+      environment->reset();
+      ContinuousAction above = bounds.upper;
+      above[0] = std::nextafter(bounds.upper[0], std::numeric_limits<double>::infinity());
+      CHECK_THROWS_AS(environment->step(above), ActionOutOfRange);
+      ContinuousAction below = bounds.lower;
+      below[below.size() - 1] -= 1e-9;
+      CHECK_THROWS_AS(environment->step(below), ActionOutOfRange);
+      ContinuousAction not_a_number = bounds.lower;
+      not_a_number[0] = std::numeric_limits<double>::quiet_NaN();
+      CHECK_THROWS_AS(environment->step(not_a_number), ActionOutOfRange);
+      CHECK_THROWS_AS(environment->step(ContinuousAction::Zero(bounds.lower.size() + 1)), ActionOutOfRange);
+      // ... before touching the state: the next valid action continues as if
+      // the refused ones had never been tried
+      auto untouched = entry.make();
+      untouched->reset();
+      CHECK(environment->step(bounds.upper) == untouched->step(bounds.upper));
+
+      // the committed demo is what the expert plan regenerates
+      if (entry.record_demo) {
+        CHECK(continuous_demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
+      }
+      CHECK(!environment->render().empty());
+    }
+  }
+}
+
+TEST_CASE("The arm demo is the stirring procedure with its sketch") {
+  const ContinuousDemonstration demo = Registry::builtin().default_continuous_demo("arm");
+  CHECK(demo.horizon() == 34);
+  CHECK(demo.horizon() >= 20);
+  CHECK(demo.tolerance == kArmDemoTolerance);
+  REQUIRE(demo.structure.sketch);
+  CHECK(*demo.structure.sketch == std::vector<std::string>{"reach", "stir", "stir", "stir", "withdraw"});
+  CHECK(*demo.structure.alignment == std::vector<std::size_t>{0, 5, 13, 21, 29});
+
+  // The three strokes are the same actions from nearly the same posture, so
+  // they trace nearly the same loop: within the tolerance of each other, but
+  // not identical (each stroke starts where the last one's motor transients
+  // left the arm). A learner's matched posture is off by up to another
+  // tolerance, which is why a replayed stroke often needs polishing.
+  const std::size_t first = 5;
+  const std::size_t stroke = 8;
+  double largest_gap = 0.0;
+  for (std::size_t k = 1; k <= stroke; ++k) {
+    largest_gap = std::max(largest_gap, (demo.observations[first + stroke + k] - demo.observations[first + k]).norm());
+  }
+  CHECK(largest_gap > 0.0);
+  CHECK(largest_gap < demo.tolerance);
+
+  // The spoon stays in the bowl while stirring.
+  ArmEnvironment arm;
+  for (std::size_t t = first + 1; t <= first + 3 * stroke; ++t) {
+    CHECK((demo.observations[t] - arm.spec().bowl_center).norm() < arm.spec().bowl_radius);
+  }
+}
+
+TEST_CASE("The same arm plan gives bit-identical observations, also with three links") {
+  const auto expert = arm_stirring_expert_plan();
+  ArmEnvironment arm;
+  const auto once = continuous_rollout(arm, expert);
+  const auto twice = continuous_rollout(arm, expert);
+  CHECK(identical(once, twice));
+  CHECK(identical(once, record_arm_demonstration().observations));
+
+  ArmSpec three;
+  three.link_lengths = {0.9, 0.6, 0.4};
+  three.initial_angles = {1.0, -0.5, -0.5};
+  ArmEnvironment three_links(three);
+  CHECK(three_links.action_dimension() == 3);
+  const auto plan = random_plan(three_links.action_bounds(), 12, 5);
+  CHECK(identical(continuous_rollout(three_links, plan), continuous_rollout(three_links, plan)));
+  CHECK(three_links.action_component_name(2) == "wrist_speed");
+}
+
+TEST_CASE("The arm moves its end effector by about speed times hold time") {
+  // Sanity of the physics: with the shoulder alone turning at w rad/s for
+  // 10 steps of 1/60 s, the rigid arm rotates by about w / 6 rad about the
+  // origin (the motor needs a step to reach its speed, hence the slack).
+  ArmEnvironment arm;
+  const ContinuousObservation start = arm.reset();
+  const ContinuousObservation end = arm.step((ContinuousAction(2) << 1.2, 0.0).finished());
+  const double turned = std::atan2(end[1], end[0]) - std::atan2(start[1], start[0]);
+  CHECK(turned == Approx(1.2 / 6.0).epsilon(0.1));
+  // The elbow's motor holds it at zero speed, up to the jolt of the
+  // shoulder's first physics step (a fraction of a degree), so the spoon's
+  // distance from the shoulder barely changes.
+  CHECK(end.norm() == Approx(start.norm()).epsilon(0.01));
+}
+
+TEST_CASE("Invalid arm specs are refused") {
+  ArmSpec one_link;
+  one_link.link_lengths = {1.0};
+  one_link.initial_angles = {0.0};
+  CHECK_THROWS_WITH(ArmEnvironment(one_link), Contains("2 or 3 links"));
+  ArmSpec mismatched;
+  mismatched.initial_angles = {0.0};
+  CHECK_THROWS_WITH(ArmEnvironment(mismatched), Contains("1 initial angles for 2 links"));
+  ArmSpec no_speed;
+  no_speed.speed_limit = 0.0;
+  CHECK_THROWS_AS(ArmEnvironment(no_speed), InputError);
+}
+
+TEST_CASE("An out-of-bounds action names the component and its bounds") {
+  ArmEnvironment arm;
+  arm.reset();
+  CHECK_THROWS_WITH(arm.step((ContinuousAction(2) << 0.0, 2.5).finished()),
+                    Contains("component 1 = 2.5 is outside its bounds [-2, 2]"));
+}

@@ -1,0 +1,125 @@
+// plots-run and plots-demos on a continuous environment, as a user runs them.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "plots/continuous/continuous.h"
+#include "support/test_support.h"
+
+using plots::testing::run_command;
+using Catch::Contains;
+
+namespace {
+
+const std::string kRun = PLOTS_RUN_PATH;
+const std::string kDemos = PLOTS_DEMOS_PATH;
+
+std::string write_scratch(const std::string& name, const std::string& text) {
+  const std::string path = plots::testing::scratch_path(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+bool is_png(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, sizeof magic);
+  return in && std::string(magic, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+}  // namespace
+
+TEST_CASE("plots-run learns the arm demo with cobyla-sketch by default") {
+  const auto result = run_command(kRun + " --env arm --seed 2");
+  CHECK(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("environment  arm (H = 34, tolerance 0.02") &&
+                                Contains("agent        cobyla-sketch (seed 2)") && Contains("result       learned") &&
+                                Contains("plan (34 actions: shoulder_speed, elbow_speed"));
+}
+
+TEST_CASE("plots-run --env arm --json and --tolerance") {
+  const auto result = run_command(kRun + " --env arm --agent cobyla --tolerance 0.05 --json");
+  CHECK(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("\"outcome\": \"learned\"") && Contains("\"tolerance\": 0.05") &&
+                                Contains("\"agent\": \"cobyla\"") && Contains("\"plan_length\": 34"));
+}
+
+TEST_CASE("plots-run refuses bad continuous input with exit code 2") {
+  auto zero = run_command(kRun + " --env arm --tolerance 0");
+  CHECK(zero.exit_code == 2);
+  CHECK_THAT(zero.output, Contains("--tolerance is 0") && Contains("positive finite"));
+
+  auto not_a_number = run_command(kRun + " --env arm --tolerance nan");
+  CHECK(not_a_number.exit_code == 2);
+
+  auto discrete_learner = run_command(kRun + " --env arm --agent bps");
+  CHECK(discrete_learner.exit_code == 2);
+  CHECK_THAT(discrete_learner.output, Contains("unknown continuous learner 'bps'") && Contains("cobyla-sketch"));
+
+  auto discrete_plot = run_command(kRun + " --env chain --plot x.png");
+  CHECK(discrete_plot.exit_code == 2);
+  CHECK_THAT(discrete_plot.output, Contains("apply to continuous environments (arm)") && Contains("'chain' is discrete"));
+
+  const std::string ragged = write_scratch("arm-ragged.json",
+                                           R"({"environment": "arm", "tolerance": 0.02, "observations": [[0, 1], [2]]})");
+  auto bad_demo = run_command(kRun + " --env arm --demo " + ragged);
+  CHECK(bad_demo.exit_code == 2);
+  CHECK_THAT(bad_demo.output, Contains(ragged) && Contains("observations[1]") && Contains("has 1 values"));
+
+  const std::string three_d = write_scratch("arm-3d.json",
+                                            R"({"environment": "arm", "tolerance": 0.02, "observations": [[0, 1, 2], [2, 3, 4]]})");
+  auto wrong_dimension = run_command(kRun + " --env arm --demo " + three_d);
+  CHECK(wrong_dimension.exit_code == 2);
+  CHECK_THAT(wrong_dimension.output, Contains("has 3 values but environment 'arm' observes 2"));
+
+  auto unknown = run_command(kRun + " --env nowhere");
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.output, Contains("unknown environment 'nowhere'") && Contains("continuous environments: arm"));
+}
+
+TEST_CASE("plots-run --env arm exits 1 on a spent budget, showing the matched prefix") {
+  const auto result = run_command(kRun + " --env arm --agent cobyla --max-episodes 30");
+  CHECK(result.exit_code == 1);
+  CHECK_THAT(result.output, Contains("not learned within budget") && Contains("longest matched prefix"));
+}
+
+TEST_CASE("plots-run --list shows continuous environments and learners") {
+  const auto result = run_command(kRun + " --list");
+  CHECK(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("continuous environments:") && Contains("arm") &&
+                                Contains("continuous learners:") && Contains("cobyla-sketch"));
+}
+
+TEST_CASE("plots-run --plot draws the paths, or says clearly why it cannot") {
+  const std::string png = plots::testing::scratch_path("arm-paths.png");
+  std::remove(png.c_str());
+  const bool matplotlib = run_command("/usr/bin/python3 -c 'import matplotlib'").exit_code == 0;
+  const auto result = run_command(kRun + " --env arm --agent cobyla-sketch --plot " + png);
+  if (matplotlib) {
+    CHECK(result.exit_code == 0);
+    CHECK_THAT(result.output, Contains("figure       " + png));
+    CHECK(is_png(png));
+  } else {
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains("matplotlib"));
+  }
+  // The figure's data file is temporary.
+  CHECK(!std::ifstream(png + ".data.json").good());
+
+  const auto no_python = run_command("PLOTS_PYTHON=/nonexistent/python " + kRun + " --env arm --plot " + png);
+  CHECK(no_python.exit_code == 2);
+  CHECK_THAT(no_python.output, Contains("PLOTS_PYTHON is '/nonexistent/python'") && Contains("matplotlib"));
+}
+
+TEST_CASE("plots-demos checks and regenerates the arm demo") {
+  const auto check = run_command(kDemos + " --env arm");
+  CHECK(check.exit_code == 0);
+  CHECK_THAT(check.output, Contains("ok") && Contains("arm.json"));
+
+  const std::string directory = plots::testing::scratch_path("");
+  const auto written = run_command(kDemos + " --write --env arm --out " + directory);
+  CHECK(written.exit_code == 0);
+  CHECK(plots::read_text_file(directory + "/arm.json") ==
+        plots::read_text_file(std::string(PLOTS_SOURCE_DIR) + "/data/demos/arm.json"));
+}
