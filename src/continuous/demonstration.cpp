@@ -69,14 +69,7 @@ void ContinuousDemonstration::validate() const {
 }
 
 ContinuousDemonstration parse_continuous_demonstration(const std::string& json_text, const std::string& source) {
-  nlohmann::json document;
-  try {
-    document = detail::parse_json(json_text, source);
-  } catch (const nlohmann::json::out_of_range& e) {
-    // nlohmann refuses a literal beyond double's range (1e999) with
-    // out_of_range rather than parse_error; it would be an infinite value.
-    throw InputError(source + ": a number is out of range (infinite values are not allowed): " + e.what());
-  }
+  const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
 
   ContinuousDemonstration demo;

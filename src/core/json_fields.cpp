@@ -7,6 +7,10 @@ nlohmann::json parse_json(const std::string& text, const std::string& source) {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // nlohmann refuses a literal beyond double's range (1e999) with
+    // out_of_range rather than parse_error; it would be an infinite value.
+    throw InputError(source + ": a number is out of range (infinite values are not allowed): " + e.what());
   }
 }
 

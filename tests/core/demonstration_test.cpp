@@ -39,6 +39,7 @@ TEST_CASE("Bad demonstrations are refused with file, field and position") {
   using Catch::Contains;
   CHECK_THAT(rejection("{\"environment\": \"chain\", \"observations\": [[0], [1]"), Contains("demo.json") && Contains("malformed JSON"));
   CHECK_THAT(rejection("[1, 2]"), Contains("must be an object"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1e999]]})"), Contains("demo.json") && Contains("out of range"));
   CHECK_THAT(rejection(R"({"observations": [[0], [1]]})"), Contains("'environment' is missing"));
   CHECK_THAT(rejection(R"({"environment": 3, "observations": [[0], [1]]})"), Contains("'environment' must be a string, found integer"));
   CHECK_THAT(rejection(R"({"environment": "chain"})"), Contains("'observations' is missing"));
