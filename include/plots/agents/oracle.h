@@ -1,0 +1,33 @@
+// BPSOSA, BPS with the oracle sketch alignment (the paper's experiments):
+// the agent is told the sketch and where every sketch element starts, so it
+// need not hypothesise alignments, only learn what each subtask's actions
+// are. Once a label's first instance has been learned, a later instance of
+// that label suggests, at each of its steps, the action the first instance
+// took at the same offset (then those of other earlier instances, if that
+// one already failed there). The search itself stays BPS, so a wrong
+// alignment slows the agent down but cannot stop it learning.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "plots/plan_search.h"
+
+namespace plots {
+
+class OracleAlignment final : public ExplorationStrategy {
+ public:
+  // Throws InputError, naming task.demo_source, unless the demo has a
+  // sketch with an alignment.
+  void start(const Task& task) override;
+  std::optional<Action> suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng& rng) override;
+
+ private:
+  std::vector<std::size_t> element_start_;    // alignment; element i covers [start_i, start_{i+1})
+  std::vector<std::size_t> element_length_;
+  // earlier_instances_[i]: the elements before i with the same label, first first.
+  std::vector<std::vector<std::size_t>> earlier_instances_;
+};
+
+}  // namespace plots

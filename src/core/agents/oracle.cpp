@@ -1,0 +1,67 @@
+#include "plots/agents/oracle.h"
+
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "plots/errors.h"
+#include "plots/registry.h"
+
+namespace plots {
+
+void OracleAlignment::start(const Task& task) {
+  if (!task.structure.sketch || !task.structure.alignment) {
+    throw InputError("agent 'oracle' (BPSOSA) needs the demonstration's sketch and oracle alignment, but " +
+                     task.demo_source + " has no field '" + (task.structure.sketch ? "alignment" : "sketch") +
+                     "'; use 'sketch', 'nosketch' or 'bps' for it");
+  }
+  const std::vector<std::string>& sketch = *task.structure.sketch;
+  const std::vector<std::size_t>& alignment = *task.structure.alignment;
+  if (alignment.size() != sketch.size()) {
+    throw InputError(task.demo_source + ": field 'alignment' has " + std::to_string(alignment.size()) +
+                     " entries but 'sketch' has " + std::to_string(sketch.size()));
+  }
+  element_start_ = alignment;
+  element_length_.assign(sketch.size(), 0);
+  earlier_instances_.assign(sketch.size(), {});
+  std::map<std::string, std::vector<std::size_t>> instances;
+  for (std::size_t i = 0; i < sketch.size(); ++i) {
+    const std::size_t end = i + 1 < sketch.size() ? alignment[i + 1] : task.horizon;
+    element_length_[i] = end > alignment[i] ? end - alignment[i] : 0;
+    std::vector<std::size_t>& seen = instances[sketch[i]];
+    earlier_instances_[i] = seen;
+    seen.push_back(i);
+  }
+}
+
+std::optional<Action> OracleAlignment::suggest(const std::vector<Action>& plan, const std::vector<bool>& failed,
+                                               Rng&) {
+  const std::size_t step = plan.size();
+  if (element_start_.empty() || step < element_start_.front()) return std::nullopt;
+  const auto after = std::upper_bound(element_start_.begin(), element_start_.end(), step);
+  const auto element = static_cast<std::size_t>(after - element_start_.begin()) - 1;
+  const std::size_t offset = step - element_start_[element];
+  // Earlier instances end at or before this element's start <= step, so
+  // their actions are all in the plan.
+  for (std::size_t earlier : earlier_instances_[element]) {
+    if (offset >= element_length_[earlier]) continue;
+    const Action action = plan[element_start_[earlier] + offset];
+    if (static_cast<std::size_t>(action) < failed.size() && failed[static_cast<std::size_t>(action)]) continue;
+    return action;
+  }
+  return std::nullopt;
+}
+
+namespace registrars {
+
+void register_oracle_agent(Registry& registry) {
+  registry.add(AgentEntry{"oracle",
+                          "BPSOSA: BPS given the oracle sketch alignment; repeats a label's first instance "
+                          "(needs sketch and alignment)",
+                          [](const AgentConfig&) {
+                            return std::make_unique<PlanSearchAgent>(std::make_unique<OracleAlignment>());
+                          }});
+}
+
+}  // namespace registrars
+}  // namespace plots

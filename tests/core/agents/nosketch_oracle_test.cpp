@@ -1,0 +1,112 @@
+// PLOTS-NoSketch's table of repeated subsequences and BPSOSA's oracle
+// suggestions, driven without an environment.
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "plots/agents/nosketch.h"
+#include "plots/agents/oracle.h"
+#include "plots/errors.h"
+
+using namespace plots;
+
+namespace {
+constexpr Action e = 0, f = 1, g = 2;
+}
+
+TEST_CASE("NoSketch counts the repeats that end at the plan's end, without overlaps") {
+  RepeatedSubsequences table;
+  for (Action a : {e, f, e, f, e}) table.extend(a);
+  // (e f e f e): e occurs 3 times; e f, f e and f twice each. f e f and
+  // longer ones only overlap themselves.
+  const std::vector<RepeatedSubsequences::Subtask> subtasks = table.subtasks();
+  REQUIRE(subtasks.size() == 4);
+  CHECK(subtasks[0].actions == std::vector<Action>{e});
+  CHECK(subtasks[0].repeats == 3);
+  // Same count: the longer first, then the one found earlier.
+  CHECK(subtasks[1].actions == std::vector<Action>{e, f});
+  CHECK(subtasks[1].found_at == 4);
+  CHECK(subtasks[2].actions == std::vector<Action>{f, e});
+  CHECK(subtasks[2].found_at == 5);
+  CHECK(subtasks[3].actions == std::vector<Action>{f});
+  for (std::size_t k = 1; k < 4; ++k) CHECK(subtasks[k].repeats == 2);
+  // The plan ends with e: only e f is aligned inside (after its e); single
+  // actions and f e are not.
+  CHECK_FALSE(subtasks[0].prediction.has_value());
+  CHECK(subtasks[1].prediction == f);
+  CHECK_FALSE(subtasks[2].prediction.has_value());
+  CHECK(table.suggest({}) == f);
+  CHECK_FALSE(table.suggest({false, true, false}).has_value());
+}
+
+TEST_CASE("NoSketch consults subtasks by repeat count") {
+  RepeatedSubsequences table;
+  // e g appears 3 times, e f twice: after a final e, g is tried before f.
+  for (Action a : {e, g, e, f, e, g, e, f, e, g, e}) table.extend(a);
+  CHECK(table.suggest({}) == g);
+  CHECK(table.suggest({false, false, true}) == f);
+}
+
+TEST_CASE("NoSketch backtracking restores the counts of the shorter plan") {
+  RepeatedSubsequences table;
+  for (Action a : {e, f, e, f}) table.extend(a);
+  const auto before = table.subtasks();
+  table.extend(e);
+  table.extend(f);
+  table.backtrack();
+  table.backtrack();
+  const auto after = table.subtasks();
+  REQUIRE(after.size() == before.size());
+  for (std::size_t k = 0; k < after.size(); ++k) {
+    CHECK(after[k].actions == before[k].actions);
+    CHECK(after[k].repeats == before[k].repeats);
+    CHECK(after[k].prediction == before[k].prediction);
+  }
+  CHECK_THROWS_AS([] {
+    RepeatedSubsequences empty;
+    empty.backtrack();
+  }(), Error);
+}
+
+namespace {
+Task oracle_task() {
+  Task task;
+  task.num_actions = 3;
+  task.horizon = 7;
+  task.structure.sketch = std::vector<std::string>{"A", "B", "A", "A"};
+  task.structure.alignment = std::vector<std::size_t>{0, 2, 3, 5};
+  task.demo_source = "demos/oracle.json";
+  return task;
+}
+}  // namespace
+
+TEST_CASE("The oracle repeats the first instance of a label at the same offset") {
+  OracleAlignment oracle;
+  oracle.start(oracle_task());
+  Rng rng = make_rng(1, kAgentStream);
+  // A = [0, 2), B = [2, 3), A = [3, 5), A = [5, 7).
+  CHECK_FALSE(oracle.suggest({}, {}, rng).has_value());            // first A: nothing learned yet
+  CHECK(oracle.suggest({g, f, e}, {}, rng) == g);  // the second A starts like the first
+  CHECK(oracle.suggest({g, f, e, g}, {}, rng) == f);
+  CHECK_FALSE(oracle.suggest({g, f}, {}, rng).has_value());        // B's first instance
+  // If the first instance's action already failed, an earlier instance
+  // that differs (possible only with a wrong alignment) is tried next.
+  CHECK(oracle.suggest({g, f, e, e, f}, {false, false, true}, rng) == e);
+  CHECK_FALSE(oracle.suggest({g, f, e, g, f}, {false, false, true}, rng).has_value());
+}
+
+TEST_CASE("The oracle refuses a demo without an alignment, naming it") {
+  Task task = oracle_task();
+  task.structure.alignment.reset();
+  OracleAlignment oracle;
+  try {
+    oracle.start(task);
+    FAIL("start() accepted a task without an alignment");
+  } catch (const InputError& error) {
+    CHECK(std::string(error.what()).find("demos/oracle.json") != std::string::npos);
+    CHECK(std::string(error.what()).find("alignment") != std::string::npos);
+  }
+  task.structure.sketch.reset();
+  CHECK_THROWS_AS(oracle.start(task), InputError);
+}

@@ -1,0 +1,433 @@
+// PLOTS-Sketch's hypothesis tracker, driven without an environment: the
+// paper's worked examples (phrased in plan lengths), suggestions, scores,
+// dropping, the beam, backtracking and the O(H^2) memory bound.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plots/agents/sketch_hypotheses.h"
+#include "plots/domains/synthetic_chain.h"
+#include "support/test_support.h"
+
+using namespace plots;
+
+namespace {
+
+// The paper's action names.
+constexpr Action e = 0, f = 1, g = 2, h = 3, i = 4;
+
+using Assignment = std::map<std::string, std::vector<Action>>;
+
+SketchHypothesisTracker tracker_after(const std::vector<std::string>& sketch, std::size_t horizon,
+                                      const std::vector<Action>& plan, std::size_t active = 64) {
+  SketchHypothesisTracker tracker(sketch, horizon, active);
+  for (Action a : plan) tracker.extend(a);
+  return tracker;
+}
+
+// A copy, so that it outlives the vector it came from.
+std::optional<SketchHypothesis> find(const std::vector<SketchHypothesis>& hypotheses, const Assignment& assignment) {
+  for (const SketchHypothesis& hypothesis : hypotheses) {
+    if (hypothesis.assignment == assignment) return hypothesis;
+  }
+  return std::nullopt;
+}
+
+std::vector<Assignment> assignments_created_at(const std::vector<SketchHypothesis>& hypotheses, std::size_t length,
+                                               std::uint64_t parent) {
+  std::vector<Assignment> result;
+  for (const SketchHypothesis& hypothesis : hypotheses) {
+    if (hypothesis.created_at == length && hypothesis.parent == parent) result.push_back(hypothesis.assignment);
+  }
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+const std::vector<std::string> kFirstSketch = {"b1", "b2", "b1", "b3", "b1"};
+
+}  // namespace
+
+TEST_CASE("Worked example 1 after plan length 4: only [b1 = e, b2 = f g]; the empty hypothesis suggests f") {
+  // Sketch (b1, b2, b1, b3, b1), plan (e, f, g, e). The only repeat ending at
+  // the plan's end that fits the sketch is e: b1 = e, and the single element
+  // between its instances, b2, must be f g. b1 = e f has not repeated yet.
+  const SketchHypothesisTracker tracker = tracker_after(kFirstSketch, 12, {e, f, g, e});
+  const std::vector<SketchHypothesis> hypotheses = tracker.hypotheses();
+  REQUIRE(hypotheses.size() == 2);
+
+  const std::optional<SketchHypothesis> instantiated = find(hypotheses, {{"b1", {e}}, {"b2", {f, g}}});
+  REQUIRE(instantiated.has_value());
+  CHECK(instantiated->complete_elements == 3);  // b1 b2 b1 done, b3 starts at position 4
+  CHECK(instantiated->in_progress_start == 4);
+  CHECK(instantiated->created_at == 4);
+  CHECK_FALSE(instantiated->inside_assigned_subtask);
+  CHECK_FALSE(find(hypotheses, {{"b1", {e, f}}, {"b2", {g}}}).has_value());
+
+  // The empty hypothesis assumes b1 repeats as soon as possible (the second
+  // e) and is as long as possible (e f), so f comes next.
+  const std::optional<SketchHypothesis> empty = find(hypotheses, {});
+  REQUIRE(empty.has_value());
+  CHECK(empty->id == 0);
+  REQUIRE(empty->suggestion.has_value());
+  CHECK(*empty->suggestion == f);
+  CHECK(empty->suggestion_kind == SuggestionKind::optimistic);
+  // [b1 = e, b2 = f g] knows nothing of b3, which has no action yet, so the
+  // tracker follows the empty hypothesis.
+  CHECK_FALSE(instantiated->suggestion.has_value());
+  CHECK(tracker.suggest({}) == f);
+}
+
+TEST_CASE("Worked example 1 after plan length 5: [b1 = e f, b2 = g] joins, with C = 2 against C = 1") {
+  const SketchHypothesisTracker tracker = tracker_after(kFirstSketch, 12, {e, f, g, e, f});
+  const std::vector<SketchHypothesis> hypotheses = tracker.hypotheses();
+  REQUIRE(hypotheses.size() == 3);
+  const std::optional<SketchHypothesis> longer = find(hypotheses, {{"b1", {e, f}}, {"b2", {g}}});
+  const std::optional<SketchHypothesis> shorter = find(hypotheses, {{"b1", {e}}, {"b2", {f, g}}});
+  REQUIRE(longer.has_value());
+  REQUIRE(shorter.has_value());
+  CHECK(longer->created_at == 5);
+  CHECK(shorter->created_at == 4);  // not re-instantiated: its repeat does not end at the plan's end
+  // Remaining sketch (b3, b1) with b3 unassigned: C = N_b1 * l(b1).
+  CHECK(longer->score == 2);
+  CHECK(shorter->score == 1);
+  CHECK(hypotheses.front().assignment == longer->assignment);  // the best-ranked comes first
+}
+
+TEST_CASE("The next assigned subtask is expected as soon as the sketch and horizon allow") {
+  // [b1 = e, b2 = f g] has b3 under way since position 4. When something
+  // follows the last b1 it could start right away, so after (e, f, g, e, f)
+  // it expects b1 = e at once.
+  const SketchHypothesisTracker open_end =
+      tracker_after({"b1", "b2", "b1", "b3", "b1", "b4"}, 12, {e, f, g, e, f});
+  const std::optional<SketchHypothesis> stretching = find(open_end.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}});
+  REQUIRE(stretching.has_value());
+  CHECK(stretching->suggestion == e);
+  CHECK(stretching->suggestion_kind == SuggestionKind::optimistic);
+
+  // When the last b1 ends the procedure (8 actions), it must occupy the
+  // last position: no suggestion at position 5 or 6, e at position 7.
+  SketchHypothesisTracker fixed_end = tracker_after(kFirstSketch, 8, {e, f, g, e, f});
+  CHECK_FALSE(find(fixed_end.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}})->suggestion.has_value());
+  fixed_end.extend(h);
+  CHECK_FALSE(find(fixed_end.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}})->suggestion.has_value());
+  fixed_end.extend(i);
+  const std::optional<SketchHypothesis> last = find(fixed_end.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}});
+  REQUIRE(last.has_value());
+  CHECK(last->suggestion == e);
+}
+
+TEST_CASE("The empty hypothesis expects its main subtask to repeat where the horizon allows") {
+  // Plan (e, f, g, e). With something after the second b1 (sketch b1 b2 b1
+  // b3), the paper's reasoning holds: the second e starts b1 again, b1 = e f,
+  // so f.
+  const SketchHypothesisTracker open_end = tracker_after({"b1", "b2", "b1", "b3"}, 12, {e, f, g, e});
+  CHECK(find(open_end.hypotheses(), {})->suggestion == f);
+  // If the second b1 ends the procedure of 6 actions, starting it at the
+  // second e would make b1 = e f g with no room for b2; b1 = e f, b2 = g e
+  // fits, with b1 starting now: e.
+  const SketchHypothesisTracker six = tracker_after({"b1", "b2", "b1"}, 6, {e, f, g, e});
+  CHECK(find(six.hypotheses(), {})->suggestion == e);
+  // Over 12 actions the second b1 cannot start before position 7.
+  const SketchHypothesisTracker twelve = tracker_after({"b1", "b2", "b1"}, 12, {e, f, g, e});
+  CHECK_FALSE(find(twelve.hypotheses(), {})->suggestion.has_value());
+}
+
+TEST_CASE("Worked example 2: three assignments of b1 arise from the empty hypothesis at plan length 8") {
+  // Sketch (b3, b1, b2, b1, ...), plan (e, f, g, h, i, f, g, h). The repeats
+  // of b1 ending at the plan's end are h, g h and f g h; each forces b3 (the
+  // one element before the first instance) and b2 (the one element between).
+  const SketchHypothesisTracker tracker =
+      tracker_after({"b3", "b1", "b2", "b1", "b4"}, 12, {e, f, g, h, i, f, g, h});
+  const std::vector<SketchHypothesis> hypotheses = tracker.hypotheses();
+  const std::vector<Assignment> expected = [] {
+    std::vector<Assignment> three = {
+        {{"b1", {h}}, {"b2", {i, f, g}}, {"b3", {e, f, g}}},
+        {{"b1", {g, h}}, {"b2", {i, f}}, {"b3", {e, f}}},
+        {{"b1", {f, g, h}}, {"b2", {i}}, {"b3", {e}}},
+    };
+    std::sort(three.begin(), three.end());
+    return three;
+  }();
+  CHECK(assignments_created_at(hypotheses, 8, 0) == expected);
+  for (const Assignment& assignment : expected) {
+    const std::optional<SketchHypothesis> hypothesis = find(hypotheses, assignment);
+    REQUIRE(hypothesis.has_value());
+    CHECK(hypothesis->complete_elements == 4);
+    CHECK(hypothesis->in_progress_start == 8);
+  }
+}
+
+TEST_CASE("Inside an assigned subtask a hypothesis suggests its next action; a contradiction drops it") {
+  // Sketch (b1, b2, b1, b2) over 6 actions: after (e, f, g, e) the
+  // hypothesis [b1 = e, b2 = f g] is inside the second b2.
+  SketchHypothesisTracker tracker = tracker_after({"b1", "b2", "b1", "b2"}, 6, {e, f, g, e});
+  const std::optional<SketchHypothesis> inside = find(tracker.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}});
+  REQUIRE(inside.has_value());
+  CHECK(inside->inside_assigned_subtask);
+  CHECK(inside->suggestion == f);
+  CHECK(inside->suggestion_kind == SuggestionKind::from_assignment);
+  CHECK(inside->score == 2);  // both actions of the last b2 are still ahead
+  CHECK(tracker.suggest({}) == f);
+  std::vector<bool> failed(5, false);
+  failed[f] = true;
+  CHECK(tracker.suggest(failed) != f);  // a failed suggestion is skipped
+
+  tracker.extend(f);
+  REQUIRE(find(tracker.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}}).has_value());
+  CHECK(tracker.suggest({}) == g);
+
+  const long long dropped_before = tracker.stats().dropped;
+  tracker.backtrack();
+  tracker.extend(h);  // (e, f, g, e, h) contradicts b2 = f g
+  CHECK_FALSE(find(tracker.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}}).has_value());
+  CHECK(tracker.stats().dropped == dropped_before + 1);
+}
+
+TEST_CASE("A repeat of an assigned subtask anchors the alignment after it") {
+  // [b1 = e, b2 = f g] leaves b3 open; when the plan ends with b1 = e again
+  // after one more action, b3 is that action and the sketch is complete.
+  const SketchHypothesisTracker tracker = tracker_after(kFirstSketch, 6, {e, f, g, e, h, e});
+  const std::optional<SketchHypothesis> complete = find(tracker.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}, {"b3", {h}}});
+  REQUIRE(complete.has_value());
+  CHECK(complete->complete_elements == 5);
+  CHECK(complete->in_progress_start == 6);
+}
+
+TEST_CASE("Hypotheses that cannot fit the horizon are not kept") {
+  // With 7 actions, [b1 = e f, b2 = g] needs 5 + |b3| + 2 >= 8: impossible.
+  const SketchHypothesisTracker tight = tracker_after(kFirstSketch, 7, {e, f, g, e, f});
+  CHECK_FALSE(find(tight.hypotheses(), {{"b1", {e, f}}, {"b2", {g}}}).has_value());
+  CHECK(find(tight.hypotheses(), {{"b1", {e}}, {"b2", {f, g}}}).has_value());
+  // A sketch longer than the procedure has no instantiation at all.
+  SketchHypothesisTracker impossible({"a", "b", "a"}, 2, 4);
+  CHECK(impossible.live_count() == 0);
+  impossible.extend(e);
+  CHECK_FALSE(impossible.suggest({}).has_value());
+}
+
+TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no active one is consistent") {
+  // Sketch (b1, b2, b1, b2) over 8 actions, N1 = 1. After (f, f, e, f, f)
+  // three assignments fit: [b1 = f, b2 = f e] (from length 4; one action of
+  // b2 left, C = 1), [b1 = f, b2 = f e f] (C = 3) and [b1 = f f, b2 = e]
+  // (C = 1). Only the best stays active besides the empty hypothesis, which
+  // is never frozen.
+  SketchHypothesisTracker tracker = tracker_after({"b1", "b2", "b1", "b2"}, 8, {f, f, e, f, f}, /*active=*/1);
+  std::vector<SketchHypothesis> hypotheses = tracker.hypotheses();
+  REQUIRE(hypotheses.size() == 4);
+  const std::optional<SketchHypothesis> best = find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}});
+  REQUIRE(best.has_value());
+  CHECK(best->active);
+  CHECK(best->score == 3);
+  CHECK(find(hypotheses, {})->active);
+  CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e}}})->active);
+  CHECK_FALSE(find(hypotheses, {{"b1", {f, f}}, {"b2", {e}}})->active);
+  CHECK(tracker.stats().frozen == 2);
+  CHECK(tracker.suggest({}) == f);  // the active one's b2 = f e f continues with f
+
+  // e contradicts the active one; the frozen ones are brought up to date,
+  // both finish the sketch exactly here, and one is frozen again.
+  tracker.extend(e);
+  hypotheses = tracker.hypotheses();
+  CHECK(tracker.stats().dropped == 1);
+  CHECK(tracker.stats().unfrozen == 2);
+  CHECK(tracker.stats().frozen == 3);
+  REQUIRE(hypotheses.size() == 3);
+  for (const Assignment& assignment : {Assignment{{"b1", {f}}, {"b2", {f, e}}}, Assignment{{"b1", {f, f}}, {"b2", {e}}}}) {
+    const std::optional<SketchHypothesis> complete = find(hypotheses, assignment);
+    REQUIRE(complete.has_value());
+    CHECK(complete->complete_elements == 4);
+    CHECK(complete->in_progress_start == 6);
+  }
+  CHECK(std::count_if(hypotheses.begin(), hypotheses.end(), [](const SketchHypothesis& x) { return x.active; }) == 2);
+}
+
+namespace {
+
+// Independent check that a hypothesis reproduces the plan: some split of
+// the plan's first `in_progress_start` actions into the first
+// `complete_elements` sketch elements gives every assigned element exactly
+// its sequence, and the plan since then is a proper prefix of the current
+// element's sequence if that is assigned.
+bool reproduces_plan(const std::vector<std::string>& sketch, const std::vector<Action>& plan,
+                     const SketchHypothesis& hypothesis) {
+  const std::size_t j = hypothesis.complete_elements;
+  const std::size_t s = hypothesis.in_progress_start;
+  if (j > sketch.size() || s > plan.size()) return false;
+  std::vector<char> reach(s + 1, 0);
+  reach[0] = 1;
+  for (std::size_t element = 0; element < j; ++element) {
+    std::vector<char> next(s + 1, 0);
+    auto assigned = hypothesis.assignment.find(sketch[element]);
+    for (std::size_t x = 0; x <= s; ++x) {
+      if (!reach[x]) continue;
+      if (assigned == hypothesis.assignment.end()) {
+        for (std::size_t y = x + 1; y <= s; ++y) next[y] = 1;
+      } else {
+        const std::vector<Action>& actions = assigned->second;
+        if (x + actions.size() <= s && std::equal(actions.begin(), actions.end(), plan.begin() + x)) {
+          next[x + actions.size()] = 1;
+        }
+      }
+    }
+    reach.swap(next);
+  }
+  if (!reach[s]) return false;
+  if (j == sketch.size()) return s == plan.size();
+  auto current = hypothesis.assignment.find(sketch[j]);
+  if (current == hypothesis.assignment.end()) return true;
+  const std::vector<Action>& actions = current->second;
+  return plan.size() - s < actions.size() && std::equal(plan.begin() + s, plan.end(), actions.begin());
+}
+
+bool same_views(const std::vector<SketchHypothesis>& a, const std::vector<SketchHypothesis>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const SketchHypothesis& x = a[k];
+    const SketchHypothesis& y = b[k];
+    if (x.id != y.id || x.parent != y.parent || x.created_at != y.created_at || x.assignment != y.assignment ||
+        x.complete_elements != y.complete_elements || x.in_progress_start != y.in_progress_start ||
+        x.score != y.score || x.suggestion != y.suggestion || x.suggestion_kind != y.suggestion_kind ||
+        x.active != y.active) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Runs PlotsSketch inside the plan search and, after every extension and
+// backtrack, checks the tracker against the plan and against a tracker that
+// saw only the current plan, extended from scratch.
+class CheckedSketch final : public ExplorationStrategy {
+ public:
+  explicit CheckedSketch(std::size_t active) : inner_(active) {}
+  void start(const Task& task) override {
+    inner_.start(task);
+    sketch_ = *task.structure.sketch;
+    horizon_ = task.horizon;
+  }
+  std::optional<Action> suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng& rng) override {
+    return inner_.suggest(plan, failed, rng);
+  }
+  void on_extend(const std::vector<Action>& plan) override {
+    inner_.on_extend(plan);
+    check(plan);
+  }
+  void on_backtrack(const std::vector<Action>& plan) override {
+    inner_.on_backtrack(plan);
+    ++backtracks;
+    check(plan);
+    SketchHypothesisTracker replay(sketch_, horizon_, inner_.tracker().active_limit());
+    for (Action a : plan) replay.extend(a);
+    if (!same_views(replay.hypotheses(), inner_.tracker().hypotheses())) ++differs_from_replay;
+  }
+  void add_stats(AgentStats& stats) const override { inner_.add_stats(stats); }
+
+  long long backtracks = 0;
+  long long differs_from_replay = 0;
+  long long inconsistent = 0;
+  long long checks = 0;
+
+ private:
+  void check(const std::vector<Action>& plan) {
+    if (inner_.tracker().plan() != plan) ++inconsistent;
+    for (const SketchHypothesis& hypothesis : inner_.tracker().hypotheses()) {
+      if (!hypothesis.active) continue;  // frozen ones are not updated by design
+      ++checks;
+      if (!reproduces_plan(sketch_, plan, hypothesis)) ++inconsistent;
+    }
+  }
+
+  PlotsSketch inner_;
+  std::vector<std::string> sketch_;
+  std::size_t horizon_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("After backtracking on an aliased chain the tracker equals one built from the current plan") {
+  // Subtasks repeat, and every 4th step has a decoy that matches but dooms
+  // the run 3 steps later, so the search backtracks through hypotheses made
+  // for plans that turn out wrong.
+  long long backtracks = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    ChainSpec spec;
+    spec.num_actions = 4;
+    spec.seed = seed;
+    spec.sketch = {"a", "b", "a", "c", "b", "a", "a", "c", "b", "a"};
+    spec.min_subtask_length = 1;
+    spec.max_subtask_length = 4;
+    spec.alias_every = 4;
+    spec.alias_depth = 3;
+    const Demonstration demo = SyntheticChain(spec).record("chain-sketch");
+    for (std::size_t active : {1, 4}) {
+      auto strategy = std::make_unique<CheckedSketch>(active);
+      CheckedSketch* checked = strategy.get();
+      PlanSearchAgent agent(std::move(strategy));
+      RunnerOptions options;
+      options.seed = seed;
+      EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, demo, options);
+      const LearnResult result = runner.learn(agent, "sketch");
+      REQUIRE(result.learned());
+      CHECK(checked->inconsistent == 0);
+      CHECK(checked->differs_from_replay == 0);
+      CHECK(checked->checks > 0);
+      backtracks += checked->backtracks;
+    }
+  }
+  CHECK(backtracks > 0);  // the test exercised backtracking at all
+}
+
+TEST_CASE("Live hypotheses stay within the O(H^2) bound on a 500-step procedure") {
+  // 130 sketch elements drawn from 8 labels, subtasks of 2 to 6 actions,
+  // k = 5; the subtasks' lengths decide H (544 here, at least 500).
+  ChainSpec spec;
+  spec.num_actions = 5;
+  spec.seed = 11;
+  spec.min_subtask_length = 2;
+  spec.max_subtask_length = 6;
+  Rng sketch_rng = make_rng(7, 0x736b);
+  while (true) {
+    spec.sketch.clear();
+    for (int k = 0; k < 130; ++k) spec.sketch.push_back("s" + std::to_string(uniform_index(sketch_rng, 8)));
+    if (SyntheticChain(spec).expert_plan().size() >= 500) break;
+  }
+  SyntheticChain chain(spec);
+  const std::size_t horizon = chain.expert_plan().size();
+  REQUIRE(horizon >= 500);
+  const Demonstration demo = chain.record("chain-sketch");
+
+  const std::size_t active = SketchHypothesisTracker::kDefaultActiveHypotheses;
+  const LearnResult result = plots::testing::learn_with([spec] { return std::make_unique<SyntheticChain>(spec); },
+                                                        demo, "sketch", 3);
+  REQUIRE(result.learned());
+  const auto peak = static_cast<std::size_t>(result.agent_stats.at("hypotheses_peak_live"));
+  const std::size_t bound = SketchHypothesisTracker::hypothesis_bound(horizon, active);
+  INFO("H = " << horizon << ", peak live hypotheses " << peak << ", bound " << bound);
+  CHECK(peak <= bound);
+  CHECK(result.agent_stats.at("hypotheses_created") > 1);  // the bound was not met by doing nothing
+  // With the true sketch it must at least halve BPS's expected
+  // 1 + H(k-1)/2 episodes: one BPS run's standard deviation is
+  // sqrt(H (k^2-1)/12) ~ 33 here, so half the mean lies > 15 deviations
+  // below what an agent that lost track of the structure would need.
+  CHECK(static_cast<double>(result.episodes) < (1.0 + static_cast<double>(horizon) * 2.0) / 2.0);
+}
+
+TEST_CASE("The sketch agent refuses a demo without a sketch, naming it") {
+  Task task;
+  task.num_actions = 3;
+  task.horizon = 5;
+  task.demo_source = "demos/no-sketch.json";
+  PlotsSketch strategy;
+  try {
+    strategy.start(task);
+    FAIL("start() accepted a task without a sketch");
+  } catch (const InputError& error) {
+    CHECK(std::string(error.what()).find("demos/no-sketch.json") != std::string::npos);
+    CHECK(std::string(error.what()).find("sketch") != std::string::npos);
+  }
+  CHECK_THROWS_AS(PlanSearchAgent(std::make_unique<PlotsSketch>()).start(task), InputError);
+}
