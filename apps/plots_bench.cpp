@@ -188,6 +188,19 @@ void check_writable(const std::string& path, const std::string& flag) {
   if (fs::is_directory(path)) throw plots::InputError(flag + ": '" + path + "' is a directory");
 }
 
+// The processor, for the record a benchmark's numbers need ("" if unknown).
+std::string cpu_model() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "";
+}
+
 // ---------------------------------------------------------------------------
 // Running another program (the plot script) without a shell, so no path
 // needs quoting.
@@ -656,6 +669,7 @@ int run(int argc, char** argv) {
                                  {"seeds", options.seeds},       {"first_seed", options.first_seed},
                                  {"max_episodes", options.max_episodes}, {"jobs", threads},
                                  {"hypotheses", options.hypotheses}};
+    document["machine"] = {{"hardware_threads", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
     document["total_wall_seconds"] = total_wall;
     document["summary"] = nlohmann::json::array();
     for (const PairSummary& pair : pairs) {
