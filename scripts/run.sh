@@ -9,6 +9,6 @@ bash scripts/setup.sh
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build_dir" --parallel "$(nproc)"
 
-if [ $# -eq 0 ]; then set -- --env island --agent bps; fi
+if [ $# -eq 0 ]; then set -- --env island --agent sketch; fi
 echo "+ plots-run $*"
 exec "$build_dir/apps/plots-run" "$@"

@@ -1,7 +1,13 @@
-// The whole public API of plots in one include.
+// The whole discrete public API of plots in one include: the core
+// interfaces and the agents. Domains (plots/domains/*.h) and the continuous
+// part (plots/continuous/continuous.h) are included separately.
 #pragma once
 
 #include "plots/agent.h"
+#include "plots/agents/baselines.h"
+#include "plots/agents/nosketch.h"
+#include "plots/agents/oracle.h"
+#include "plots/agents/sketch_hypotheses.h"
 #include "plots/data_files.h"
 #include "plots/demonstration.h"
 #include "plots/environment.h"
