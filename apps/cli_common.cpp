@@ -3,6 +3,8 @@
 #include <exception>
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+
 #include "plots/errors.h"
 
 namespace plots::cli {
@@ -20,6 +22,18 @@ int run_guarded(const std::string& tool, const std::function<int()>& body) {
     std::cerr << tool << ": internal error: " << e.what() << "\n";
     return kInternalError;
   }
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kUsageError;
+  }
+  return std::nullopt;
 }
 
 std::string join(const std::vector<std::string>& names, const std::string& separator) {

@@ -3,8 +3,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace plots::cli {
 
@@ -19,6 +24,11 @@ enum ExitCode : int {
 // Runs `body`, turning plots::InputError and CLI parse errors into a message
 // on stderr and kUsageError, and other failures into kInternalError.
 int run_guarded(const std::string& tool, const std::function<int()>& body);
+
+// Parses the command line. Returns the exit code to stop with (0 after
+// --help, kUsageError after a bad flag, with CLI11's message printed), or
+// nullopt to go on.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 // Comma-separated names joined for messages.
 std::string join(const std::vector<std::string>& names, const std::string& separator = ", ");

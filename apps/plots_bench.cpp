@@ -460,14 +460,7 @@ int run(int argc, char** argv) {
   app.add_option("--curves", options.curves_file,
                  "where --plot keeps the curve data it plots (default: the plot's name with .curves.json)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return plots::cli::kUsageError;
-  }
+  if (auto stop = plots::cli::parse_command_line(app, argc, argv)) return *stop;
 
   const plots::Registry& registry = plots::Registry::builtin();
   const std::vector<std::string> environments = choose_environments(registry, options.environments);

@@ -46,14 +46,7 @@ int run(int argc, char** argv) {
   app.add_flag("--write", write, "write the regenerated demos instead of checking them");
   app.add_option("--env", names, "only these environments (default: every one with an expert plan)");
   app.add_option("--out", output_dir, "directory to write into (default: <data>/demos)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return plots::cli::kUsageError;
-  }
+  if (auto stop = plots::cli::parse_command_line(app, argc, argv)) return *stop;
 
   const plots::Registry& registry = plots::Registry::builtin();
   if (names.empty()) {

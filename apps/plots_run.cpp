@@ -39,6 +39,17 @@ struct Options {
   std::string plot_file;
 };
 
+// Draws the initial state and the state `plan` reaches, on a fresh
+// environment of its own (never the runner's).
+template <class Factory, class Plan>
+void render_start_and_end(const Factory& make_environment, const Plan& plan, bool learned) {
+  auto view = make_environment();
+  view->reset();
+  std::cout << "\ninitial state:\n" << view->render();
+  for (const auto& action : plan) view->step(action);
+  std::cout << "\nafter the " << (learned ? "plan" : "matched prefix") << ":\n" << view->render();
+}
+
 void print_list(const plots::Registry& registry) {
   std::cout << "environments:\n";
   for (const auto& name : registry.environment_names()) {
@@ -115,13 +126,7 @@ int run_continuous(const CLI::App& app, const Options& options, const plots::Reg
     } else {
       print_continuous_summary(result, demo_source);
     }
-    if (options.render) {
-      auto view = environment.make();
-      view->reset();
-      std::cout << "\ninitial state:\n" << view->render();
-      for (const plots::ContinuousAction& action : result.plan) view->step(action);
-      std::cout << "\nafter the " << (result.learned() ? "plan" : "matched prefix") << ":\n" << view->render();
-    }
+    if (options.render) render_start_and_end(environment.make, result.plan, result.learned());
   }
   if (!options.plot_file.empty()) {
     plots::PathFigure figure;
@@ -179,14 +184,7 @@ int run(int argc, char** argv) {
   app.add_option("--plot", options.plot_file,
                  "continuous environments: draw the demonstrated and learned paths into this PNG file");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return plots::cli::kUsageError;
-  }
+  if (auto stop = plots::cli::parse_command_line(app, argc, argv)) return *stop;
 
   const plots::Registry& registry = plots::Registry::builtin();
   if (options.list) {
@@ -233,13 +231,7 @@ int run(int argc, char** argv) {
     } else {
       print_summary(result, demo_source);
     }
-    if (options.render) {
-      auto view = environment.make();
-      view->reset();
-      std::cout << "\ninitial state:\n" << view->render();
-      for (plots::Action action : result.plan) view->step(action);
-      std::cout << "\nafter the " << (result.learned() ? "plan" : "matched prefix") << ":\n" << view->render();
-    }
+    if (options.render) render_start_and_end(environment.make, result.plan, result.learned());
   }
   return result.learned() ? plots::cli::kLearned : plots::cli::kNotLearned;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "plots/agent.h"
+#include "plots/episode_runner.h"
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
 #include "plots/continuous/learner.h"
@@ -28,12 +29,8 @@ enum class ContinuousOutcome {
 // "learned", "not learned within budget", "not learned: the learner gave up".
 std::string describe(ContinuousOutcome outcome);
 
-struct ContinuousRunnerOptions {
-  std::uint64_t max_episodes = 100000;
-  std::uint64_t seed = 1;
-  // Record matched steps per episode (for learning curves).
-  bool record_curve = true;
-};
+// The same budget, seed and curve options as the discrete runner.
+using ContinuousRunnerOptions = RunnerOptions;
 
 struct ContinuousLearnResult {
   ContinuousOutcome outcome = ContinuousOutcome::budget_exhausted;
