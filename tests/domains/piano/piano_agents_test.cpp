@@ -1,4 +1,4 @@
-// Every registered plan-search agent learns the Piano demo, and its plan
+// Every registered agent but UCB+ learns the Piano demo, and its plan
 // replays.
 #include <catch2/catch.hpp>
 
@@ -14,10 +14,11 @@ TEST_CASE("Piano: every registered agent learns the demo within its budget and t
   const std::uint64_t budget = 2000;
   const Demonstration demo = Registry::builtin().default_demo("piano");
   for (const std::string& agent : Registry::builtin().agent_names()) {
-    // The tabular baselines key their tables on what they observe, and in
-    // this aliased domain the paper reports them beyond 30,000 episodes
-    // (Table 1): they are not expected to learn it within a test's budget.
-    if (agent == "rmax" || agent == "ucb") continue;
+    // UCB+ is myopic: in this aliased domain it does not learn within 30,000
+    // episodes (0 of 100 seeds, docs/results.md; the paper reports 30,000+
+    // too). RMax+ plans through its model once its state key is the action
+    // history and learns in 1244 +- 36 episodes, well inside the budget.
+    if (agent == "ucb") continue;
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
