@@ -9,7 +9,9 @@ build_dir=${PLOTS_BUILD_DIR:-build}
 extra=()
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir=${PLOTS_BUILD_DIR:-build-sanitize}
-  extra=(-DPLOTS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLOTS_BUILD_BENCHMARKS=OFF)
+  # -O1 -g1: enough for ASan's reports (functions and lines), and less than
+  # half the compile time of RelWithDebInfo on two cores.
+  extra=(-DPLOTS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DPLOTS_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
