@@ -10,14 +10,3 @@ target_compile_definitions(plots-bench PRIVATE
   PLOTS_INSTALL_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/plots/scripts")
 install(TARGETS plots-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_curves.py DESTINATION ${CMAKE_INSTALL_DATADIR}/plots/scripts)
-
-# The CLI tests in tests/apps/bench run this tool. tests/ is read after
-# apps/, so the test target does not exist yet: attach the dependency and
-# the tool's path once the whole project has been read.
-function(plots_bench_attach_tests)
-  if(TARGET plots_tests_apps_bench)
-    add_dependencies(plots_tests_apps_bench plots-bench)
-    target_compile_definitions(plots_tests_apps_bench PRIVATE PLOTS_BENCH_PATH="$<TARGET_FILE:plots-bench>")
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL plots_bench_attach_tests)
