@@ -1,24 +1,17 @@
 #include "plots/continuous/demonstration.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/demonstration_json.h"
 #include "core/json_fields.h"
+#include "message_number.h"
 #include "plots/data_files.h"
 
 namespace plots {
 
 namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
 
 // nlohmann::json prints a double in the shortest form that parses back to
 // the same double, which is what makes save-then-load bit-exact.
@@ -32,7 +25,7 @@ std::string json_vector(const Eigen::VectorXd& values) {
 
 void check_finite(double value, const std::string& source, const std::string& field) {
   if (!std::isfinite(value)) {
-    throw InputError(detail::at(source, field) + " is " + number(value) + "; observation values must be finite numbers");
+    throw InputError(detail::at(source, field) + " is " + detail::message_number(value) + "; observation values must be finite numbers");
   }
 }
 
@@ -40,7 +33,7 @@ void check_finite(double value, const std::string& source, const std::string& fi
 
 void check_tolerance(double tolerance, const std::string& where) {
   if (!std::isfinite(tolerance) || tolerance <= 0.0) {
-    throw InputError(where + " is " + number(tolerance) +
+    throw InputError(where + " is " + detail::message_number(tolerance) +
                      "; the tolerance (an l2 distance) must be a positive finite number");
   }
 }
@@ -143,9 +136,9 @@ void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& envi
   }
   const double distance = (initial - demo.observations[0]).norm();
   if (!(distance <= demo.tolerance)) {
-    throw InputError(detail::at(demo.source, "observations[0]") + " is " + number(distance) +
+    throw InputError(detail::at(demo.source, "observations[0]") + " is " + detail::message_number(distance) +
                      " away from the initial observation of environment '" + demo.environment +
-                     "' (tolerance " + number(demo.tolerance) + "): the demonstration must start where reset() starts");
+                     "' (tolerance " + detail::message_number(demo.tolerance) + "): the demonstration must start where reset() starts");
   }
 }
 

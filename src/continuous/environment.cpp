@@ -1,20 +1,10 @@
 #include "plots/continuous/environment.h"
 
 #include <cmath>
-#include <sstream>
+
+#include "message_number.h"
 
 namespace plots {
-
-namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
-
-}  // namespace
 
 void check_action_bounds(const ActionBounds& bounds, const std::string& environment) {
   const std::string who = environment + ": action bounds ";
@@ -27,8 +17,8 @@ void check_action_bounds(const ActionBounds& bounds, const std::string& environm
     const double lower = bounds.lower[i];
     const double upper = bounds.upper[i];
     if (!std::isfinite(lower) || !std::isfinite(upper) || lower > upper) {
-      throw EnvironmentContractError(who + "for component " + std::to_string(i) + " are [" + number(lower) + ", " +
-                                     number(upper) + "]; they must be finite with lower <= upper");
+      throw EnvironmentContractError(who + "for component " + std::to_string(i) + " are [" + detail::message_number(lower) + ", " +
+                                     detail::message_number(upper) + "]; they must be finite with lower <= upper");
     }
   }
 }
@@ -41,11 +31,11 @@ void check_action(const ContinuousAction& action, const ActionBounds& bounds, co
   for (Eigen::Index i = 0; i < action.size(); ++i) {
     const double value = action[i];
     if (!std::isfinite(value)) {
-      throw ActionOutOfRange(who + ": component " + std::to_string(i) + " is " + number(value) + ", not a finite number");
+      throw ActionOutOfRange(who + ": component " + std::to_string(i) + " is " + detail::message_number(value) + ", not a finite number");
     }
     if (value < bounds.lower[i] || value > bounds.upper[i]) {
-      throw ActionOutOfRange(who + ": component " + std::to_string(i) + " = " + number(value) + " is outside its bounds [" +
-                             number(bounds.lower[i]) + ", " + number(bounds.upper[i]) + "]");
+      throw ActionOutOfRange(who + ": component " + std::to_string(i) + " = " + detail::message_number(value) + " is outside its bounds [" +
+                             detail::message_number(bounds.lower[i]) + ", " + detail::message_number(bounds.upper[i]) + "]");
     }
   }
 }
@@ -61,7 +51,7 @@ ContinuousObservation ContinuousEnvironment::step(const ContinuousAction& action
   }
   for (Eigen::Index i = 0; i < next.size(); ++i) {
     if (!std::isfinite(next[i])) {
-      throw EnvironmentContractError("environment step returned a non-finite observation value " + number(next[i]) +
+      throw EnvironmentContractError("environment step returned a non-finite observation value " + detail::message_number(next[i]) +
                                      " at index " + std::to_string(i));
     }
   }
