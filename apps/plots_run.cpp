@@ -50,23 +50,21 @@ void render_start_and_end(const Factory& make_environment, const Plan& plan, boo
   std::cout << "\nafter the " << (learned ? "plan" : "matched prefix") << ":\n" << view->render();
 }
 
+// One section of --list: each registered name with its description.
+template <class Describe>
+void print_section(const char* title, const std::vector<std::string>& names, const Describe& description_of) {
+  std::printf("%s:\n", title);
+  for (const auto& name : names) std::printf("  %-16s %s\n", name.c_str(), description_of(name).c_str());
+}
+
 void print_list(const plots::Registry& registry) {
-  std::cout << "environments:\n";
-  for (const auto& name : registry.environment_names()) {
-    std::printf("  %-16s %s\n", name.c_str(), registry.environment(name).description.c_str());
-  }
-  std::cout << "agents:\n";
-  for (const auto& name : registry.agent_names()) {
-    std::printf("  %-16s %s\n", name.c_str(), registry.agent(name).description.c_str());
-  }
-  std::cout << "continuous environments:\n";
-  for (const auto& name : registry.continuous_environment_names()) {
-    std::printf("  %-16s %s\n", name.c_str(), registry.continuous_environment(name).description.c_str());
-  }
-  std::cout << "continuous learners:\n";
-  for (const auto& name : registry.continuous_learner_names()) {
-    std::printf("  %-16s %s\n", name.c_str(), registry.continuous_learner(name).description.c_str());
-  }
+  print_section("environments", registry.environment_names(),
+                [&](const std::string& name) { return registry.environment(name).description; });
+  print_section("agents", registry.agent_names(), [&](const std::string& name) { return registry.agent(name).description; });
+  print_section("continuous environments", registry.continuous_environment_names(),
+                [&](const std::string& name) { return registry.continuous_environment(name).description; });
+  print_section("continuous learners", registry.continuous_learner_names(),
+                [&](const std::string& name) { return registry.continuous_learner(name).description; });
 }
 
 void print_continuous_summary(const plots::ContinuousLearnResult& result, const std::string& demo_source) {

@@ -70,7 +70,8 @@ class Environment {
 
   // A text picture of the current state for people (`plots-run --render`).
   // The default says that the environment has none.
-  virtual std::string render() const { return "(this environment has no rendering)\n"; }
+  static constexpr const char* kNoRendering = "(this environment has no rendering)\n";
+  virtual std::string render() const { return kNoRendering; }
 
  protected:
   // The transition, called by step() with a valid action. Must be

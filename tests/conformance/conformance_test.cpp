@@ -53,7 +53,8 @@ TEST_CASE("Every registered environment conforms") {
       // the committed demo is what the expert plan regenerates
       if (entry.record_demo) CHECK(demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
 
-      CHECK(!environment->render().empty());
+      // every domain draws its state (the base class only apologises)
+      CHECK(environment->render() != Environment::kNoRendering);
     }
   }
 }
