@@ -13,6 +13,9 @@ endif()
 option(PLOTS_BUILD_TESTS "Build the test suite" ON)
 option(PLOTS_BUILD_BENCHMARKS "Build the Google Benchmark wall-clock benchmarks" ON)
 option(PLOTS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Shared, so that a plugin and the tool that loads it share one copy of the
+# library (and so one registry); static builds cannot load plugins.
+option(PLOTS_SHARED_LIBS "Build plots and plots_continuous as shared libraries" ON)
 
 include(GNUInstallDirs)
 
@@ -30,52 +33,122 @@ function(plots_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
-# --- the library ------------------------------------------------------------
-# Components (core agents, domains, the continuous part) add their sources to
-# `plots` from their own folders and register themselves with
-# plots_add_registrar(FUNCTION): FUNCTION is `void FUNCTION(plots::Registry&)`
-# in namespace plots::registrars. The built-in registry is generated from that
-# list, so a new domain is a new folder, not an edit to a central switch.
-add_library(plots)
+# Installed programs and libraries find each other relative to themselves, so
+# an install tree still runs after it is moved.
+file(RELATIVE_PATH plots_bin_to_lib "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+file(RELATIVE_PATH plots_lib_to_share "/prefix/${CMAKE_INSTALL_LIBDIR}" "/prefix/${CMAKE_INSTALL_DATADIR}/plots")
+file(RELATIVE_PATH plots_bin_to_share "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_DATADIR}/plots")
+set(PLOTS_TOOL_INSTALL_RPATH "$ORIGIN/${plots_bin_to_lib}")
+
+# --- the libraries ------------------------------------------------------------
+# plots (plots::plots): the core (src/core/, its agents), the discrete domains
+# (src/domains/*) and the private helpers (src/detail/). It knows nothing of
+# the continuous module.
+# plots_continuous (plots::continuous): src/continuous/ (environments with real
+# actions, their runner and agents) and the continuous domains (src/domains/arm/),
+# on top of plots; Box2D and NLopt are its private dependencies.
+#
+# Components add their sources from their own folders and register themselves
+# with plots_add_registrar(FUNCTION) (core and discrete) or
+# plots_add_continuous_registrar(FUNCTION): FUNCTION is
+# `void FUNCTION(plots::Registry&)` in namespace plots::registrars. Each
+# library's list of built-in entries is generated from those calls, so a new
+# domain is a new folder, not an edit to a central switch.
+if(PLOTS_SHARED_LIBS)
+  set(plots_library_type SHARED)
+else()
+  set(plots_library_type STATIC)
+endif()
+
+add_library(plots ${plots_library_type})
 add_library(plots::plots ALIAS plots)
-plots_warnings(plots)
+add_library(plots_continuous ${plots_library_type})
+add_library(plots::continuous ALIAS plots_continuous)
+foreach(library plots plots_continuous)
+  plots_warnings(${library})
+  target_include_directories(${library} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  set_target_properties(${library} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+endforeach()
 target_include_directories(plots PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(plots PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(plots PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
-set(PLOTS_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/plots/data")
+target_link_libraries(plots PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(plots_continuous PUBLIC plots PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(plots_continuous PROPERTIES EXPORT_NAME continuous INSTALL_RPATH "$ORIGIN")
+
+# Where the library finds its data and scripts: once installed, in the share
+# folder beside the file holding its code (the library, or for a static
+# build the program), wherever the tree was moved; while it runs from this
+# build tree, in the source tree.
+if(PLOTS_SHARED_LIBS)
+  set(plots_code_to_share ${plots_lib_to_share})
+else()
+  set(plots_code_to_share ${plots_bin_to_share})
+endif()
 target_compile_definitions(plots PRIVATE
-  PLOTS_SOURCE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  PLOTS_INSTALL_DATA_DIR="${PLOTS_INSTALL_DATA_DIR}")
-set_target_properties(plots PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  PLOTS_SHARED_LIBS=$<BOOL:${PLOTS_SHARED_LIBS}>
+  PLOTS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  PLOTS_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  PLOTS_CODE_TO_SHARE="${plots_code_to_share}")
 
 set_property(GLOBAL PROPERTY PLOTS_REGISTRARS "")
+set_property(GLOBAL PROPERTY PLOTS_CONTINUOUS_REGISTRARS "")
 function(plots_add_registrar name)
   set_property(GLOBAL APPEND PROPERTY PLOTS_REGISTRARS ${name})
 endfunction()
+function(plots_add_continuous_registrar name)
+  set_property(GLOBAL APPEND PROPERTY PLOTS_CONTINUOUS_REGISTRARS ${name})
+endfunction()
 
+add_subdirectory(src/detail)
 add_subdirectory(src/core)
+add_subdirectory(src/continuous)
 file(GLOB plots_domain_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/domains/*)
 foreach(dir IN LISTS plots_domain_dirs)
   if(EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/continuous/CMakeLists.txt)
-  add_subdirectory(src/continuous)
-endif()
 
-get_property(plots_registrars GLOBAL PROPERTY PLOTS_REGISTRARS)
-list(SORT plots_registrars)
-set(PLOTS_REGISTRAR_DECLARATIONS "")
-set(PLOTS_REGISTRAR_CALLS "")
-foreach(fn IN LISTS plots_registrars)
-  string(APPEND PLOTS_REGISTRAR_DECLARATIONS "void ${fn}(Registry& registry);\n")
-  string(APPEND PLOTS_REGISTRAR_CALLS "    registrars::${fn}(registry);\n")
-endforeach()
-configure_file(src/core/builtin_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_registry.cpp @ONLY)
-target_sources(plots PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_registry.cpp)
+# One generated list of registrar calls per library.
+function(plots_generate_builtin_list property template output library)
+  get_property(registrars GLOBAL PROPERTY ${property})
+  list(SORT registrars)
+  set(PLOTS_REGISTRAR_DECLARATIONS "")
+  set(PLOTS_REGISTRAR_CALLS "")
+  foreach(fn IN LISTS registrars)
+    string(APPEND PLOTS_REGISTRAR_DECLARATIONS "void ${fn}(Registry& registry);\n")
+    string(APPEND PLOTS_REGISTRAR_CALLS "  registrars::${fn}(registry);\n")
+  endforeach()
+  configure_file(${template} ${CMAKE_CURRENT_BINARY_DIR}/generated/${output} @ONLY)
+  target_sources(${library} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/${output})
+endfunction()
+plots_generate_builtin_list(PLOTS_REGISTRARS src/core/builtin_entries.cpp.in builtin_entries.cpp plots)
+plots_generate_builtin_list(PLOTS_CONTINUOUS_REGISTRARS src/continuous/continuous_builtin_entries.cpp.in
+                            continuous_builtin_entries.cpp plots_continuous)
+
+# The version and the commit built, for the provenance of every result.
+find_package(Git QUIET)
+set(PLOTS_GIT_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE plots_git_head OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE plots_git_rc
+                  ERROR_QUIET)
+  if(plots_git_rc EQUAL 0 AND plots_git_head)
+    set(PLOTS_GIT_COMMIT "${plots_git_head}")
+    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no
+                    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} OUTPUT_VARIABLE plots_git_changes
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(plots_git_changes)
+      string(APPEND PLOTS_GIT_COMMIT "-modified")
+    endif()
+  endif()
+endif()
+configure_file(src/core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+target_sources(plots PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
 
 # --- tools, tests, benchmarks ----------------------------------------------
 add_subdirectory(apps)
@@ -90,13 +163,21 @@ if(PLOTS_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeList
 endif()
 
 # --- install and package config --------------------------------------------
+# Two export sets: find_package(plots) loads the core alone, and the
+# continuous component (with its dependencies) only when asked for.
 install(TARGETS plots EXPORT plotsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS plots_continuous EXPORT plotsContinuousTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/plots DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/plots/data)
+install(PROGRAMS scripts/plot_curves.py scripts/plot_arm.py DESTINATION ${CMAKE_INSTALL_DATADIR}/plots/scripts)
 install(EXPORT plotsTargets NAMESPACE plots:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plots)
+install(EXPORT plotsContinuousTargets NAMESPACE plots:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plots)
 
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/plotsConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/plotsConfig.cmake

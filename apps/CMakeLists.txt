@@ -1,15 +1,16 @@
-add_executable(plots-run plots_run.cpp cli_common.cpp)
-plots_warnings(plots-run)
-target_link_libraries(plots-run PRIVATE plots::plots CLI11::CLI11)
+# The command-line tools: they parse the command line and print; what they
+# run is the libraries'. Installed with an RPATH relative to themselves, so a
+# moved install tree still finds its libraries.
+add_library(plots_cli_common STATIC cli_common.cpp plot_scripts.cpp)
+plots_warnings(plots_cli_common)
+target_link_libraries(plots_cli_common PUBLIC plots::plots plots::continuous CLI11::CLI11)
 
-add_executable(plots-demos plots_demos.cpp cli_common.cpp)
-plots_warnings(plots-demos)
-target_link_libraries(plots-demos PRIVATE plots::plots CLI11::CLI11)
-
-install(TARGETS plots-run plots-demos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-# Further tools (plots-bench, ...) live in their own files and add themselves here.
-file(GLOB plots_app_parts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(part IN LISTS plots_app_parts)
-  include(${part})
+add_executable(plots-run plots_run.cpp plots_run_continuous.cpp)
+add_executable(plots-demos plots_demos.cpp)
+add_executable(plots-bench plots_bench.cpp)
+foreach(tool plots-run plots-demos plots-bench)
+  plots_warnings(${tool})
+  target_link_libraries(${tool} PRIVATE plots_cli_common)
+  set_target_properties(${tool} PROPERTIES INSTALL_RPATH "${PLOTS_TOOL_INSTALL_RPATH}")
 endforeach()
+install(TARGETS plots-run plots-demos plots-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

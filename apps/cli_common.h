@@ -1,5 +1,7 @@
 // What every plots command-line tool shares: the documented exit codes and
-// the mapping from the library's exceptions to them.
+// the mapping from the library's exceptions to them, the command-line
+// parse, the registry a tool works on (built-in entries of both kinds plus
+// --plugin libraries), progress on a terminal, and Ctrl-C as a stop request.
 #pragma once
 
 #include <functional>
@@ -7,16 +9,20 @@
 #include <string>
 #include <vector>
 
+#include "plots/registry.h"
+#include "plots/run_report.h"
+
 namespace CLI {
 class App;
-}
+class Validator;
+}  // namespace CLI
 
 namespace plots::cli {
 
 // Exit codes, documented in README.md and each tool's --help.
 enum ExitCode : int {
   kLearned = 0,         // success (for plots-run: the procedure was learned)
-  kNotLearned = 1,      // not learned within budget, or no plan exists
+  kNotLearned = 1,      // not learned within budget, no plan exists, or stopped
   kUsageError = 2,      // bad flags, unknown names, bad input files
   kInternalError = 3,   // an environment broke its contract, or a bug
 };
@@ -30,7 +36,47 @@ int run_guarded(const std::string& tool, const std::function<int()>& body);
 // nullopt to go on.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
-// Comma-separated names joined for messages.
+// Names joined for messages.
 std::string join(const std::vector<std::string>& names, const std::string& separator = ", ");
+
+// A validator for whole numbers that says what is wanted (CLI11's own
+// reports its range as 0 to DBL_MAX).
+CLI::Validator whole_number(bool positive);
+
+// Adds the repeatable --plugin option.
+void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
+
+// The registry a tool works on: the core's and the continuous library's
+// built-in entries, then every plugin's, in order (plots/plugin.h).
+Registry tool_registry(const std::vector<std::string>& plugins);
+
+// Throws InputError naming `flag` unless `path` can be written: its folder
+// exists and it is not a folder. Checked before a long run, not after.
+void check_writable(const std::string& path, const std::string& flag);
+
+// One line of progress on stderr, redrawn in place, only when stderr is a
+// terminal.
+class TerminalProgress {
+ public:
+  TerminalProgress();
+  ~TerminalProgress();
+  bool enabled() const { return enabled_; }
+  void show(const std::string& line);
+  void clear();
+
+ private:
+  bool enabled_;
+  std::size_t shown_ = 0;
+};
+
+// While alive, the first Ctrl-C (SIGINT) requests `stop` instead of killing
+// the process; a second one kills it as usual.
+class StopOnInterrupt {
+ public:
+  explicit StopOnInterrupt(StopToken& stop);
+  ~StopOnInterrupt();
+  StopOnInterrupt(const StopOnInterrupt&) = delete;
+  StopOnInterrupt& operator=(const StopOnInterrupt&) = delete;
+};
 
 }  // namespace plots::cli

@@ -1,95 +1,110 @@
-// plots-demos: regenerates the committed demonstrations in data/demos/ from
-// each domain's expert plan, or checks that they are up to date.
+// plots-demos: regenerates the committed demonstrations from each domain's
+// expert plan (--write), or checks that they are up to date.
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
-#include "plots/continuous/continuous.h"
-#include "plots/plots.h"
+#include "plots/continuous/registry.h"
+#include "plots/data_files.h"
+#include "plots/demonstration.h"
+
+namespace plots::cli {
 
 namespace {
 
-// The continuous counterpart of the loop body below (continuous demos have
-// their own format: a tolerance, real values). Returns 1 if the committed
-// demo is stale, else 0.
-int write_or_check_continuous(const plots::ContinuousEnvironmentEntry& entry, const std::string& output_dir,
-                              bool write) {
-  if (!entry.record_demo || entry.demo_file.empty()) return 0;
-  const plots::ContinuousDemonstration demo = entry.record_demo();
-  const std::string path = output_dir + "/" + entry.demo_file;
+// Where a regenerated demo goes: into --out under the file's own name, or
+// where the entry says its committed demo is.
+std::string output_path(const std::string& demo_file, const std::string& output_dir) {
+  if (output_dir.empty()) return demo_path(demo_file);
+  return (std::filesystem::path(output_dir) / std::filesystem::path(demo_file).filename()).string();
+}
+
+// Writes `fresh` to `path`, or compares it with what is there. Returns 1 if
+// the file there is stale, else 0.
+int write_or_check(const std::string& path, const std::string& fresh, std::size_t horizon, bool write) {
   if (write) {
-    plots::save_continuous_demonstration(demo, path);
-    std::cout << "wrote " << path << " (H = " << demo.horizon() << ")\n";
+    write_text_file_atomically(path, fresh);
+    std::cout << "wrote " << path << " (H = " << horizon << ")\n";
     return 0;
   }
   std::string committed;
   try {
-    committed = plots::read_text_file(path);
-  } catch (const plots::InputError&) {
+    committed = read_text_file(path);
+  } catch (const InputError&) {
     committed.clear();
   }
-  const bool stale = committed != plots::continuous_demonstration_to_json(demo);
+  const bool stale = committed != fresh;
   std::cout << (stale ? "stale  " : "ok     ") << path << "\n";
   return stale ? 1 : 0;
 }
 
+// Steps an observer cannot learn from: the expert's action changed nothing
+// that the demonstration shows.
+void warn_about_unchanged_steps(const Demonstration& demo, const std::string& path) {
+  const std::vector<std::size_t> steps = unchanged_observation_steps(demo);
+  if (steps.empty()) return;
+  std::string listed;
+  for (std::size_t i = 0; i < steps.size() && i < 10; ++i) listed += (i ? ", " : "") + std::to_string(steps[i]);
+  if (steps.size() > 10) listed += ", ... (" + std::to_string(steps.size()) + " in all)";
+  std::cerr << "plots-demos: warning: " << path << ": expert step" << (steps.size() > 1 ? "s " : " ") << listed
+            << " leave" << (steps.size() > 1 ? "" : "s")
+            << " the observation unchanged; an observer cannot tell what they did, so any action that changes "
+               "nothing visible reproduces them\n";
+}
+
 int run(int argc, char** argv) {
   CLI::App app{
-      "Regenerate (--write) or check (--check, the default) the demonstrations in data/demos/ from the\n"
-      "expert plans of the registered environments.\n\n"
+      "Regenerate (--write) or check (--check, the default) the committed demonstrations from the expert plans\n"
+      "of the registered environments (a plugin's too, with --plugin). --write warns about expert steps that\n"
+      "leave the observation unchanged.\n\n"
       "Exit codes: 0 all up to date (or written); 1 some demo differs from its expert plan's; 2 usage error.",
       "plots-demos"};
   bool write = false;
   std::vector<std::string> names;
+  std::vector<std::string> plugins;
   std::string output_dir;
   app.add_flag("--write", write, "write the regenerated demos instead of checking them");
   app.add_option("--env", names, "only these environments (default: every one with an expert plan)");
-  app.add_option("--out", output_dir, "directory to write into (default: <data>/demos)");
-  if (auto stop = plots::cli::parse_command_line(app, argc, argv)) return *stop;
+  app.add_option("--out", output_dir, "directory to write into (default: where each demo is committed)");
+  add_plugin_option(app, plugins);
+  if (auto stop = parse_command_line(app, argc, argv)) return *stop;
 
-  const plots::Registry& registry = plots::Registry::builtin();
+  const Registry registry = tool_registry(plugins);
+  const ContinuousSection& continuous = continuous_section(registry);
   if (names.empty()) {
     names = registry.environment_names();
-    const std::vector<std::string> continuous = registry.continuous_environment_names();
-    names.insert(names.end(), continuous.begin(), continuous.end());
+    for (const std::string& name : continuous.environment_names()) names.push_back(name);
   }
-  if (output_dir.empty()) output_dir = plots::data_path("demos");
+  if (!output_dir.empty() && !std::filesystem::is_directory(output_dir)) {
+    throw InputError("--out: '" + output_dir + "' is not a directory");
+  }
 
   int stale = 0;
   for (const std::string& name : names) {
-    if (registry.has_continuous_environment(name)) {
-      stale += write_or_check_continuous(registry.continuous_environment(name), output_dir, write);
+    if (continuous.has_environment(name)) {
+      const ContinuousEnvironmentEntry& entry = continuous.environment(name);
+      if (!entry.record_demo || entry.demo_file.empty()) continue;
+      const ContinuousDemonstration demo = entry.record_demo();
+      stale += write_or_check(output_path(entry.demo_file, output_dir), continuous_demonstration_to_json(demo),
+                              demo.horizon(), write);
       continue;
     }
-    const plots::EnvironmentEntry& entry = registry.environment(name);
+    const EnvironmentEntry& entry = registry.environment(name);
     if (!entry.record_demo || entry.demo_file.empty()) continue;
-    const plots::Demonstration demo = entry.record_demo();
-    const std::string path = output_dir + "/" + entry.demo_file;
-    const std::string fresh = plots::demonstration_to_json(demo);
-    if (write) {
-      plots::save_demonstration(demo, path);
-      std::cout << "wrote " << path << " (H = " << demo.horizon() << ")\n";
-      continue;
-    }
-    std::string committed;
-    try {
-      committed = plots::read_text_file(path);
-    } catch (const plots::InputError&) {
-      committed.clear();
-    }
-    if (committed != fresh) {
-      std::cout << "stale  " << path << "\n";
-      ++stale;
-    } else {
-      std::cout << "ok     " << path << "\n";
-    }
+    const Demonstration demo = entry.record_demo();
+    const std::string path = output_path(entry.demo_file, output_dir);
+    if (write) warn_about_unchanged_steps(demo, path);
+    stale += write_or_check(path, demonstration_to_json(demo), demo.horizon(), write);
   }
-  return stale == 0 ? plots::cli::kLearned : plots::cli::kNotLearned;
+  return stale == 0 ? kLearned : kNotLearned;
 }
 
 }  // namespace
 
+}  // namespace plots::cli
+
 int main(int argc, char** argv) {
-  return plots::cli::run_guarded("plots-demos", [&] { return run(argc, argv); });
+  return plots::cli::run_guarded("plots-demos", [&] { return plots::cli::run(argc, argv); });
 }

@@ -1,14 +1,19 @@
 // plots-run: learn one registered environment's demonstration with one agent
-// and report the result.
+// and report the result; or list the registry (--list), check an
+// environment's contract (--check), or replay a saved plan (--replay).
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 
-#include "cli_common.h"
-#include "plots/continuous/continuous.h"
-#include "plots/plots.h"
+#include "plots/conformance.h"
+#include "plots/continuous/registry.h"
+#include "plots/episode_runner.h"
+#include "plots/plan_file.h"
+#include "plots/run_report.h"
+#include "plots_run.h"
+
+namespace plots::cli {
 
 namespace {
 
@@ -17,225 +22,262 @@ constexpr const char* kDescription =
     "Examples:\n"
     "  plots-run --env island --agent sketch\n"
     "  plots-run --env gem --agent bps --seed 7 --json\n"
-    "  plots-run --env island --agent bps --demo my_island.json --max-episodes 500\n"
+    "  plots-run --env 'chain(horizon=1000,actions=5)' --agent bps\n"
+    "  plots-run --env island --agent 'sketch(hypotheses=4)' --save-plan island.plan.json\n"
+    "  plots-run --replay island.plan.json\n"
+    "  plots-run --plugin ./libtea.so --env tea --agent sketch\n"
+    "  plots-run --check --env tea --plugin ./libtea.so\n"
     "  plots-run --env arm --agent cobyla-sketch --tolerance 0.03 --plot arm.png\n"
     "  plots-run --list\n\n"
-    "Exit codes: 0 learned; 1 not learned within budget, or no plan exists;\n"
-    "            2 usage or input error; 3 environment contract violation or internal error.";
+    "An environment or agent is NAME or NAME(key=value,...); --list shows every parameter.\n"
+    "On a terminal, progress is shown on stderr; Ctrl-C stops learning and reports what was learned.\n\n"
+    "Exit codes: 0 learned (--check: conforms; --replay: reproduces the demonstration);\n"
+    "            1 not learned within budget, no plan exists, or stopped (--replay: diverges);\n"
+    "            2 usage or input error (--replay: malformed plan file, demo hash mismatch);\n"
+    "            3 environment contract violation (--check: a check failed), plot script failure or internal error.";
 
-struct Options {
-  std::string environment = "island";
-  std::string agent = "bps";
-  std::uint64_t seed = 1;
-  std::uint64_t max_episodes = 100000;
-  std::string demo_file;
-  int hypotheses = 0;
-  bool json = false;
-  bool render = false;
-  bool quiet = false;
-  bool list = false;
-  // Continuous environments only.
-  double tolerance = 0.0;  // used only when --tolerance is given
-  std::string plot_file;
+// One entry of --list: its name and description, then a line per parameter.
+void print_entry(const std::string& name, const std::string& description, const ParameterSpecs& parameters) {
+  std::printf("  %-16s %s\n", name.c_str(), description.c_str());
+  for (const ParameterSpec& parameter : parameters) {
+    std::printf("  %-16s   %s\n", "", describe_parameters({parameter}).c_str());
+  }
+}
+
+void print_list(const Registry& registry) {
+  std::printf("environments:\n");
+  for (const std::string& name : registry.environment_names()) {
+    const EnvironmentEntry& entry = registry.environment(name);
+    print_entry(name, entry.description, entry.parameters);
+  }
+  std::printf("agents:\n");
+  for (const std::string& name : registry.agent_names()) {
+    const AgentEntry& entry = registry.agent(name);
+    print_entry(name, entry.description, entry.parameters);
+  }
+  const ContinuousSection& continuous = continuous_section(registry);
+  std::printf("continuous environments:\n");
+  for (const std::string& name : continuous.environment_names()) {
+    print_entry(name, continuous.environment(name).description, {});
+  }
+  std::printf("continuous agents:\n");
+  for (const std::string& name : continuous.agent_names()) {
+    const ContinuousAgentEntry& entry = continuous.agent(name);
+    print_entry(name, entry.description, entry.parameters);
+  }
+}
+
+// The demo a discrete run uses, and where it came from.
+struct ChosenDemo {
+  Demonstration demo;
+  DemoOrigin origin = DemoOrigin::committed;
 };
 
-// Draws the initial state and the state `plan` reaches, on a fresh
-// environment of its own (never the runner's).
-template <class Factory, class Plan>
-void render_start_and_end(const Factory& make_environment, const Plan& plan, bool learned) {
-  auto view = make_environment();
-  view->reset();
-  std::cout << "\ninitial state:\n" << view->render();
-  for (const auto& action : plan) view->step(action);
-  std::cout << "\nafter the " << (learned ? "plan" : "matched prefix") << ":\n" << view->render();
+ChosenDemo choose_demo(const EnvironmentChoice& environment, const std::string& demo_file) {
+  ChosenDemo chosen;
+  if (!demo_file.empty()) {
+    chosen.demo = load_demonstration(demo_file);
+    chosen.origin = DemoOrigin::file;
+  } else {
+    chosen.demo = environment.demo();
+    chosen.origin = environment.parameters.any_given() ? DemoOrigin::recorded : DemoOrigin::committed;
+  }
+  if (chosen.demo.environment != environment.name) {
+    throw InputError(chosen.demo.source + ": field 'environment' is '" + chosen.demo.environment + "' but --env is '" +
+                     environment.name + "'");
+  }
+  return chosen;
 }
 
-// One section of --list: each registered name with its description.
-template <class Describe>
-void print_section(const char* title, const std::vector<std::string>& names, const Describe& description_of) {
-  std::printf("%s:\n", title);
-  for (const auto& name : names) std::printf("  %-16s %s\n", name.c_str(), description_of(name).c_str());
-}
-
-void print_list(const plots::Registry& registry) {
-  print_section("environments", registry.environment_names(),
-                [&](const std::string& name) { return registry.environment(name).description; });
-  print_section("agents", registry.agent_names(), [&](const std::string& name) { return registry.agent(name).description; });
-  print_section("continuous environments", registry.continuous_environment_names(),
-                [&](const std::string& name) { return registry.continuous_environment(name).description; });
-  print_section("continuous learners", registry.continuous_learner_names(),
-                [&](const std::string& name) { return registry.continuous_learner(name).description; });
-}
-
-void print_continuous_summary(const plots::ContinuousLearnResult& result, const std::string& demo_source) {
-  std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(), result.horizon,
-              result.tolerance, demo_source.c_str());
-  std::printf("agent        %s (seed %llu)\n", result.agent.c_str(), static_cast<unsigned long long>(result.seed));
-  std::printf("result       %s\n", plots::describe(result.outcome).c_str());
-  std::printf("episodes     %llu\n", static_cast<unsigned long long>(result.episodes));
-  std::printf("steps        %llu\n", static_cast<unsigned long long>(result.steps));
-  std::printf("backtracks   %lld\n", result.backtracks);
-  std::printf("wall time    %.3f s\n", result.wall_seconds);
-  const char* label = result.learned() ? "plan" : "longest matched prefix";
-  std::printf("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
-              plots::cli::join(result.action_names, ", ").c_str());
-  for (std::size_t t = 0; t < result.plan.size(); ++t) {
-    std::printf("  %3zu:", t);
-    for (Eigen::Index i = 0; i < result.plan[t].size(); ++i) std::printf(" %8.4f", result.plan[t][i]);
-    std::printf("   %.4f\n", result.distances[t]);
-  }
-}
-
-// plots-run for a continuous environment: the same flags where they apply,
-// plus --tolerance and --plot.
-int run_continuous(const CLI::App& app, const Options& options, const plots::Registry& registry) {
-  const plots::ContinuousEnvironmentEntry& environment = registry.continuous_environment(options.environment);
-  // The discrete default agent means nothing here; without --agent take the
-  // learner that uses the demo's structure.
-  const std::string learner_name = app.count("--agent") ? options.agent : "cobyla-sketch";
-  const plots::ContinuousLearnerEntry& learner_entry = registry.continuous_learner(learner_name);
-  plots::ContinuousDemonstration demo = options.demo_file.empty()
-                                            ? registry.default_continuous_demo(options.environment)
-                                            : plots::load_continuous_demonstration(options.demo_file);
-  if (demo.environment != options.environment) {
-    throw plots::InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but --env is '" +
-                            options.environment + "'");
-  }
-  if (app.count("--tolerance")) {
-    plots::check_tolerance(options.tolerance, "--tolerance");
-    demo.tolerance = options.tolerance;
-  }
-  if (!options.plot_file.empty()) plots::check_path_figure_tools();
-  const std::string demo_source = demo.source;
-  const std::vector<plots::ContinuousObservation> demonstrated = demo.observations;
-  const plots::SketchAnnotation structure = demo.structure;
-
-  plots::ContinuousRunnerOptions runner_options;
-  runner_options.seed = options.seed;
-  runner_options.max_episodes = options.max_episodes;
-  runner_options.record_curve = false;
-  plots::ContinuousEpisodeRunner runner(environment.make, std::move(demo), runner_options);
-  auto learner = learner_entry.make(plots::ContinuousLearnerConfig{});
-  const plots::ContinuousLearnResult result = runner.learn(*learner, learner_name);
-
-  if (!options.quiet) {
-    if (options.json) {
-      std::cout << plots::to_json(result) << "\n";
-    } else {
-      print_continuous_summary(result, demo_source);
-    }
-    if (options.render) render_start_and_end(environment.make, result.plan, result.learned());
-  }
-  if (!options.plot_file.empty()) {
-    plots::PathFigure figure;
-    figure.title = result.environment + ": demonstrated and learned end-effector paths (H = " +
-                   std::to_string(result.horizon) + ")";
-    figure.tolerance = result.tolerance;
-    figure.structure = structure;
-    figure.demonstrated = demonstrated;
-    figure.learned_label = result.agent + ", seed " + std::to_string(result.seed) + ": " +
-                           plots::describe(result.outcome) + " in " + std::to_string(result.episodes) + " episodes";
-    figure.learned = result.observations;
-    auto view = environment.make();
-    view->reset();
-    figure.scene_start = view->scene();
-    for (const plots::ContinuousAction& action : result.plan) view->step(action);
-    figure.scene_end = view->scene();
-    plots::draw_path_figure(figure, options.plot_file);
-    if (!options.quiet) std::cout << "figure       " << options.plot_file << "\n";
-  }
-  return result.learned() ? plots::cli::kLearned : plots::cli::kNotLearned;
-}
-
-void print_summary(const plots::LearnResult& result, const std::string& demo_source) {
-  std::printf("environment  %s (H = %zu, demo %s)\n", result.environment.c_str(), result.horizon, demo_source.c_str());
-  std::printf("agent        %s (seed %llu)\n", result.agent.c_str(), static_cast<unsigned long long>(result.seed));
-  std::printf("result       %s\n", plots::describe(result.outcome).c_str());
-  std::printf("episodes     %llu\n", static_cast<unsigned long long>(result.episodes));
-  std::printf("steps        %llu\n", static_cast<unsigned long long>(result.steps));
-  std::printf("backtracks   %lld\n", result.backtracks);
-  std::printf("wall time    %.3f s\n", result.wall_seconds);
+void print_summary(const LearnResult& result) {
+  std::printf("environment  %s (H = %zu, demo %s)\n", result.environment_parameters.spec(result.environment).c_str(),
+              result.horizon, result.demo_source.c_str());
+  print_report_lines(result);
   const char* label = result.learned() ? "plan" : "longest matched prefix";
   std::printf("%s (%zu actions):\n ", label, result.plan.size());
   for (const auto& name : result.plan_names) std::printf(" %s", name.c_str());
   std::printf("\n");
 }
 
+int run_discrete(const RunOptions& options, const Registry& registry) {
+  const EnvironmentChoice environment = registry.choose_environment(options.environment);
+  const AgentChoice agent = registry.choose_agent(options.agent, options.agent_arguments);
+  check_writable(options.save_plan, "--save-plan");
+  ChosenDemo chosen = choose_demo(environment, options.demo_file);
+
+  TerminalProgress progress;
+  StopToken stop;
+  StopOnInterrupt interrupt(stop);
+  EpisodeRunner runner(environment.make, std::move(chosen.demo), runner_options(options, progress, stop));
+  auto learner = agent.make();
+  LearnResult result = runner.learn(*learner, agent.name);
+  progress.clear();
+  result.environment_parameters = environment.parameters;
+  result.agent_parameters = agent.parameters;
+
+  if (!options.quiet) {
+    if (options.json || options.json_line) {
+      std::cout << to_json(result, json_options(options)) << "\n";
+    } else {
+      print_summary(result);
+    }
+    if (options.render) std::cout << start_and_end_pictures(environment.make, result.plan, result.learned());
+  }
+  if (!options.save_plan.empty()) {
+    if (result.learned()) {
+      save_plan_file(plan_file_of(result, chosen.origin), options.save_plan);
+      if (!options.quiet && !options.json && !options.json_line) std::printf("plan file    %s\n", options.save_plan.c_str());
+    } else {
+      std::cerr << "plots-run: note: --save-plan: nothing saved, the procedure was not learned\n";
+    }
+  }
+  return result.learned() ? kLearned : kNotLearned;
+}
+
+int check_discrete(const RunOptions& options, const Registry& registry) {
+  const EnvironmentChoice environment = registry.choose_environment(options.environment);
+  const Demonstration demo = choose_demo(environment, options.demo_file).demo;
+  return print_conformance(environment.spec(), demo.source, check_environment(environment.make, &demo));
+}
+
+int replay(const std::string& path, const RunOptions& options, const Registry& registry) {
+  const PlanFile plan = load_plan_file(path);
+  if (auto kind = registry.environment_kind(parse_spec(plan.environment_spec, path + ": environment").name);
+      kind && *kind != Registry::kDiscrete) {
+    throw InputError(path + ": environment '" + plan.environment_spec + "' is " + *kind +
+                     "; plan files hold discrete plans");
+  }
+  const EnvironmentChoice environment = registry.choose_environment(plan.environment_spec);
+  std::string demo_file = options.demo_file;
+  if (demo_file.empty() && plan.demo_origin == DemoOrigin::file) demo_file = plan.demo_source;
+  const Demonstration demo = choose_demo(environment, demo_file).demo;
+  const std::string hash = demonstration_sha256(demo);
+  if (hash != plan.demo_sha256) {
+    throw InputError(path + ": the plan was learned on a demonstration with SHA-256 " + plan.demo_sha256 + ", but " +
+                     demo.source + " has SHA-256 " + hash + "; the demonstration is not the same");
+  }
+  auto fresh = environment.make();
+  const ReplayReport report = replay_plan(plan, *fresh, demo);
+  if (!options.quiet) {
+    std::printf("plan         %s (%zu actions, agent %s, seed %llu)\n", path.c_str(), plan.plan.size(),
+                plan.agent_spec.c_str(), static_cast<unsigned long long>(plan.seed));
+    std::printf("environment  %s (H = %zu, demo %s)\n", environment.spec().c_str(), demo.horizon(), demo.source.c_str());
+    std::printf("replay       %s\n", report.text(plan.plan_names()).c_str());
+  }
+  return report.reproduced ? kLearned : kNotLearned;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{kDescription, "plots-run"};
-  Options options;
-  app.add_option("--env", options.environment, "registered environment (see --list)")->capture_default_str();
-  app.add_option("--agent", options.agent, "registered agent (see --list)")->capture_default_str();
-  app.add_option("--seed", options.seed, "seed of the agent's random choices")->capture_default_str();
+  RunOptions options;
+  bool list = false;
+  bool check = false;
+  std::string replay_file;
+  std::uint64_t hypotheses = 0;
+  std::vector<std::string> plugins;
+  app.add_option("--env", options.environment, "environment spec NAME or NAME(key=value,...) (see --list)")
+      ->capture_default_str();
+  app.add_option("--agent", options.agent, "agent spec NAME or NAME(key=value,...) (see --list)")->capture_default_str();
+  app.add_option("--seed", options.seed, "seed of the agent's random choices")
+      ->capture_default_str()
+      ->check(whole_number(false));
   app.add_option("--max-episodes", options.max_episodes, "episode budget")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(true));
   app.add_option("--demo", options.demo_file, "demonstration JSON file (default: the environment's committed demo)");
-  app.add_option("--hypotheses", options.hypotheses, "active hypotheses N1 for hypothesis-tracking agents (0 = default)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--hypotheses", hypotheses,
+                 "the agent's parameter 'hypotheses' (active hypotheses N1 of sketch), as in --agent 'sketch(hypotheses=N)'")
+      ->check(whole_number(true));
   app.add_flag("--json", options.json, "print the result as JSON");
+  app.add_flag("--jsonl", options.json_line, "print the result as JSON on one line (JSON Lines)");
   app.add_flag("--render", options.render, "draw the initial state and the state the plan reaches");
   app.add_flag("--quiet", options.quiet, "print nothing; the exit code tells the outcome");
-  app.add_flag("--list", options.list, "list registered environments and agents, then exit");
+  app.add_flag("--list", list, "list registered environments and agents with their parameters, then exit");
+  app.add_flag("--check", check, "check that --env keeps the environment contract (and fits its demo), then exit");
+  app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)");
+  app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit");
+  add_plugin_option(app, plugins);
   app.add_option("--tolerance", options.tolerance,
                  "continuous environments: l2 distance within which a step matches (default: the demo's)");
   app.add_option("--plot", options.plot_file,
                  "continuous environments: draw the demonstrated and learned paths into this PNG file");
 
-  if (auto stop = plots::cli::parse_command_line(app, argc, argv)) return *stop;
+  if (auto stop = parse_command_line(app, argc, argv)) return *stop;
+  options.agent_given = app.count("--agent") > 0;
+  options.tolerance_given = app.count("--tolerance") > 0;
+  if (app.count("--hypotheses")) options.agent_arguments.emplace_back("hypotheses", std::to_string(hypotheses));
+  if (options.demo_file.empty() && app.count("--demo")) throw InputError("--demo: empty file name");
+  if (options.json && options.json_line) throw InputError("--json and --jsonl: choose one");
 
-  const plots::Registry& registry = plots::Registry::builtin();
-  if (options.list) {
+  const Registry registry = tool_registry(plugins);
+  if (list) {
     print_list(registry);
-    return plots::cli::kLearned;
+    return kLearned;
   }
+  if (!replay_file.empty()) return replay(replay_file, options, registry);
 
-  if (registry.has_continuous_environment(options.environment)) return run_continuous(app, options, registry);
-  if (app.count("--tolerance") || !options.plot_file.empty()) {
-    throw plots::InputError("--tolerance and --plot apply to continuous environments (" +
-                            plots::cli::join(registry.continuous_environment_names()) + "); '" + options.environment +
-                            "' is discrete");
+  const std::string name = parse_spec(options.environment, "--env").name;
+  const std::optional<std::string> kind = registry.environment_kind(name);
+  if (!kind) throw InputError("unknown environment '" + name + "'; " + registry.list_environments());
+  if (*kind != Registry::kDiscrete) {
+    if (*kind != ContinuousSection::kKind) throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
+    return check ? check_continuous(options, registry) : run_continuous(options, registry);
   }
-  try {
-    registry.environment(options.environment);
-  } catch (const plots::InputError& e) {
-    throw plots::InputError(std::string(e.what()) + "; continuous environments: " +
-                            plots::cli::join(registry.continuous_environment_names()));
+  if (options.tolerance_given || !options.plot_file.empty()) {
+    throw InputError("--tolerance and --plot apply to continuous environments (" +
+                     join(registry.environment_names_of_kind(ContinuousSection::kKind)) + "); '" + name + "' is discrete");
   }
-  const plots::EnvironmentEntry& environment = registry.environment(options.environment);
-  const plots::AgentEntry& agent_entry = registry.agent(options.agent);
-  plots::Demonstration demo = options.demo_file.empty() ? registry.default_demo(options.environment)
-                                                        : plots::load_demonstration(options.demo_file);
-  if (demo.environment != options.environment) {
-    throw plots::InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but --env is '" +
-                            options.environment + "'");
-  }
-  const std::string demo_source = demo.source;
-
-  plots::RunnerOptions runner_options;
-  runner_options.seed = options.seed;
-  runner_options.max_episodes = options.max_episodes;
-  runner_options.record_curve = false;
-  plots::EpisodeRunner runner(environment.make, std::move(demo), runner_options);
-
-  plots::AgentConfig config;
-  config.hypotheses = options.hypotheses;
-  auto agent = agent_entry.make(config);
-  plots::LearnResult result = runner.learn(*agent, options.agent);
-
-  if (!options.quiet) {
-    if (options.json) {
-      std::cout << plots::to_json(result) << "\n";
-    } else {
-      print_summary(result, demo_source);
-    }
-    if (options.render) render_start_and_end(environment.make, result.plan, result.learned());
-  }
-  return result.learned() ? plots::cli::kLearned : plots::cli::kNotLearned;
+  return check ? check_discrete(options, registry) : run_discrete(options, registry);
 }
 
 }  // namespace
 
+void print_report_lines(const RunReport& report) {
+  std::printf("agent        %s (seed %llu)\n", report.agent_parameters.spec(report.agent).c_str(),
+              static_cast<unsigned long long>(report.seed));
+  std::printf("result       %s\n", describe(report.outcome).c_str());
+  std::printf("episodes     %llu\n", static_cast<unsigned long long>(report.episodes));
+  std::printf("steps        %llu\n", static_cast<unsigned long long>(report.steps));
+  std::printf("backtracks   %lld\n", report.backtracks);
+  std::printf("wall time    %.3f s\n", report.wall_seconds);
+}
+
+RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progress, const StopToken& stop) {
+  RunnerOptions runner;
+  runner.seed = options.seed;
+  runner.max_episodes = options.max_episodes;
+  runner.record_curve = false;
+  runner.stop = &stop;
+  if (progress.enabled() && !options.quiet) {
+    runner.on_progress = [&progress](const LearnProgress& at) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%llu episodes, %llu steps, longest match %zu of %zu steps, %.1f s",
+                    static_cast<unsigned long long>(at.episodes), static_cast<unsigned long long>(at.steps),
+                    at.longest_matched, at.horizon, at.wall_seconds);
+      progress.show(line);
+    };
+  }
+  return runner;
+}
+
+int print_conformance(const std::string& environment, const std::string& demo_source, const ConformanceReport& report) {
+  std::cout << "conformance of " << environment << " (demo " << demo_source << "):\n" << report.text();
+  if (const ConformanceCheck* failure = report.first_failure()) {
+    std::cerr << "plots-run: environment error: check '" << failure->name << "' failed: " << failure->problem << "\n";
+    return kInternalError;
+  }
+  std::cout << "conforms: all " << report.checks.size() << " checks passed\n";
+  return kLearned;
+}
+
+JsonOptions json_options(const RunOptions& options) {
+  JsonOptions json;
+  json.one_line = options.json_line;
+  return json;
+}
+
+}  // namespace plots::cli
+
 int main(int argc, char** argv) {
-  return plots::cli::run_guarded("plots-run", [&] { return run(argc, argv); });
+  return plots::cli::run_guarded("plots-run", [&] { return plots::cli::run(argc, argv); });
 }

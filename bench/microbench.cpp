@@ -63,7 +63,7 @@ void time_learning(benchmark::State& state, const plots::EnvironmentFactory& mak
     options.max_episodes = kBudget;
     options.record_curve = false;
     plots::EpisodeRunner runner(make, demo, options);
-    auto agent = agent_entry.make({});
+    auto agent = agent_entry.make_default();
     const plots::LearnResult result = runner.learn(*agent, agent_entry.name);
     episodes += result.episodes;
     steps += result.steps;

@@ -27,17 +27,14 @@ foreach(dir IN LISTS plots_test_dirs)
   add_executable(${target} ${sources} $<TARGET_OBJECTS:plots_catch_main>)
   plots_warnings(${target})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${target} PRIVATE plots::plots Catch2::Catch2 nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PRIVATE plots::plots plots::continuous Catch2::Catch2 nlohmann_json::nlohmann_json)
   target_compile_definitions(${target} PRIVATE
     PLOTS_RUN_PATH="$<TARGET_FILE:plots-run>"
     PLOTS_DEMOS_PATH="$<TARGET_FILE:plots-demos>"
+    PLOTS_BENCH_PATH="$<TARGET_FILE:plots-bench>"
     PLOTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PLOTS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  add_dependencies(${target} plots-run plots-demos)
-  if(TARGET plots-bench)
-    target_compile_definitions(${target} PRIVATE PLOTS_BENCH_PATH="$<TARGET_FILE:plots-bench>")
-    add_dependencies(${target} plots-bench)
-  endif()
+  add_dependencies(${target} plots-run plots-demos plots-bench)
   catch_discover_tests(${target} TEST_PREFIX "${relative}: " PROPERTIES TIMEOUT 300)
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)

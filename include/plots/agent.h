@@ -1,4 +1,4 @@
-// The learner interface. An agent proposes the action for the current step
+// The agent interface. An agent proposes the action for the current step
 // and hears whether it reproduced the demonstrated observation. It never
 // sees the demonstrator's actions (the demonstration holds none) and it
 // never holds an environment: the EpisodeRunner resets and steps, and counts
@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,12 +60,16 @@ class Agent {
   virtual AgentStats stats() const { return {}; }
 };
 
-// Options a user can set on any agent from the command line. Agents ignore
-// the ones that do not concern them.
-struct AgentConfig {
-  // Active hypotheses for hypothesis-tracking agents (PLOTS-Sketch's N1);
-  // 0 means the agent's documented default.
-  int hypotheses = 0;
+// What an agent needs from a demonstration beyond its observations, declared
+// by its registry entry so that tools can tell "not applicable" from an
+// error before running anything.
+struct AgentNeeds {
+  bool sketch = false;
+  bool alignment = false;
+
+  // Why an agent with these needs cannot learn a demo with `structure`
+  // ("DEMO has no sketch"), or nullopt when it can.
+  std::optional<std::string> unmet(const SketchAnnotation& structure, const std::string& demo_source) const;
 };
 
 }  // namespace plots

@@ -46,6 +46,10 @@ struct Demonstration {
   // in error messages.
   std::string source = "<memory>";
 
+  // SHA-256 (hex) of the bytes it was parsed from; empty for a demonstration
+  // made in memory. See demonstration_sha256().
+  std::string content_sha256;
+
   std::size_t horizon() const { return observations.empty() ? 0 : observations.size() - 1; }
   const std::optional<std::vector<std::string>>& sketch() const { return structure.sketch; }
   const std::optional<std::vector<std::size_t>>& alignment() const { return structure.alignment; }
@@ -68,6 +72,11 @@ std::string demonstration_to_json(const Demonstration& demo);
 // renamed into place) so a failed write never destroys an existing demo.
 void save_demonstration(const Demonstration& demo, const std::string& path);
 
+// The content hash results and plan files record: the SHA-256 of the file
+// the demo was read from (what `sha256sum FILE` prints), or for a demo made
+// in memory, of demonstration_to_json(demo) (what saving it would write).
+std::string demonstration_sha256(const Demonstration& demo);
+
 // Throws InputError unless `demo` fits `environment`: every observation has
 // the environment's observation_size() and observations[0] equals reset().
 void check_fits(const Demonstration& demo, Environment& environment);
@@ -76,5 +85,55 @@ void check_fits(const Demonstration& demo, Environment& environment);
 // are used here only; the result holds observations alone.
 Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
                                    const std::vector<Action>& expert_plan, SketchAnnotation structure);
+
+// One labelled block of an expert plan: a subtask and its actions (of
+// either kind of environment).
+template <class ActionType>
+struct BasicExpertBlock {
+  std::string label;
+  std::vector<ActionType> actions;
+};
+using ExpertBlock = BasicExpertBlock<Action>;
+
+// Records a demonstration from labelled blocks, which gives the sketch (the
+// labels) and the alignment (where each block starts) with the
+// observations. Throws InputError for an empty block or label.
+Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
+                                   const std::vector<ExpertBlock>& blocks);
+
+// The plan that `blocks` spell, with their labels as the sketch and their
+// starts as the alignment in `structure`. Throws InputError naming `who` for
+// an empty block or label.
+template <class ActionType>
+std::vector<ActionType> concatenate_blocks(const std::vector<BasicExpertBlock<ActionType>>& blocks,
+                                           SketchAnnotation& structure, const std::string& who);
+
+// The 0-based steps whose observation equals the one before: an observer
+// cannot tell from the demonstration what such a step did, so any action
+// that leaves the observation unchanged reproduces it (plots-demos --write
+// warns about them).
+std::vector<std::size_t> unchanged_observation_steps(const Demonstration& demo);
+
+// --- implementation ---
+
+// Throws InputError naming `who` and block `index` for an empty label or block.
+void check_expert_block(const std::string& label, std::size_t actions, std::size_t index, const std::string& who);
+
+template <class ActionType>
+std::vector<ActionType> concatenate_blocks(const std::vector<BasicExpertBlock<ActionType>>& blocks,
+                                           SketchAnnotation& structure, const std::string& who) {
+  std::vector<ActionType> plan;
+  std::vector<std::string> sketch;
+  std::vector<std::size_t> alignment;
+  for (std::size_t j = 0; j < blocks.size(); ++j) {
+    check_expert_block(blocks[j].label, blocks[j].actions.size(), j, who);
+    sketch.push_back(blocks[j].label);
+    alignment.push_back(plan.size());
+    plan.insert(plan.end(), blocks[j].actions.begin(), blocks[j].actions.end());
+  }
+  structure.sketch = std::move(sketch);
+  structure.alignment = std::move(alignment);
+  return plan;
+}
 
 }  // namespace plots

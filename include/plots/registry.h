@@ -1,75 +1,180 @@
-// Environments and agents by name. Every tool (plots-run, plots-bench, the
-// conformance tests) reads the registry, so adding a domain or an agent
-// never means editing a central switch: a component registers itself (see
-// plots_add_registrar in the top-level CMakeLists.txt), and users can add
-// their own entries to a Registry of their own.
+// Environments and agents by name. Every tool (plots-run, plots-bench,
+// plots-demos, the conformance tests) reads a Registry, so adding a domain or
+// an agent never means editing a central switch: a component registers
+// itself (plots_add_registrar in the top-level CMakeLists.txt), a plugin
+// registers its own entries (plots/plugin.h), and a user can fill a Registry
+// of their own.
+//
+// Entries describe themselves with metadata instead of being recognised by
+// name: an environment says whether it is a test fixture, where the paper's
+// Table 1 has a row for it, which parameters it takes; an agent says what it
+// needs from a demonstration (a sketch, an alignment) and which parameters it
+// takes. A user chooses an entry by a spec string, `NAME` or
+// `NAME(key=value,...)` (plots/parameters.h).
+//
+// The registry itself holds the discrete environments and agents. Other
+// kinds of entries live in sections that their own module adds (the
+// continuous module's is plots/continuous/registry.h); the core knows of a
+// section only its kind, and keeps environment and agent names unique across
+// every kind.
 #pragma once
 
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "plots/agent.h"
-#include "plots/continuous/demonstration.h"
-#include "plots/continuous/environment.h"
-#include "plots/continuous/learner.h"
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/parameters.h"
 
 namespace plots {
+
+// One cell of the paper's Table 1 (Mu, Goel, Brunskill, AAMAS 2019): average
+// episodes until the procedure is learned. `at_least` marks "30,000+": not
+// learned within the paper's budget, so the figure is a lower bound.
+struct PaperFigure {
+  double episodes = 0;
+  bool at_least = false;
+};
+
+// An environment's row of Table 1: its position (1 = the first row) and the
+// figure for each agent, by registered agent name.
+struct PaperTableRow {
+  int row = 0;
+  std::map<std::string, PaperFigure> episodes;
+};
+
+// What a parameterised environment builds for one choice of its parameters.
+struct ConfiguredEnvironment {
+  EnvironmentFactory make;
+  // Records the demonstration from the domain's expert plan for these
+  // parameters; empty when the domain has no expert plan.
+  std::function<Demonstration()> record_demo;
+};
 
 struct EnvironmentEntry {
   std::string name;
   std::string description;
+  // Builds the environment with its parameters' defaults. May be left empty
+  // for an entry with `configure`: Registry::add fills it from the defaults.
   EnvironmentFactory make;
-  // The committed demonstration, relative to the data directory's demos/
-  // folder (e.g. "island.json").
+  // The committed demonstration for the defaults: an absolute path, or a
+  // path relative to the data directory's demos/ folder ("island.json").
+  // Empty when there is none.
   std::string demo_file;
   // Regenerates that demonstration from the domain's expert plan. The expert
-  // plan never leaves the domain: only observations come out.
+  // plan never leaves the domain: only observations come out. Empty when the
+  // domain has no expert plan; filled from `configure` like `make`.
   std::function<Demonstration()> record_demo;
+
+  // A synthetic or test environment: left out of default benchmarks.
+  bool is_fixture = false;
+  // The paper's Table 1 row, for environments the paper reports.
+  std::optional<PaperTableRow> table1;
+
+  // Parameters NAME(key=value,...) may set; empty when it takes none.
+  ParameterSpecs parameters;
+  // Required when `parameters` is not empty: the environment and its expert
+  // demonstration for every parameter's value. May throw InputError for a
+  // combination of values it refuses.
+  std::function<ConfiguredEnvironment(const Parameters&)> configure;
 };
 
-using AgentFactory = std::function<std::unique_ptr<Agent>(const AgentConfig&)>;
+// Builds an agent. `parameters` holds every parameter the entry declares.
+using AgentFactory = std::function<std::unique_ptr<Agent>(const Parameters& parameters)>;
 
 struct AgentEntry {
   std::string name;
   std::string description;
   AgentFactory make;
+  ParameterSpecs parameters;
+  // What it needs from the demonstration; a benchmark reports the pair "not
+  // applicable" when the demo lacks it, without running.
+  AgentNeeds needs;
+  // The agent's column in the paper's Table 1 (1 = the first), if any: the
+  // order benchmarks list agents in.
+  std::optional<int> table1_column;
+
+  // The agent with every parameter at its default.
+  std::unique_ptr<Agent> make_default() const { return make(default_parameters(parameters)); }
 };
 
-// Continuous environments and learners (src/continuous/) have entries of
-// their own, listed by their own names, so that tools and the discrete
-// conformance suite iterating environment_names() see only discrete ones.
-// An environment name is unique across both kinds.
-struct ContinuousEnvironmentEntry {
+// An environment chosen by a spec: the entry's name, every parameter's
+// value, and what a run needs for them.
+struct EnvironmentChoice {
   std::string name;
-  std::string description;
-  ContinuousEnvironmentFactory make;
-  std::string demo_file;  // relative to the data directory's demos/ folder
-  std::function<ContinuousDemonstration()> record_demo;
+  Parameters parameters;
+  EnvironmentFactory make;
+  // The committed demonstration when no parameter was given; otherwise the
+  // one recorded from the expert plan for these parameters.
+  std::function<Demonstration()> demo;
+
+  // The canonical spec, NAME(key=value,...) with the given parameters.
+  std::string spec() const { return parameters.spec(name); }
 };
 
-using ContinuousLearnerFactory = std::function<std::unique_ptr<ContinuousLearner>(const ContinuousLearnerConfig&)>;
-
-struct ContinuousLearnerEntry {
+// An agent chosen by a spec.
+struct AgentChoice {
   std::string name;
-  std::string description;
-  ContinuousLearnerFactory make;
+  Parameters parameters;
+  AgentFactory make_with;
+  AgentNeeds needs;
+
+  std::unique_ptr<Agent> make() const { return make_with(parameters); }
+  std::string spec() const { return parameters.spec(name); }
+};
+
+class Registry;
+
+// Entries of another kind than the registry's own (discrete) ones, owned by
+// the module that defines that kind. A section claims its names through the
+// owning registry, so names stay unique across kinds.
+class RegistrySection {
+ public:
+  virtual ~RegistrySection() = default;
+
+  // The kind of entries it holds, e.g. "continuous": one section per kind.
+  virtual std::string kind() const = 0;
+
+  // A deep copy, so that copying a Registry copies its sections.
+  virtual std::unique_ptr<RegistrySection> clone() const = 0;
+
+ protected:
+  // The registry the section belongs to (set when it is added).
+  Registry& registry() const;
+
+ private:
+  friend class Registry;
+  Registry* registry_ = nullptr;
 };
 
 class Registry {
  public:
-  // Everything shipped with plots.
+  // The registry's own entries are of this kind.
+  static constexpr const char* kDiscrete = "discrete";
+
+  Registry() = default;
+  Registry(const Registry& other);
+  Registry(Registry&& other) noexcept;
+  Registry& operator=(const Registry& other);
+  Registry& operator=(Registry&& other) noexcept;
+  ~Registry() = default;
+
+  // Everything the core library ships (its agents and discrete domains),
+  // built once on first use.
   static const Registry& builtin();
 
-  // Throws Error on a duplicate name.
+  // Throw Error on a missing factory, an entry with parameters but no
+  // `configure`, or a name already taken by an entry of any kind.
   void add(EnvironmentEntry entry);
   void add(AgentEntry entry);
 
-  // Throw InputError listing the valid names when `name` is unknown.
+  // Throw InputError listing the registered names (of every kind) when
+  // `name` is unknown.
   const EnvironmentEntry& environment(const std::string& name) const;
   const AgentEntry& agent(const std::string& name) const;
 
@@ -79,29 +184,55 @@ class Registry {
   // The committed demo of a registered environment, loaded and checked.
   Demonstration default_demo(const std::string& environment_name) const;
 
-  // --- continuous environments and learners ---
-  // Throws Error on a duplicate name (an environment name may not be taken
-  // by a discrete environment either).
-  void add(ContinuousEnvironmentEntry entry);
-  void add(ContinuousLearnerEntry entry);
+  // The environment a spec NAME or NAME(key=value,...) chooses. Throws
+  // InputError for an unknown name, a bad key or value, or parameters given
+  // to an environment that takes none.
+  EnvironmentChoice choose_environment(const std::string& spec) const;
 
-  bool has_continuous_environment(const std::string& name) const;
+  // The agent a spec chooses; `extra` adds arguments from elsewhere (a
+  // command-line flag such as --hypotheses), which may not repeat the spec's.
+  // Throws InputError naming the agent and its valid parameters for a key it
+  // does not take.
+  AgentChoice choose_agent(const std::string& spec,
+                           const std::vector<std::pair<std::string, std::string>>& extra = {}) const;
 
-  // Throw InputError listing the valid names when `name` is unknown.
-  const ContinuousEnvironmentEntry& continuous_environment(const std::string& name) const;
-  const ContinuousLearnerEntry& continuous_learner(const std::string& name) const;
+  // --- names across kinds, and sections ---
+  // The kind of the environment or agent registered as `name`, if any.
+  std::optional<std::string> environment_kind(const std::string& name) const;
+  std::optional<std::string> agent_kind(const std::string& name) const;
+  // Registered names of one kind, sorted.
+  std::vector<std::string> environment_names_of_kind(const std::string& kind) const;
+  std::vector<std::string> agent_names_of_kind(const std::string& kind) const;
+  // "registered environments: a, b; continuous environments: c": what an
+  // unknown-name error lists.
+  std::string list_environments() const;
+  std::string list_agents() const;
 
-  std::vector<std::string> continuous_environment_names() const;  // sorted
-  std::vector<std::string> continuous_learner_names() const;      // sorted
+  // Throws Error if `name` is taken by an environment (agent) of any kind;
+  // otherwise records it as one of `kind`. Sections call these from their
+  // own add().
+  void claim_environment_name(const std::string& name, const std::string& kind);
+  void claim_agent_name(const std::string& name, const std::string& kind);
 
-  // The committed demo of a registered continuous environment, loaded and checked.
-  ContinuousDemonstration default_continuous_demo(const std::string& environment_name) const;
+  // The section of `kind`, or null.
+  RegistrySection* section(const std::string& kind);
+  const RegistrySection* section(const std::string& kind) const;
+  // Adds a section; throws Error if one of its kind is already there.
+  RegistrySection& add_section(std::unique_ptr<RegistrySection> section);
 
  private:
+  void adopt_sections();
+
   std::map<std::string, EnvironmentEntry> environments_;
   std::map<std::string, AgentEntry> agents_;
-  std::map<std::string, ContinuousEnvironmentEntry> continuous_environments_;
-  std::map<std::string, ContinuousLearnerEntry> continuous_learners_;
+  std::map<std::string, std::string> environment_kinds_;  // every name, of every kind
+  std::map<std::string, std::string> agent_kinds_;
+  std::map<std::string, std::unique_ptr<RegistrySection>> sections_;
 };
+
+// Adds the core library's entries to `registry`: the generated list of every
+// component's registrar (plots_add_registrar). Registry::builtin() is a
+// registry with these.
+void add_builtin_entries(Registry& registry);
 
 }  // namespace plots

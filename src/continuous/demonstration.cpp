@@ -4,9 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/demonstration_json.h"
-#include "core/json_fields.h"
-#include "message_number.h"
+#include "detail/demonstration_json.h"
+#include "detail/json_fields.h"
+#include "detail/message_number.h"
+#include "detail/sha256.h"
 #include "plots/data_files.h"
 
 namespace plots {
@@ -67,6 +68,7 @@ ContinuousDemonstration parse_continuous_demonstration(const std::string& json_t
 
   ContinuousDemonstration demo;
   demo.source = source;
+  demo.content_sha256 = detail::sha256_hex(json_text);
   demo.environment = detail::expect_string(detail::require(document, "environment", source), source, "environment");
   demo.tolerance = detail::expect_number(detail::require(document, "tolerance", source), source, "tolerance");
   check_tolerance(demo.tolerance, detail::at(source, "tolerance"));
@@ -116,7 +118,11 @@ std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo
 
 void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path) {
   demo.validate();  // never write a file that would be refused on reading
-  detail::write_file_atomically(path, continuous_demonstration_to_json(demo));
+  write_text_file_atomically(path, continuous_demonstration_to_json(demo));
+}
+
+std::string continuous_demonstration_sha256(const ContinuousDemonstration& demo) {
+  return demo.content_sha256.empty() ? detail::sha256_hex(continuous_demonstration_to_json(demo)) : demo.content_sha256;
 }
 
 void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& environment) {
@@ -154,6 +160,16 @@ ContinuousDemonstration record_continuous_demonstration(const std::string& envir
   demo.structure = std::move(structure);
   demo.validate();
   return demo;
+}
+
+ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
+                                                        ContinuousEnvironment& environment,
+                                                        const std::vector<ContinuousExpertBlock>& blocks,
+                                                        double tolerance) {
+  SketchAnnotation structure;
+  const std::vector<ContinuousAction> plan =
+      concatenate_blocks(blocks, structure, "recording '" + environment_name + "'");
+  return record_continuous_demonstration(environment_name, environment, plan, tolerance, std::move(structure));
 }
 
 }  // namespace plots

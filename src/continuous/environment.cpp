@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "message_number.h"
+#include "detail/message_number.h"
 
 namespace plots {
 

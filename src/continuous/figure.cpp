@@ -1,19 +1,8 @@
 #include "plots/continuous/figure.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
-
-#include "core/demonstration_json.h"
-
-extern char** environ;
 
 namespace plots {
 
@@ -45,58 +34,6 @@ nlohmann::json shapes(const std::vector<SceneShape>& scene) {
   return array;
 }
 
-// Runs `argv` (argv[0] is looked up on PATH when it has no slash) and
-// returns its exit status, or -1 if it could not be started. With `quiet`
-// its output goes to /dev/null.
-int run_program(const std::vector<std::string>& argv, bool quiet) {
-  std::vector<char*> arguments;
-  for (const std::string& argument : argv) arguments.push_back(const_cast<char*>(argument.c_str()));
-  arguments.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (quiet) {
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  }
-  pid_t child = 0;
-  const int spawned = posix_spawnp(&child, arguments[0], &actions, nullptr, arguments.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return -1;
-  int status = 0;
-  if (waitpid(child, &status, 0) != child) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-bool has_matplotlib(const std::string& python) {
-  return run_program({python, "-c", "import matplotlib"}, true) == 0;
-}
-
-std::string choose_python() {
-  if (const char* chosen = std::getenv("PLOTS_PYTHON"); chosen && *chosen) {
-    if (!has_matplotlib(chosen)) {
-      throw InputError(std::string("--plot: PLOTS_PYTHON is '") + chosen +
-                       "', which cannot import matplotlib; install matplotlib for it or unset PLOTS_PYTHON");
-    }
-    return chosen;
-  }
-  // Debian's python3-matplotlib belongs to /usr/bin/python3; a `python3`
-  // earlier on PATH (pyenv, a venv) is often another interpreter without it.
-  for (const char* candidate : {"/usr/bin/python3", "python3"}) {
-    if (has_matplotlib(candidate)) return candidate;
-  }
-  throw InputError(
-      "--plot needs matplotlib, but neither /usr/bin/python3 nor the python3 on PATH can import it; install "
-      "python3-matplotlib (scripts/setup.sh does) or set PLOTS_PYTHON to an interpreter that has it");
-}
-
-std::string plot_script() {
-  for (const char* candidate : {PLOTS_SOURCE_PLOT_SCRIPT, PLOTS_INSTALL_PLOT_SCRIPT}) {
-    if (std::ifstream(candidate).good()) return candidate;
-  }
-  throw InputError(std::string("--plot: the drawing script is missing (looked for ") + PLOTS_SOURCE_PLOT_SCRIPT +
-                   " and " + PLOTS_INSTALL_PLOT_SCRIPT + ")");
-}
-
 }  // namespace
 
 std::string path_figure_json(const PathFigure& figure) {
@@ -111,25 +48,6 @@ std::string path_figure_json(const PathFigure& figure) {
   document["scene_start"] = shapes(figure.scene_start);
   document["scene_end"] = shapes(figure.scene_end);
   return document.dump(1);
-}
-
-void check_path_figure_tools() {
-  plot_script();
-  choose_python();
-}
-
-void draw_path_figure(const PathFigure& figure, const std::string& png_path) {
-  const std::string data = path_figure_json(figure);
-  const std::string script = plot_script();
-  const std::string python = choose_python();
-  const std::string data_path = png_path + ".data.json";
-  detail::write_file_atomically(data_path, data);
-  const int status = run_program({python, script, data_path, png_path}, false);
-  std::remove(data_path.c_str());
-  if (status != 0) {
-    throw InputError("--plot: " + python + " " + script + " failed (exit status " + std::to_string(status) +
-                     ") drawing " + png_path);
-  }
 }
 
 }  // namespace plots

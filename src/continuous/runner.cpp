@@ -1,10 +1,11 @@
 #include "plots/continuous/runner.h"
 
-#include <chrono>
 #include <cmath>
 #include <utility>
 
 #include <nlohmann/json.hpp>
+
+#include "detail/run_bookkeeping.h"
 
 namespace plots {
 
@@ -15,43 +16,33 @@ bool identical(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a.si
 
 }  // namespace
 
-std::string describe(ContinuousOutcome outcome) {
-  switch (outcome) {
-    case ContinuousOutcome::learned: return "learned";
-    case ContinuousOutcome::budget_exhausted: return "not learned within budget";
-    case ContinuousOutcome::gave_up: return "not learned: the learner gave up";
-  }
-  return "unknown";
-}
-
 // Everything the oracle needs lives in the runner's learn() call; the oracle
-// only refers to it, and exposes none of it but run_episode's reports, so a
-// learner cannot reach the environment or the demonstration through it.
+// only refers to it, and exposes none of it but run_episode's reports, so an
+// agent cannot reach the environment or the demonstration through it.
 struct EpisodeOracle::State {
   ContinuousEnvironment* environment = nullptr;
   const ContinuousDemonstration* demo = nullptr;
   ActionBounds bounds;
-  std::string learner_name;
+  std::string agent_name;
   std::uint64_t max_episodes = 0;
-  bool record_curve = true;
   ContinuousObservation initial;  // what reset() returns, every time
+  ContinuousLearnResult* result = nullptr;  // counts episodes and steps
+  detail::RunBookkeeping* bookkeeping = nullptr;
 
-  std::uint64_t episodes = 0;
-  std::uint64_t steps = 0;
   bool complete = false;
-  std::vector<std::uint32_t> matched_per_episode;
-  std::vector<std::uint64_t> episodes_per_step;
+  bool stopped = false;
   // The longest matched prefix any episode reached, with what it observed.
   std::vector<ContinuousAction> best_plan;
   std::vector<ContinuousObservation> best_observations;
   std::vector<double> best_distances;
 };
 
-std::uint64_t EpisodeOracle::episodes_used() const { return state_.episodes; }
+std::uint64_t EpisodeOracle::episodes_used() const { return state_.result->episodes; }
 
 std::uint64_t EpisodeOracle::episodes_remaining() const {
-  if (state_.complete) return 0;
-  return state_.max_episodes > state_.episodes ? state_.max_episodes - state_.episodes : 0;
+  if (state_.complete || state_.stopped) return 0;
+  const std::uint64_t used = state_.result->episodes;
+  return state_.max_episodes > used ? state_.max_episodes - used : 0;
 }
 
 std::size_t EpisodeOracle::horizon() const { return state_.demo->horizon(); }
@@ -59,11 +50,16 @@ std::size_t EpisodeOracle::horizon() const { return state_.demo->horizon(); }
 EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& actions) {
   State& state = state_;
   const ContinuousDemonstration& demo = *state.demo;
-  const std::string who = "learner '" + state.learner_name + "'";
+  ContinuousLearnResult& result = *state.result;
+  const std::string who = "agent '" + state.agent_name + "'";
   if (state.complete) {
     throw NoEpisodesLeft(who + " asked for an episode after the demonstration was already reproduced");
   }
-  if (state.episodes >= state.max_episodes) {
+  if (state.stopped || state.bookkeeping->stop_requested()) {
+    state.stopped = true;
+    throw NoEpisodesLeft(who + ": the run was asked to stop");
+  }
+  if (result.episodes >= state.max_episodes) {
     throw NoEpisodesLeft(who + ": the budget of " + std::to_string(state.max_episodes) + " episodes is spent");
   }
   if (actions.empty() || actions.size() > demo.horizon()) {
@@ -76,8 +72,8 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
   }
 
   const ContinuousObservation initial = state.environment->reset();
-  ++state.episodes;
-  ++state.episodes_per_step[actions.size() - 1];
+  ++result.episodes;
+  ++result.episodes_per_step[actions.size() - 1];
   if (!identical(initial, state.initial)) {
     throw EnvironmentContractError("environment '" + demo.environment +
                                    "': reset() returned a different observation than before; it must be bit-identical "
@@ -89,7 +85,7 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
   report.distances.reserve(actions.size());
   for (std::size_t t = 0; t < actions.size(); ++t) {
     ContinuousObservation next = state.environment->step(actions[t]);
-    ++state.steps;
+    ++result.steps;
     const double distance = (next - demo.observations[t + 1]).norm();
     report.observations.push_back(std::move(next));
     report.distances.push_back(distance);
@@ -99,7 +95,6 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
   report.complete = report.matched == demo.horizon();
   state.complete = report.complete;
 
-  if (state.record_curve) state.matched_per_episode.push_back(static_cast<std::uint32_t>(report.matched));
   if (report.matched > state.best_plan.size()) {
     state.best_plan.assign(actions.begin(), actions.begin() + static_cast<std::ptrdiff_t>(report.matched));
     state.best_observations.assign(report.observations.begin(),
@@ -107,18 +102,20 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
     state.best_distances.assign(report.distances.begin(),
                                 report.distances.begin() + static_cast<std::ptrdiff_t>(report.matched));
   }
+  state.bookkeeping->episode_ended(report.matched, state.best_plan.size());
   return report;
 }
 
 ContinuousEpisodeRunner::ContinuousEpisodeRunner(ContinuousEnvironmentFactory make_environment,
-                                                 ContinuousDemonstration demo, ContinuousRunnerOptions options)
-    : make_environment_(std::move(make_environment)), demo_(std::move(demo)), options_(options) {
+                                                 ContinuousDemonstration demo, RunnerOptions options)
+    : make_environment_(std::move(make_environment)), demo_(std::move(demo)), options_(std::move(options)) {
   if (!make_environment_) throw Error("ContinuousEpisodeRunner: no environment factory given");
   demo_.validate();
   auto probe = make_environment_();
   check_action_bounds(probe->action_bounds(), "environment '" + demo_.environment + "'");
   check_fits(demo_, *probe);
   initial_observation_ = probe->reset();
+  demo_sha256_ = continuous_demonstration_sha256(demo_);
 }
 
 namespace {
@@ -146,8 +143,10 @@ void verify_on_fresh_instance(const ContinuousEnvironmentFactory& make_environme
 
 }  // namespace
 
-ContinuousLearnResult ContinuousEpisodeRunner::learn(ContinuousLearner& learner, const std::string& learner_name) {
-  const auto started = std::chrono::steady_clock::now();
+ContinuousLearnResult ContinuousEpisodeRunner::learn(ContinuousAgent& agent, const std::string& agent_name) {
+  ContinuousLearnResult result;
+  detail::RunBookkeeping bookkeeping(result, options_, demo_.environment, agent_name, demo_.horizon(), demo_.source,
+                                     demo_sha256_);
   auto environment = make_environment_();
 
   ContinuousTask task;
@@ -159,55 +158,47 @@ ContinuousLearnResult ContinuousEpisodeRunner::learn(ContinuousLearner& learner,
   task.tolerance = demo_.tolerance;
   task.structure = demo_.structure;
   task.demo_source = demo_.source;
-  learner.start(task);
+  agent.start(task);
+
+  result.tolerance = demo_.tolerance;
+  result.action_names = task.action_names;
+  result.episodes_per_step.assign(demo_.horizon(), 0);
 
   EpisodeOracle::State state;
   state.environment = environment.get();
   state.demo = &demo_;
   state.bounds = task.bounds;
-  state.learner_name = learner_name;
+  state.agent_name = agent_name;
   state.max_episodes = options_.max_episodes;
-  state.record_curve = options_.record_curve;
   state.initial = initial_observation_;
-  state.episodes_per_step.assign(demo_.horizon(), 0);
+  state.result = &result;
+  state.bookkeeping = &bookkeeping;
   EpisodeOracle oracle(state);
 
   Rng rng = make_rng(options_.seed, kAgentStream);
   try {
-    learner.search(oracle, rng);
+    agent.search(oracle, rng);
   } catch (const NoEpisodesLeft&) {
-    // The budget ran out (or the learner asked again after success); the
-    // outcome below says which.
+    // The budget ran out, the run was stopped, or the agent asked again
+    // after success; the outcome below says which.
   }
 
-  ContinuousLearnResult result;
-  result.environment = demo_.environment;
-  result.agent = learner_name;
-  result.seed = options_.seed;
-  result.horizon = demo_.horizon();
-  result.tolerance = demo_.tolerance;
-  result.action_names = task.action_names;
   result.plan = state.best_plan;
   result.observations.push_back(initial_observation_);
   result.observations.insert(result.observations.end(), state.best_observations.begin(), state.best_observations.end());
   result.distances = state.best_distances;
-  result.episodes = state.episodes;
-  result.steps = state.steps;
-  result.matched_per_episode = std::move(state.matched_per_episode);
-  result.episodes_per_step = std::move(state.episodes_per_step);
 
   if (state.complete) {
     verify_on_fresh_instance(make_environment_, demo_, result.plan, result.observations);
-    result.outcome = ContinuousOutcome::learned;
-  } else if (state.episodes >= options_.max_episodes) {
-    result.outcome = ContinuousOutcome::budget_exhausted;
+    result.outcome = Outcome::learned;
+  } else if (state.stopped) {
+    result.outcome = Outcome::stopped;
+  } else if (result.episodes >= options_.max_episodes) {
+    result.outcome = Outcome::budget_exhausted;
   } else {
-    result.outcome = ContinuousOutcome::gave_up;
+    result.outcome = Outcome::gave_up;
   }
-
-  result.agent_stats = learner.stats();
-  if (auto it = result.agent_stats.find("backtracks"); it != result.agent_stats.end()) result.backtracks = it->second;
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  bookkeeping.finish(agent.stats(), result.plan.size());
   return result;
 }
 
@@ -221,28 +212,16 @@ nlohmann::json vectors(const std::vector<Eigen::VectorXd>& values) {
 
 }  // namespace
 
-std::string to_json(const ContinuousLearnResult& result, bool with_curve) {
-  nlohmann::json document;
-  document["environment"] = result.environment;
-  document["agent"] = result.agent;
-  document["seed"] = result.seed;
-  document["outcome"] = describe(result.outcome);
-  document["learned"] = result.learned();
-  document["horizon"] = result.horizon;
+std::string to_json(const ContinuousLearnResult& result, JsonOptions options) {
+  nlohmann::json document = detail::run_report_json(result, options);
   document["tolerance"] = result.tolerance;
   document["action_names"] = result.action_names;
   document["plan"] = vectors(result.plan);
   document["plan_length"] = result.plan.size();
   document["observations"] = vectors(result.observations);
   document["distances"] = result.distances;
-  document["episodes"] = result.episodes;
-  document["steps"] = result.steps;
   document["episodes_per_step"] = result.episodes_per_step;
-  document["backtracks"] = result.backtracks;
-  document["agent_stats"] = result.agent_stats;
-  document["wall_seconds"] = result.wall_seconds;
-  if (with_curve) document["matched_per_episode"] = result.matched_per_episode;
-  return document.dump(2);
+  return detail::dump(document, options);
 }
 
 }  // namespace plots

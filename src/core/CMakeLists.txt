@@ -1,11 +1,16 @@
 target_sources(plots PRIVATE
+  agent.cpp
+  conformance.cpp
   data_files.cpp
   demonstration.cpp
   environment.cpp
   episode_runner.cpp
-  json_fields.cpp
+  parameters.cpp
+  plan_file.cpp
   plan_search.cpp
-  registry.cpp)
+  plugin.cpp
+  registry.cpp
+  run_report.cpp)
 
 # Each subfolder (agents/, baselines/, ...) adds its own sources and registrars.
 file(GLOB plots_core_parts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

@@ -1,5 +1,9 @@
 #include "plots/data_files.h"
 
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -9,24 +13,81 @@
 
 namespace plots {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// The folder of the file that holds this code: the shared library, or the
+// program for a static build.
+fs::path code_directory() {
+#if PLOTS_SHARED_LIBS
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&code_directory), &info) != 0 && info.dli_fname && *info.dli_fname) {
+    std::error_code error;
+    const fs::path file = fs::weakly_canonical(fs::path(info.dli_fname), error);
+    if (!error) return file.parent_path();
+  }
+#endif
+  std::error_code error;
+  const fs::path program = fs::read_symlink("/proc/self/exe", error);
+  return error ? fs::path() : program.parent_path();
+}
+
+bool inside(const fs::path& path, const fs::path& folder) {
+  std::error_code error;
+  const fs::path relative = fs::relative(path, fs::weakly_canonical(folder, error), error);
+  return !error && !relative.empty() && *relative.begin() != "..";
+}
+
+// share/plots/<what> beside the installed code, or the source tree's
+// <source_folder> while the code runs from the build tree. `searched`
+// collects what was looked at, for the error message.
+std::string find_installed_or_source(const std::string& what, const std::string& source_folder, std::string& searched) {
+  const fs::path code = code_directory();
+  if (!code.empty()) {
+    const fs::path installed = (code / PLOTS_CODE_TO_SHARE / what).lexically_normal();
+    if (fs::is_directory(installed)) return installed.string();
+    searched += " '" + installed.string() + "'";
+    if (inside(code, PLOTS_BUILD_DIR)) {
+      const fs::path source = fs::path(PLOTS_SOURCE_DIR) / source_folder;
+      if (fs::is_directory(source)) return source.string();
+      searched += " '" + source.string() + "'";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 std::string data_directory() {
-  namespace fs = std::filesystem;
-  std::string searched;
   if (const char* from_environment = std::getenv("PLOTS_DATA_DIR"); from_environment && *from_environment) {
     if (fs::is_directory(from_environment)) return from_environment;
     throw InputError(std::string("PLOTS_DATA_DIR is set to '") + from_environment + "', which is not a directory");
   }
-  // Compile-time locations, set by CMake: the source tree (for builds that
-  // are run in place) and the install prefix.
-  for (const char* candidate : {PLOTS_SOURCE_DATA_DIR, PLOTS_INSTALL_DATA_DIR}) {
-    if (fs::is_directory(candidate)) return candidate;
-    searched += std::string(" '") + candidate + "'";
-  }
+  std::string searched;
+  std::string found = find_installed_or_source("data", "data", searched);
+  if (!found.empty()) return found;
   throw InputError("cannot find the plots data directory; searched" + searched +
                    "; set PLOTS_DATA_DIR to the folder holding demos/");
 }
 
 std::string data_path(const std::string& relative) { return data_directory() + "/" + relative; }
+
+std::string demo_path(const std::string& demo_file) {
+  if (fs::path(demo_file).is_absolute()) return demo_file;
+  return data_path("demos/" + demo_file);
+}
+
+std::string scripts_directory() {
+  if (const char* from_environment = std::getenv("PLOTS_SCRIPTS_DIR"); from_environment && *from_environment) {
+    if (fs::is_directory(from_environment)) return from_environment;
+    throw InputError(std::string("PLOTS_SCRIPTS_DIR is set to '") + from_environment + "', which is not a directory");
+  }
+  std::string searched;
+  std::string found = find_installed_or_source("scripts", "scripts", searched);
+  if (!found.empty()) return found;
+  throw InputError("cannot find the plots scripts folder; searched" + searched);
+}
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -35,6 +96,27 @@ std::string read_text_file(const std::string& path) {
   text << in.rdbuf();
   if (in.bad()) throw InputError(path + ": reading failed");
   return text.str();
+}
+
+void write_text_file_atomically(const std::string& path, const std::string& text) {
+  // In the same folder, so the rename cannot cross file systems; with the
+  // process id, so two writers never share a temporary.
+  const std::string temporary = path + ".tmp." + std::to_string(static_cast<long long>(getpid()));
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot open '" + temporary + "' for writing");
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(temporary.c_str());
+      throw InputError(path + ": writing '" + temporary + "' failed");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw InputError(path + ": cannot move the new file into place");
+  }
 }
 
 }  // namespace plots

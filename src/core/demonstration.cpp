@@ -1,12 +1,10 @@
 #include "plots/demonstration.h"
 
-#include <cstdio>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
-#include "demonstration_json.h"
-#include "json_fields.h"
+#include "detail/demonstration_json.h"
+#include "detail/json_fields.h"
+#include "detail/sha256.h"
 #include "plots/data_files.h"
 
 namespace plots {
@@ -79,21 +77,6 @@ std::string sketch_annotation_lines(const SketchAnnotation& structure) {
   return text;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot open '" + temporary + "' for writing");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path + ": writing '" + temporary + "' failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError(path + ": cannot move the new file into place");
-  }
-}
-
 }  // namespace detail
 
 Demonstration parse_demonstration(const std::string& json_text, const std::string& source) {
@@ -102,6 +85,7 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
 
   Demonstration demo;
   demo.source = source;
+  demo.content_sha256 = detail::sha256_hex(json_text);
   demo.environment = detail::expect_string(detail::require(document, "environment", source), source, "environment");
 
   const nlohmann::json& observations = detail::require(document, "observations", source);
@@ -154,7 +138,11 @@ std::string demonstration_to_json(const Demonstration& demo) {
 }
 
 void save_demonstration(const Demonstration& demo, const std::string& path) {
-  detail::write_file_atomically(path, demonstration_to_json(demo));
+  write_text_file_atomically(path, demonstration_to_json(demo));
+}
+
+std::string demonstration_sha256(const Demonstration& demo) {
+  return demo.content_sha256.empty() ? detail::sha256_hex(demonstration_to_json(demo)) : demo.content_sha256;
 }
 
 void check_fits(const Demonstration& demo, Environment& environment) {
@@ -182,6 +170,27 @@ Demonstration record_demonstration(const std::string& environment_name, Environm
   demo.structure = std::move(structure);
   demo.structure.validate(demo.horizon(), demo.source);
   return demo;
+}
+
+void check_expert_block(const std::string& label, std::size_t actions, std::size_t index, const std::string& who) {
+  const std::string block = who + ": expert block " + std::to_string(index);
+  if (label.empty()) throw InputError(block + " has an empty label");
+  if (actions == 0) throw InputError(block + " ('" + label + "') has no actions; every sketch element needs one");
+}
+
+Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
+                                   const std::vector<ExpertBlock>& blocks) {
+  SketchAnnotation structure;
+  const std::vector<Action> plan = concatenate_blocks(blocks, structure, "recording '" + environment_name + "'");
+  return record_demonstration(environment_name, environment, plan, std::move(structure));
+}
+
+std::vector<std::size_t> unchanged_observation_steps(const Demonstration& demo) {
+  std::vector<std::size_t> steps;
+  for (std::size_t t = 0; t + 1 < demo.observations.size(); ++t) {
+    if (demo.observations[t + 1] == demo.observations[t]) steps.push_back(t);
+  }
+  return steps;
 }
 
 }  // namespace plots

@@ -1,26 +1,17 @@
 #include "plots/episode_runner.h"
 
-#include <chrono>
 #include <utility>
 
-#include <nlohmann/json.hpp>
+#include "detail/run_bookkeeping.h"
 
 namespace plots {
 
-std::string describe(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::learned: return "learned";
-    case Outcome::budget_exhausted: return "not learned within budget";
-    case Outcome::no_plan_exists: return "no plan reproduces this demonstration";
-  }
-  return "unknown";
-}
-
 EpisodeRunner::EpisodeRunner(EnvironmentFactory make_environment, Demonstration demo, RunnerOptions options)
-    : make_environment_(std::move(make_environment)), demo_(std::move(demo)), options_(options) {
+    : make_environment_(std::move(make_environment)), demo_(std::move(demo)), options_(std::move(options)) {
   if (!make_environment_) throw Error("EpisodeRunner: no environment factory given");
   auto probe = make_environment_();
   check_fits(demo_, *probe);
+  demo_sha256_ = demonstration_sha256(demo_);
 }
 
 namespace {
@@ -48,8 +39,10 @@ void verify_on_fresh_instance(const EnvironmentFactory& make_environment, const 
 }  // namespace
 
 LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
-  const auto started = std::chrono::steady_clock::now();
   const std::size_t horizon = demo_.horizon();
+  LearnResult result;
+  detail::RunBookkeeping bookkeeping(result, options_, demo_.environment, agent_name, horizon, demo_.source,
+                                     demo_sha256_);
   auto environment = make_environment_();
 
   Task task;
@@ -60,18 +53,16 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
   task.demo_source = demo_.source;
   agent.start(task);
 
-  LearnResult result;
-  result.environment = demo_.environment;
-  result.agent = agent_name;
-  result.seed = options_.seed;
-  result.horizon = horizon;
-
   Rng rng = make_rng(options_.seed, kAgentStream);
   std::vector<Action> episode_actions;
   episode_actions.reserve(horizon);
   bool finished = false;
 
   while (!finished && result.episodes < options_.max_episodes) {
+    if (bookkeeping.stop_requested()) {
+      result.outcome = Outcome::stopped;
+      break;
+    }
     if (!agent.begin_episode()) {
       result.outcome = Outcome::no_plan_exists;
       break;
@@ -90,8 +81,8 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
       if (!matched) break;
       episode_actions.push_back(action);
     }
-    if (options_.record_curve) result.matched_per_episode.push_back(static_cast<std::uint32_t>(episode_actions.size()));
     if (episode_actions.size() > result.plan.size()) result.plan = episode_actions;
+    bookkeeping.episode_ended(episode_actions.size(), result.plan.size());
     if (step == horizon) {
       verify_on_fresh_instance(make_environment_, demo_, result.plan);
       result.outcome = Outcome::learned;
@@ -99,31 +90,19 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
     }
   }
 
-  for (Action a : result.plan) result.plan_names.push_back(environment->action_name(a));
-  result.agent_stats = agent.stats();
-  if (auto it = result.agent_stats.find("backtracks"); it != result.agent_stats.end()) result.backtracks = it->second;
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.action_names = task.action_names;
+  for (Action a : result.plan) result.plan_names.push_back(task.action_names[static_cast<std::size_t>(a)]);
+  bookkeeping.finish(agent.stats(), result.plan.size());
   return result;
 }
 
-std::string to_json(const LearnResult& result, bool with_curve) {
-  nlohmann::json document;
-  document["environment"] = result.environment;
-  document["agent"] = result.agent;
-  document["seed"] = result.seed;
-  document["outcome"] = describe(result.outcome);
-  document["learned"] = result.learned();
-  document["horizon"] = result.horizon;
+std::string to_json(const LearnResult& result, JsonOptions options) {
+  nlohmann::json document = detail::run_report_json(result, options);
+  document["action_names"] = result.action_names;
   document["plan"] = result.plan;
   document["plan_names"] = result.plan_names;
   document["plan_length"] = result.plan.size();
-  document["episodes"] = result.episodes;
-  document["steps"] = result.steps;
-  document["backtracks"] = result.backtracks;
-  document["agent_stats"] = result.agent_stats;
-  document["wall_seconds"] = result.wall_seconds;
-  if (with_curve) document["matched_per_episode"] = result.matched_per_episode;
-  return document.dump(2);
+  return detail::dump(document, options);
 }
 
 }  // namespace plots

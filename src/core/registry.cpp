@@ -1,5 +1,7 @@
 #include "plots/registry.h"
 
+#include <algorithm>
+
 #include "plots/data_files.h"
 
 namespace plots {
@@ -16,113 +18,242 @@ std::vector<std::string> sorted_names(const Map& entries) {
 std::string joined(const std::vector<std::string>& names) {
   std::string text;
   for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text.empty() ? "(none)" : text;
+}
+
+std::vector<std::string> names_of_kind(const std::map<std::string, std::string>& kinds, const std::string& kind) {
+  std::vector<std::string> names;
+  for (const auto& [name, its_kind] : kinds) {
+    if (its_kind == kind) names.push_back(name);
+  }
+  return names;
+}
+
+// "registered environments: a, b; continuous environments: c".
+std::string listing(const std::map<std::string, std::string>& kinds, const std::string& noun) {
+  std::string text = "registered " + noun + ": " + joined(names_of_kind(kinds, Registry::kDiscrete));
+  std::vector<std::string> other_kinds;
+  for (const auto& [name, kind] : kinds) {
+    if (kind != Registry::kDiscrete && std::find(other_kinds.begin(), other_kinds.end(), kind) == other_kinds.end()) {
+      other_kinds.push_back(kind);
+    }
+  }
+  std::sort(other_kinds.begin(), other_kinds.end());
+  for (const std::string& kind : other_kinds) text += "; " + kind + " " + noun + ": " + joined(names_of_kind(kinds, kind));
   return text;
+}
+
+void claim(std::map<std::string, std::string>& kinds, const std::string& name, const std::string& kind,
+           const std::string& noun) {
+  auto [it, fresh] = kinds.emplace(name, kind);
+  if (fresh) return;
+  if (it->second == kind) throw Error("registry: " + kind + " " + noun + " '" + name + "' is registered twice");
+  throw Error("registry: " + kind + " " + noun + " '" + name + "' is already registered as a " + it->second + " " +
+              noun);
 }
 
 }  // namespace
 
+// --- sections and copies ---
+
+Registry& RegistrySection::registry() const {
+  if (!registry_) throw Error("registry section '" + kind() + "' is not part of a registry");
+  return *registry_;
+}
+
+Registry::Registry(const Registry& other)
+    : environments_(other.environments_),
+      agents_(other.agents_),
+      environment_kinds_(other.environment_kinds_),
+      agent_kinds_(other.agent_kinds_) {
+  for (const auto& [kind, section] : other.sections_) sections_.emplace(kind, section->clone());
+  adopt_sections();
+}
+
+Registry::Registry(Registry&& other) noexcept
+    : environments_(std::move(other.environments_)),
+      agents_(std::move(other.agents_)),
+      environment_kinds_(std::move(other.environment_kinds_)),
+      agent_kinds_(std::move(other.agent_kinds_)),
+      sections_(std::move(other.sections_)) {
+  adopt_sections();
+}
+
+Registry& Registry::operator=(const Registry& other) {
+  if (this != &other) *this = Registry(other);
+  return *this;
+}
+
+Registry& Registry::operator=(Registry&& other) noexcept {
+  environments_ = std::move(other.environments_);
+  agents_ = std::move(other.agents_);
+  environment_kinds_ = std::move(other.environment_kinds_);
+  agent_kinds_ = std::move(other.agent_kinds_);
+  sections_ = std::move(other.sections_);
+  adopt_sections();
+  return *this;
+}
+
+void Registry::adopt_sections() {
+  for (auto& [kind, section] : sections_) section->registry_ = this;
+}
+
+RegistrySection* Registry::section(const std::string& kind) {
+  auto it = sections_.find(kind);
+  return it == sections_.end() ? nullptr : it->second.get();
+}
+
+const RegistrySection* Registry::section(const std::string& kind) const {
+  auto it = sections_.find(kind);
+  return it == sections_.end() ? nullptr : it->second.get();
+}
+
+RegistrySection& Registry::add_section(std::unique_ptr<RegistrySection> section) {
+  if (!section) throw Error("registry: no section given");
+  const std::string kind = section->kind();
+  if (kind == kDiscrete) throw Error("registry: the registry's own entries are the discrete ones");
+  auto [it, fresh] = sections_.emplace(kind, std::move(section));
+  if (!fresh) throw Error("registry: a section of kind '" + kind + "' is already there");
+  it->second->registry_ = this;
+  return *it->second;
+}
+
+void Registry::claim_environment_name(const std::string& name, const std::string& kind) {
+  if (name.empty()) throw Error("registry: a " + kind + " environment has no name");
+  claim(environment_kinds_, name, kind, "environment");
+}
+
+void Registry::claim_agent_name(const std::string& name, const std::string& kind) {
+  if (name.empty()) throw Error("registry: a " + kind + " agent has no name");
+  claim(agent_kinds_, name, kind, "agent");
+}
+
+std::optional<std::string> Registry::environment_kind(const std::string& name) const {
+  auto it = environment_kinds_.find(name);
+  if (it == environment_kinds_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<std::string> Registry::agent_kind(const std::string& name) const {
+  auto it = agent_kinds_.find(name);
+  if (it == agent_kinds_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::vector<std::string> Registry::environment_names_of_kind(const std::string& kind) const {
+  return names_of_kind(environment_kinds_, kind);
+}
+
+std::vector<std::string> Registry::agent_names_of_kind(const std::string& kind) const {
+  return names_of_kind(agent_kinds_, kind);
+}
+
+std::string Registry::list_environments() const { return listing(environment_kinds_, "environments"); }
+std::string Registry::list_agents() const { return listing(agent_kinds_, "agents"); }
+
+// --- the discrete entries ---
+
 void Registry::add(EnvironmentEntry entry) {
+  if (!entry.parameters.empty()) {
+    if (!entry.configure) throw Error("registry: environment '" + entry.name + "' has parameters but no configure");
+    const ConfiguredEnvironment defaults = entry.configure(default_parameters(entry.parameters));
+    if (!entry.make) entry.make = defaults.make;
+    if (!entry.record_demo) entry.record_demo = defaults.record_demo;
+  }
   if (!entry.make) throw Error("registry: environment '" + entry.name + "' has no factory");
-  if (continuous_environments_.count(entry.name)) {
-    throw Error("registry: environment '" + entry.name + "' is already registered as a continuous environment");
-  }
+  claim_environment_name(entry.name, kDiscrete);
   const std::string name = entry.name;
-  if (!environments_.emplace(name, std::move(entry)).second) {
-    throw Error("registry: environment '" + name + "' is registered twice");
-  }
+  environments_.emplace(name, std::move(entry));
 }
 
 void Registry::add(AgentEntry entry) {
   if (!entry.make) throw Error("registry: agent '" + entry.name + "' has no factory");
+  default_parameters(entry.parameters);  // throws on a malformed declaration
+  claim_agent_name(entry.name, kDiscrete);
   const std::string name = entry.name;
-  if (!agents_.emplace(name, std::move(entry)).second) throw Error("registry: agent '" + name + "' is registered twice");
+  agents_.emplace(name, std::move(entry));
 }
 
 const EnvironmentEntry& Registry::environment(const std::string& name) const {
   auto it = environments_.find(name);
-  if (it == environments_.end()) {
-    throw InputError("unknown environment '" + name + "'; registered environments: " + joined(environment_names()));
+  if (it != environments_.end()) return it->second;
+  if (auto kind = environment_kind(name)) {
+    throw InputError("'" + name + "' is a " + *kind + " environment, not a discrete one");
   }
-  return it->second;
+  throw InputError("unknown environment '" + name + "'; " + list_environments());
 }
 
 const AgentEntry& Registry::agent(const std::string& name) const {
   auto it = agents_.find(name);
-  if (it == agents_.end()) throw InputError("unknown agent '" + name + "'; registered agents: " + joined(agent_names()));
-  return it->second;
+  if (it != agents_.end()) return it->second;
+  if (auto kind = agent_kind(name)) throw InputError("'" + name + "' is a " + *kind + " agent, not a discrete one");
+  throw InputError("unknown agent '" + name + "'; " + list_agents());
 }
 
 std::vector<std::string> Registry::environment_names() const { return sorted_names(environments_); }
 std::vector<std::string> Registry::agent_names() const { return sorted_names(agents_); }
 
+namespace {
+
+Demonstration load_committed_demo(const std::string& demo_file, const std::string& environment_name) {
+  if (demo_file.empty()) throw InputError("environment '" + environment_name + "' has no committed demonstration");
+  Demonstration demo = load_demonstration(demo_path(demo_file));
+  if (demo.environment != environment_name) {
+    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
+                     environment_name + "'");
+  }
+  return demo;
+}
+
+}  // namespace
+
 Demonstration Registry::default_demo(const std::string& environment_name) const {
-  const EnvironmentEntry& entry = environment(environment_name);
-  if (entry.demo_file.empty()) throw InputError("environment '" + environment_name + "' has no committed demonstration");
-  Demonstration demo = load_demonstration(data_path("demos/" + entry.demo_file));
-  if (demo.environment != environment_name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
-                     environment_name + "'");
-  }
-  return demo;
+  return load_committed_demo(environment(environment_name).demo_file, environment_name);
 }
 
-// --- continuous environments and learners ---
-
-void Registry::add(ContinuousEnvironmentEntry entry) {
-  if (!entry.make) throw Error("registry: continuous environment '" + entry.name + "' has no factory");
-  const std::string name = entry.name;
-  if (environments_.count(name)) {
-    throw Error("registry: continuous environment '" + name + "' is already registered as a discrete environment");
+EnvironmentChoice Registry::choose_environment(const std::string& spec) const {
+  const ParsedSpec parsed = parse_spec(spec, "environment");
+  const EnvironmentEntry& entry = environment(parsed.name);
+  const std::string owner = "environment '" + entry.name + "'";
+  if (entry.parameters.empty() && !parsed.arguments.empty()) {
+    throw InputError(owner + " takes no parameters (given: '" + spec + "')");
   }
-  if (!continuous_environments_.emplace(name, std::move(entry)).second) {
-    throw Error("registry: continuous environment '" + name + "' is registered twice");
+  EnvironmentChoice choice;
+  choice.name = entry.name;
+  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, owner);
+  if (!choice.parameters.any_given()) {
+    choice.make = entry.make;
+    choice.demo = [demo_file = entry.demo_file, name = entry.name] { return load_committed_demo(demo_file, name); };
+    return choice;
   }
+  ConfiguredEnvironment configured = entry.configure(choice.parameters);
+  if (!configured.record_demo) {
+    throw InputError(owner + " has no expert plan to record a demonstration for '" + choice.spec() +
+                     "'; give one with --demo");
+  }
+  choice.make = std::move(configured.make);
+  choice.demo = std::move(configured.record_demo);
+  return choice;
 }
 
-void Registry::add(ContinuousLearnerEntry entry) {
-  if (!entry.make) throw Error("registry: continuous learner '" + entry.name + "' has no factory");
-  const std::string name = entry.name;
-  if (!continuous_learners_.emplace(name, std::move(entry)).second) {
-    throw Error("registry: continuous learner '" + name + "' is registered twice");
+AgentChoice Registry::choose_agent(const std::string& spec,
+                                   const std::vector<std::pair<std::string, std::string>>& extra) const {
+  ParsedSpec parsed = parse_spec(spec, "agent");
+  const AgentEntry& entry = agent(parsed.name);
+  for (const auto& argument : extra) {
+    for (const auto& given : parsed.arguments) {
+      if (given.first == argument.first) {
+        throw InputError("agent '" + entry.name + "': parameter '" + argument.first + "' is given twice");
+      }
+    }
+    parsed.arguments.push_back(argument);
   }
-}
-
-bool Registry::has_continuous_environment(const std::string& name) const {
-  return continuous_environments_.count(name) != 0;
-}
-
-const ContinuousEnvironmentEntry& Registry::continuous_environment(const std::string& name) const {
-  auto it = continuous_environments_.find(name);
-  if (it == continuous_environments_.end()) {
-    throw InputError("unknown continuous environment '" + name + "'; registered continuous environments: " +
-                     joined(continuous_environment_names()));
-  }
-  return it->second;
-}
-
-const ContinuousLearnerEntry& Registry::continuous_learner(const std::string& name) const {
-  auto it = continuous_learners_.find(name);
-  if (it == continuous_learners_.end()) {
-    throw InputError("unknown continuous learner '" + name + "'; registered continuous learners: " +
-                     joined(continuous_learner_names()));
-  }
-  return it->second;
-}
-
-std::vector<std::string> Registry::continuous_environment_names() const { return sorted_names(continuous_environments_); }
-std::vector<std::string> Registry::continuous_learner_names() const { return sorted_names(continuous_learners_); }
-
-ContinuousDemonstration Registry::default_continuous_demo(const std::string& environment_name) const {
-  const ContinuousEnvironmentEntry& entry = continuous_environment(environment_name);
-  if (entry.demo_file.empty()) {
-    throw InputError("continuous environment '" + environment_name + "' has no committed demonstration");
-  }
-  ContinuousDemonstration demo = load_continuous_demonstration(data_path("demos/" + entry.demo_file));
-  if (demo.environment != environment_name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
-                     environment_name + "'");
-  }
-  return demo;
+  AgentChoice choice;
+  choice.name = entry.name;
+  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, "agent '" + entry.name + "'");
+  choice.make_with = entry.make;
+  choice.needs = entry.needs;
+  return choice;
 }
 
 }  // namespace plots

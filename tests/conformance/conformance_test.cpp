@@ -1,60 +1,145 @@
-// The conformance suite: every registered environment gets the same hard
-// checks, so a new domain is checked the moment it registers.
+// The conformance suite: every registered environment, of either kind, gets
+// the same hard checks (plots/conformance.h), so a new domain is checked the
+// moment it registers; and the checks themselves catch each way a user's
+// environment can break the contract.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
+
+#include "plots/continuous/continuous.h"
 #include "support/test_support.h"
 
 using namespace plots;
-
-namespace {
-
-std::vector<Action> random_plan(int num_actions, std::size_t length, std::uint64_t seed) {
-  Rng rng(seed);
-  std::vector<Action> plan;
-  for (std::size_t t = 0; t < length; ++t) plan.push_back(static_cast<Action>(uniform_index(rng, static_cast<std::size_t>(num_actions))));
-  return plan;
-}
-
-}  // namespace
+using Catch::Contains;
 
 TEST_CASE("Every registered environment conforms") {
-  const Registry& registry = Registry::builtin();
+  const Registry& registry = builtin_with_continuous();
   REQUIRE(!registry.environment_names().empty());
   for (const std::string& name : registry.environment_names()) {
     SECTION(name) {
       const EnvironmentEntry& entry = registry.environment(name);
-      auto environment = entry.make();
       const Demonstration demo = registry.default_demo(name);
-
-      // reset gives the demonstration's first observation, every time
-      CHECK(environment->reset() == demo.observations.front());
-      CHECK(environment->reset() == demo.observations.front());
-      check_fits(demo, *environment);
-
-      // every action has a name
-      REQUIRE(environment->num_actions() > 0);
-      for (Action a = 0; a < environment->num_actions(); ++a) CHECK(!environment->action_name(a).empty());
-
-      // replaying the same plan twice (and on a second instance) gives the same observations
-      for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-        const auto plan = random_plan(environment->num_actions(), demo.horizon(), seed);
-        const auto first = rollout(*environment, plan);
-        CHECK(rollout(*environment, plan) == first);
-        auto other = entry.make();
-        CHECK(rollout(*other, plan) == first);
-        for (const Observation& observation : first) CHECK(observation.size() == environment->observation_size());
-      }
-
-      // out-of-range actions are refused
-      environment->reset();
-      CHECK_THROWS_AS(environment->step(-1), ActionOutOfRange);
-      CHECK_THROWS_AS(environment->step(environment->num_actions()), ActionOutOfRange);
-
+      const ConformanceReport report = check_environment(entry.make, &demo);
+      INFO(report.text());
+      CHECK(report.passed());
+      CHECK(report.checks.size() == 9);
       // the committed demo is what the expert plan regenerates
       if (entry.record_demo) CHECK(demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
-
-      // every domain draws its state (the base class only apologises)
-      CHECK(environment->render() != Environment::kNoRendering);
     }
   }
+}
+
+TEST_CASE("Every registered continuous environment conforms") {
+  const ContinuousSection& section = continuous_section(builtin_with_continuous());
+  REQUIRE(!section.environment_names().empty());
+  for (const std::string& name : section.environment_names()) {
+    SECTION(name) {
+      const ContinuousEnvironmentEntry& entry = section.environment(name);
+      const ContinuousDemonstration demo = section.default_demo(name);
+      const ConformanceReport report = check_continuous_environment(entry.make, &demo);
+      INFO(report.text());
+      CHECK(report.passed());
+      if (entry.record_demo) {
+        CHECK(continuous_demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
+      }
+
+      // step() refuses an action just outside the box, before touching the
+      // state: the next valid action continues as if it had never been tried
+      auto environment = entry.make();
+      const ActionBounds bounds = environment->action_bounds();
+      environment->reset();
+      ContinuousAction above = bounds.upper;
+      above[0] = std::nextafter(bounds.upper[0], std::numeric_limits<double>::infinity());
+      CHECK_THROWS_AS(environment->step(above), ActionOutOfRange);
+      ContinuousAction below = bounds.lower;
+      below[below.size() - 1] -= 1e-9;
+      CHECK_THROWS_AS(environment->step(below), ActionOutOfRange);
+      auto untouched = entry.make();
+      untouched->reset();
+      CHECK(environment->step(bounds.upper) == untouched->step(bounds.upper));
+    }
+  }
+}
+
+namespace {
+
+// A user's environment that can break the contract in one chosen way.
+class Faulty final : public Environment {
+ public:
+  enum class Fault { none, nondeterministic, leaky_reset, wrong_length, no_rendering, unnamed_action, throws };
+  explicit Faulty(Fault fault, int* instances = nullptr) : fault_(fault) {
+    if (instances) serial_ = ++*instances;
+  }
+
+  int num_actions() const override { return 3; }
+  std::string action_name(Action action) const override {
+    if (fault_ == Fault::unnamed_action && action == 2) return "";
+    return "a" + std::to_string(action);
+  }
+  std::size_t observation_size() const override { return 1; }
+  Observation reset() override {
+    if (fault_ != Fault::leaky_reset) offset_ = 0;
+    position_ = 0;
+    return {position_};
+  }
+  std::string render() const override {
+    return fault_ == Fault::no_rendering ? kNoRendering : "at " + std::to_string(position_) + "\n";
+  }
+
+ protected:
+  Observation apply(Action action) override {
+    if (fault_ == Fault::throws) throw std::runtime_error("the simulator crashed");
+    // A leaky reset keeps `offset_` from the previous episode.
+    if (action == 2) ++offset_;
+    position_ += action + offset_;
+    if (fault_ == Fault::nondeterministic) position_ += serial_ % 2;
+    if (fault_ == Fault::wrong_length && position_ > 3) return {position_, 0};
+    return {position_};
+  }
+
+ private:
+  Fault fault_;
+  int serial_ = 0;
+  std::int32_t position_ = 0;
+  std::int32_t offset_ = 0;
+};
+
+ConformanceReport check(Faulty::Fault fault) {
+  auto instances = std::make_shared<int>(0);
+  return check_environment([fault, instances] { return std::make_unique<Faulty>(fault, instances.get()); });
+}
+
+std::string failed_check(const ConformanceReport& report) {
+  const ConformanceCheck* failure = report.first_failure();
+  return failure ? failure->name + ": " + failure->problem : "";
+}
+
+}  // namespace
+
+TEST_CASE("The conformance checks pass a sound environment and name the check a broken one fails") {
+  const ConformanceReport sound = check(Faulty::Fault::none);
+  INFO(sound.text());
+  CHECK(sound.passed());
+  CHECK(sound.first_failure() == nullptr);
+  CHECK_THAT(sound.text(), Contains("ok    deterministic") && Contains("ok    renders"));
+
+  CHECK_THAT(failed_check(check(Faulty::Fault::nondeterministic)), Contains("deterministic") && Contains("second instance"));
+  CHECK_THAT(failed_check(check(Faulty::Fault::leaky_reset)),
+             Contains("reset restores the initial state") && Contains("reset() leaves state behind"));
+  CHECK_THAT(failed_check(check(Faulty::Fault::wrong_length)),
+             Contains("observation length") && Contains("returned 2 values but observation_size() is 1"));
+  CHECK_THAT(failed_check(check(Faulty::Fault::no_rendering)), Contains("renders") && Contains("placeholder"));
+  CHECK_THAT(failed_check(check(Faulty::Fault::unnamed_action)), Contains("actions have names") && Contains("action 2"));
+  CHECK_THAT(failed_check(check(Faulty::Fault::throws)), Contains("observation length") && Contains("the simulator crashed"));
+  CHECK_THAT(failed_check(check_environment(nullptr)), Contains("builds"));
+  CHECK_THAT(failed_check(check_environment([] { return std::unique_ptr<Environment>(); })), Contains("builds"));
+
+  // With a demo, one that does not start where reset() does is caught.
+  Faulty expert(Faulty::Fault::none);
+  Demonstration demo = record_demonstration("faulty", expert, std::vector<Action>{1, 1, 0}, {});
+  demo.observations[0] = {7};
+  const ConformanceReport with_demo =
+      check_environment([] { return std::make_unique<Faulty>(Faulty::Fault::none); }, &demo);
+  CHECK_THAT(failed_check(with_demo), Contains("demonstration fits") && Contains("not the initial observation"));
 }

@@ -2,6 +2,8 @@
 // every step() is a step, and it ends an episode at the first mismatch.
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "plots/domains/synthetic_chain.h"
 #include "support/test_support.h"
 
@@ -91,7 +93,76 @@ TEST_CASE("LearnResult serialises to JSON with its counts and plan") {
   spec.horizon = 10;
   const LearnResult result = plots::testing::learn_with(
       [spec] { return std::make_unique<SyntheticChain>(spec); }, SyntheticChain(spec).record("chain"), "bps", 1);
-  const std::string json = to_json(result, true);
+  JsonOptions with_curve;
+  with_curve.with_curve = true;
+  const std::string json = to_json(result, with_curve);
   CHECK_THAT(json, Catch::Contains("\"outcome\": \"learned\"") && Catch::Contains("\"episodes\": " + std::to_string(result.episodes)) &&
                        Catch::Contains("\"plan_names\"") && Catch::Contains("\"matched_per_episode\""));
+  CHECK(json.find('\n') != std::string::npos);
+  CHECK(!Catch::Contains("matched_per_episode").match(to_json(result)));
+
+  // One line for JSON Lines, the same document.
+  JsonOptions one_line;
+  one_line.one_line = true;
+  const std::string line = to_json(result, one_line);
+  CHECK(line.find('\n') == std::string::npos);
+  CHECK(nlohmann::json::parse(line) == nlohmann::json::parse(to_json(result)));
+}
+
+TEST_CASE("A result records its provenance: version, commit, demo hash, budget, parameters") {
+  ChainSpec spec;
+  spec.horizon = 10;
+  const Demonstration demo = SyntheticChain(spec).record("chain");
+  RunnerOptions options;
+  options.max_episodes = 1234;
+  EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, demo, options);
+  PlanSearchAgent bps;
+  LearnResult result = runner.learn(bps, "bps");
+  result.agent_parameters = resolve_parameters({unsigned_parameter("width", 3, "")}, {{"width", "7"}}, "agent 'x'");
+  const nlohmann::json json = nlohmann::json::parse(to_json(result));
+  CHECK(json["plots_version"] == version());
+  CHECK(json["git_commit"] == git_commit());
+  CHECK(!git_commit().empty());
+  CHECK(json["max_episodes"] == 1234);
+  CHECK(json["agent_parameters"] == nlohmann::json{{"width", 7}});
+  CHECK(json["environment_parameters"] == nlohmann::json::object());
+  // A demo made in memory is hashed as the JSON it would be saved as.
+  CHECK(json["demo"]["source"] == demo.source);
+  CHECK(json["demo"]["sha256"] == demonstration_sha256(demo));
+  CHECK(demonstration_sha256(parse_demonstration(demonstration_to_json(demo), "copy.json")) ==
+        demonstration_sha256(demo));
+}
+
+TEST_CASE("The progress callback sees the run advance and the stop token ends it with outcome 'stopped'") {
+  ChainSpec spec;
+  spec.horizon = 40;
+  const Demonstration demo = SyntheticChain(spec).record("chain");
+  StopToken stop;
+  std::vector<LearnProgress> seen;
+  RunnerOptions options;
+  options.progress_interval = std::chrono::milliseconds(0);  // every episode
+  options.stop = &stop;
+  options.on_progress = [&](const LearnProgress& progress) {
+    seen.push_back(progress);
+    if (progress.episodes == 5) stop.request_stop();
+  };
+  EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, demo, options);
+  PlanSearchAgent bps;
+  const LearnResult result = runner.learn(bps, "bps");
+  CHECK(result.outcome == Outcome::stopped);
+  CHECK(describe(result.outcome) == "stopped before it was learned");
+  CHECK(result.episodes == 5);
+  // One call per episode, and one at the end.
+  REQUIRE(seen.size() == 6);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(seen[i].episodes == i + 1);
+  CHECK(seen.back().episodes == 5);
+  CHECK(seen.back().horizon == 40);
+  CHECK(seen.back().longest_matched == result.plan.size());
+  for (std::size_t i = 1; i < seen.size(); ++i) CHECK(seen[i].longest_matched >= seen[i - 1].longest_matched);
+
+  // Without a stop the same run learns.
+  RunnerOptions plain;
+  EpisodeRunner again([spec] { return std::make_unique<SyntheticChain>(spec); }, demo, plain);
+  PlanSearchAgent bps_again;
+  CHECK(again.learn(bps_again, "bps").learned());
 }

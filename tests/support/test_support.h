@@ -13,16 +13,17 @@
 
 namespace plots::testing {
 
-// Learns `demo` in `environment` with a fresh `agent_name` agent.
+// Learns `demo` in `environment` with a fresh agent of a registered agent
+// spec, NAME or NAME(key=value,...).
 inline LearnResult learn_with(const EnvironmentFactory& environment, const Demonstration& demo,
-                              const std::string& agent_name, std::uint64_t seed, std::uint64_t max_episodes = 100000,
-                              AgentConfig config = {}) {
+                              const std::string& agent_spec, std::uint64_t seed, std::uint64_t max_episodes = 100000) {
   RunnerOptions options;
   options.seed = seed;
   options.max_episodes = max_episodes;
   EpisodeRunner runner(environment, demo, options);
-  auto agent = Registry::builtin().agent(agent_name).make(config);
-  return runner.learn(*agent, agent_name);
+  const AgentChoice agent = Registry::builtin().choose_agent(agent_spec);
+  auto made = agent.make();
+  return runner.learn(*made, agent.name);
 }
 
 // Learns the committed demo of a registered environment.

@@ -1,13 +1,16 @@
-// The continuous part of plots in one include: environments with bounded
-// real actions and real observations, demonstrations matched within a
-// tolerance, the episode runner and its oracle, the COBYLA learners, the
-// Box2D arm and its figures.
+// The continuous module of plots in one include (link plots::continuous):
+// environments with bounded real actions and real observations,
+// demonstrations matched within a tolerance, the episode runner and its
+// oracle, the module's registry section, the COBYLA agents, the Box2D arm
+// and the data of its figures.
 #pragma once
 
-#include "plots/continuous/arm.h"
-#include "plots/continuous/cobyla.h"
+#include "plots/continuous/agent.h"
+#include "plots/continuous/agents/cobyla.h"
+#include "plots/continuous/conformance.h"
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
 #include "plots/continuous/figure.h"
-#include "plots/continuous/learner.h"
+#include "plots/continuous/registry.h"
 #include "plots/continuous/runner.h"
+#include "plots/domains/arm.h"

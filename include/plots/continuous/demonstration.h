@@ -34,6 +34,9 @@ struct ContinuousDemonstration {
   // Where the demonstration came from, for error messages.
   std::string source = "<memory>";
 
+  // SHA-256 (hex) of the bytes it was parsed from; empty when made in memory.
+  std::string content_sha256;
+
   std::size_t horizon() const { return observations.empty() ? 0 : observations.size() - 1; }
 
   // Throws InputError (prefixed with `source`) unless the demonstration is
@@ -60,6 +63,10 @@ std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo
 // Writes the JSON text to `path` atomically (temporary file renamed into place).
 void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path);
 
+// The content hash results record: of the file read, or of the stored JSON
+// for a demo made in memory (as demonstration_sha256 for discrete demos).
+std::string continuous_demonstration_sha256(const ContinuousDemonstration& demo);
+
 // Throws InputError unless `demo` fits `environment`: every observation has
 // the environment's observation_dimension() and the environment's reset()
 // observation is within the demo's tolerance of observations[0].
@@ -71,5 +78,14 @@ ContinuousDemonstration record_continuous_demonstration(const std::string& envir
                                                         ContinuousEnvironment& environment,
                                                         const std::vector<ContinuousAction>& expert_plan,
                                                         double tolerance, SketchAnnotation structure);
+
+using ContinuousExpertBlock = BasicExpertBlock<ContinuousAction>;
+
+// Records a demonstration from labelled blocks: their labels are the sketch
+// and their starts the alignment.
+ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
+                                                        ContinuousEnvironment& environment,
+                                                        const std::vector<ContinuousExpertBlock>& blocks,
+                                                        double tolerance);
 
 }  // namespace plots

@@ -5,7 +5,7 @@
 // real observations are never expected to be equal, a demonstration step
 // counts as reproduced when the l2 distance is within a tolerance (see
 // continuous/demonstration.h). Only the ContinuousEpisodeRunner resets or
-// steps an environment; learners never hold one.
+// steps an environment; agents never hold one.
 #pragma once
 
 #include <cstddef>
@@ -76,8 +76,10 @@ class ContinuousEnvironment {
   // Number of action components (the length of the bounds).
   std::size_t action_dimension() const { return static_cast<std::size_t>(action_bounds().lower.size()); }
 
-  // A one-line text description of the current state for people.
-  virtual std::string render() const { return "(this environment has no rendering)\n"; }
+  // A one-line text description of the current state for people. The
+  // default says that the environment has none.
+  static constexpr const char* kNoRendering = "(this environment has no rendering)\n";
+  virtual std::string render() const { return kNoRendering; }
 
   // Shapes of the current state for figures: landmarks (a bowl) and the
   // body (an arm's links). The default has none.
@@ -97,7 +99,7 @@ using ContinuousEnvironmentFactory = std::function<std::unique_ptr<ContinuousEnv
 void check_action_bounds(const ActionBounds& bounds, const std::string& environment);
 
 // Throws ActionOutOfRange unless `action` has the bounds' length, is finite
-// and lies in the box. `who` starts the message, e.g. "learner 'cobyla',
+// and lies in the box. `who` starts the message, e.g. "agent 'cobyla',
 // action 3".
 void check_action(const ContinuousAction& action, const ActionBounds& bounds, const std::string& who);
 

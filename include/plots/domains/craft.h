@@ -20,10 +20,9 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/registry.h"
 
 namespace plots {
-
-class Registry;
 
 // A kind of thing a grid cell can hold or the inventory can count. Kind 0 is
 // the empty cell; the others are numbered in the order of the recipes file:
@@ -122,12 +121,6 @@ struct CraftState {
   bool operator==(const CraftState& other) const;
 };
 
-// One block of the expert plan: a subtask label and the actions that do it.
-struct CraftExpertBlock {
-  std::string subtask;
-  std::vector<Action> actions;
-};
-
 // A task file, loaded: the world it starts in and how an expert solves it.
 struct CraftTask {
   std::string name;         // the environment's registered name (the file's stem)
@@ -135,8 +128,11 @@ struct CraftTask {
   std::string source;       // the file, for messages
   std::shared_ptr<const CraftCookbook> cookbook;
   CraftState initial;
-  // Used only to record the demonstration; no agent ever sees it.
-  std::vector<CraftExpertBlock> expert;
+  // Used only to record the demonstration; no agent ever sees it. Each
+  // block is a subtask label and the actions that do it.
+  std::vector<ExpertBlock> expert;
+  // The paper's Table 1 row for this task, when the file gives one.
+  std::optional<PaperTableRow> paper_table1;
 
   // The expert's actions, block after block.
   std::vector<Action> expert_plan() const;
@@ -187,7 +183,7 @@ class CraftWorld final : public Environment {
 
 // Records the task's demonstration from its expert plan: observations, the
 // sketch and the alignment, labelled with the task's name.
-Demonstration record_craft_demo(const CraftTask& task);
+Demonstration record_craft_demonstration(const CraftTask& task);
 
 // Registers one environment per *.json file in `tasks_directory` (sorted by
 // file name; the name is the file's stem and the committed demo is

@@ -8,7 +8,8 @@ namespace plots::registrars {
 void register_bps_agent(Registry& registry) {
   registry.add(AgentEntry{"bps",
                           "Backtracking Procedure Search: uniform among untried actions, backtracks at dead ends",
-                          [](const AgentConfig&) { return std::make_unique<PlanSearchAgent>(); }});
+                          [](const Parameters&) { return std::make_unique<PlanSearchAgent>(); },
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/3});
 }
 
 }  // namespace plots::registrars

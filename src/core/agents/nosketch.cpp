@@ -211,9 +211,10 @@ namespace registrars {
 void register_nosketch_agent(Registry& registry) {
   registry.add(AgentEntry{"nosketch",
                           "PLOTS-NoSketch: BPS guided by the plan's own repeated action sequences (no sketch needed)",
-                          [](const AgentConfig&) {
+                          [](const Parameters&) {
                             return std::make_unique<PlanSearchAgent>(std::make_unique<PlotsNoSketch>());
-                          }});
+                          },
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/2});
 }
 
 }  // namespace registrars

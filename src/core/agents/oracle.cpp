@@ -58,9 +58,10 @@ void register_oracle_agent(Registry& registry) {
   registry.add(AgentEntry{"oracle",
                           "BPSOSA: BPS given the oracle sketch alignment; repeats a label's first instance "
                           "(needs sketch and alignment)",
-                          [](const AgentConfig&) {
+                          [](const Parameters&) {
                             return std::make_unique<PlanSearchAgent>(std::make_unique<OracleAlignment>());
-                          }});
+                          },
+                          /*parameters=*/{}, AgentNeeds{/*sketch=*/true, /*alignment=*/true}, /*table1_column=*/4});
 }
 
 }  // namespace registrars

@@ -998,13 +998,15 @@ namespace registrars {
 
 void register_sketch_agent(Registry& registry) {
   registry.add(AgentEntry{
-      "sketch",
-      "PLOTS-Sketch: BPS guided by hypotheses about the demo's sketch (needs a sketch; --hypotheses N1, default " +
-          std::to_string(SketchHypothesisTracker::kDefaultActiveHypotheses) + ")",
-      [](const AgentConfig& config) {
-        const std::size_t active = config.hypotheses > 0 ? static_cast<std::size_t>(config.hypotheses) : 0;
-        return std::make_unique<PlanSearchAgent>(std::make_unique<PlotsSketch>(active));
-      }});
+      "sketch", "PLOTS-Sketch: BPS guided by hypotheses about the demo's sketch (needs a sketch)",
+      [](const Parameters& parameters) {
+        const std::uint64_t active = parameters.unsigned_integer("hypotheses");
+        if (active == 0) throw InputError("parameter 'hypotheses' of agent 'sketch' must be at least 1");
+        return std::make_unique<PlanSearchAgent>(std::make_unique<PlotsSketch>(static_cast<std::size_t>(active)));
+      },
+      {unsigned_parameter("hypotheses", SketchHypothesisTracker::kDefaultActiveHypotheses,
+                          "active hypotheses N1 (also --hypotheses)")},
+      AgentNeeds{/*sketch=*/true, /*alignment=*/false}, /*table1_column=*/1});
 }
 
 }  // namespace registrars

@@ -311,10 +311,16 @@ Demonstration record_cpr_demonstration() {
 namespace registrars {
 
 void register_cpr(Registry& registry) {
-  registry.add(EnvironmentEntry{
-      "cpr",
-      "CPR (Red Cross steps): 23 actions, Markov camera observations, H = 197, sketch (compressions, breaths) x 3",
-      [] { return std::make_unique<CprEnvironment>(); }, "cpr.json", [] { return record_cpr_demonstration(); }});
+  EnvironmentEntry entry;
+  entry.name = "cpr";
+  entry.description =
+      "CPR (Red Cross steps): 23 actions, Markov camera observations, H = 197, sketch (compressions, breaths) x 3";
+  entry.make = [] { return std::make_unique<CprEnvironment>(); };
+  entry.demo_file = "cpr.json";
+  entry.record_demo = [] { return record_cpr_demonstration(); };
+  entry.table1 = PaperTableRow{4, {{"sketch", {319}}, {"nosketch", {286}}, {"bps", {2005}}, {"oracle", {455}},
+                                   {"rmax", {4230}}, {"ucb", {4302}}}};
+  registry.add(std::move(entry));
 }
 
 }  // namespace registrars

@@ -1,10 +1,11 @@
 // Reading the Craft data files: the recipes file and the task files. Every
 // problem is reported as an InputError naming the file, the field and the
 // position, because these files are what users edit by hand.
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 
-#include "core/json_fields.h"
+#include "detail/json_fields.h"
 #include "plots/data_files.h"
 #include "plots/domains/craft.h"
 
@@ -46,6 +47,38 @@ void parse_kind_list(const nlohmann::json& document, const std::string& list_nam
     const char symbol = parse_symbol(detail::require(list[i], "symbol", source, field), source, field + ".symbol");
     cookbook.add_kind(name, symbol, kind_class, at(source, field));
   }
+}
+
+// "paper_table1": {"row": 1, "episodes": {"sketch": 92, "rmax": "30000+"}}:
+// the task's row of the paper's Table 1; "N+" marks a lower bound.
+PaperTableRow parse_paper_row(const nlohmann::json& value, const std::string& source) {
+  const std::string field = "paper_table1";
+  detail::expect_object(value, source, field);
+  reject_unknown_fields(value, {"row", "episodes"}, source, field);
+  PaperTableRow row;
+  const long long position = detail::expect_integer(detail::require(value, "row", source, field), source, field + ".row");
+  if (position < 1 || position > 1000) throw InputError(at(source, field + ".row") + " must be 1 .. 1000");
+  row.row = static_cast<int>(position);
+  const nlohmann::json& episodes = detail::require(value, "episodes", source, field);
+  detail::expect_object(episodes, source, field + ".episodes");
+  for (const auto& member : episodes.items()) {
+    const std::string cell = field + ".episodes." + member.key();
+    PaperFigure figure;
+    if (member.value().is_string()) {
+      const std::string text = member.value().get<std::string>();
+      char* end = nullptr;
+      figure.episodes = std::strtod(text.c_str(), &end);
+      figure.at_least = true;
+      if (text.empty() || std::string(end) != "+" || !(figure.episodes > 0)) {
+        throw InputError(at(source, cell) + " is '" + text + "'; a lower bound is written as a number and '+', e.g. \"30000+\"");
+      }
+    } else {
+      figure.episodes = detail::expect_number(member.value(), source, cell);
+      if (!(figure.episodes > 0)) throw InputError(at(source, cell) + " must be a positive number of episodes");
+    }
+    row.episodes[member.key()] = figure;
+  }
+  return row;
 }
 
 }  // namespace
@@ -118,7 +151,8 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
   if (!cookbook) throw Error("parse_craft_task: no cookbook given");
   const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
-  reject_unknown_fields(document, {"description", "recipes", "map", "start", "inventory", "expert"}, source, "");
+  reject_unknown_fields(document, {"description", "recipes", "map", "start", "inventory", "expert", "paper_table1"}, source,
+                        "");
 
   CraftTask task;
   task.name = name;
@@ -210,9 +244,9 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
     const std::string field = indexed("expert", b);
     detail::expect_object(expert[b], source, field);
     reject_unknown_fields(expert[b], {"subtask", "actions"}, source, field);
-    CraftExpertBlock block;
-    block.subtask = detail::expect_string(detail::require(expert[b], "subtask", source, field), source, field + ".subtask");
-    if (block.subtask.empty()) throw InputError(at(source, field + ".subtask") + " is an empty label");
+    ExpertBlock block;
+    block.label = detail::expect_string(detail::require(expert[b], "subtask", source, field), source, field + ".subtask");
+    if (block.label.empty()) throw InputError(at(source, field + ".subtask") + " is an empty label");
     const nlohmann::json& actions = detail::require(expert[b], "actions", source, field);
     detail::expect_array(actions, source, field + ".actions");
     if (actions.empty()) throw InputError(at(source, field + ".actions") + " is empty; every subtask needs at least one action");
@@ -228,6 +262,7 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
     }
     task.expert.push_back(std::move(block));
   }
+  if (auto it = document.find("paper_table1"); it != document.end()) task.paper_table1 = parse_paper_row(*it, source);
   return task;
 }
 

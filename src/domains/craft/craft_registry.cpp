@@ -34,14 +34,23 @@ void register_craft_tasks(Registry& registry, const std::string& tasks_directory
     if (!task) {
       // Registered anyway: `plots-run --env NAME` then reports exactly what is
       // wrong, and every other environment keeps working.
-      auto fail = [problem]() -> std::unique_ptr<Environment> { throw InputError(problem); };
-      registry.add(EnvironmentEntry{name, "craft task with an invalid file: " + problem, fail, name + ".json",
-                                    [problem]() -> Demonstration { throw InputError(problem); }});
+      EnvironmentEntry broken;
+      broken.name = name;
+      broken.description = "craft task with an invalid file: " + problem;
+      broken.make = [problem]() -> std::unique_ptr<Environment> { throw InputError(problem); };
+      broken.demo_file = name + ".json";
+      broken.record_demo = [problem]() -> Demonstration { throw InputError(problem); };
+      registry.add(std::move(broken));
       continue;
     }
-    registry.add(EnvironmentEntry{
-        name, "craft: " + task->description, [task] { return std::make_unique<CraftWorld>(task); }, name + ".json",
-        [task] { return record_craft_demo(*task); }});
+    EnvironmentEntry entry;
+    entry.name = name;
+    entry.description = "craft: " + task->description;
+    entry.make = [task] { return std::make_unique<CraftWorld>(task); };
+    entry.demo_file = name + ".json";
+    entry.record_demo = [task] { return record_craft_demonstration(*task); };
+    entry.table1 = task->paper_table1;
+    registry.add(std::move(entry));
   }
 }
 

@@ -98,23 +98,13 @@ bool CraftState::operator==(const CraftState& other) const {
 }
 
 std::vector<Action> CraftTask::expert_plan() const {
-  std::vector<Action> plan;
-  for (const CraftExpertBlock& block : expert) plan.insert(plan.end(), block.actions.begin(), block.actions.end());
-  return plan;
+  SketchAnnotation structure;
+  return concatenate_blocks(expert, structure, source);
 }
 
 SketchAnnotation CraftTask::expert_structure() const {
-  std::vector<std::string> sketch;
-  std::vector<std::size_t> alignment;
-  std::size_t start = 0;
-  for (const CraftExpertBlock& block : expert) {
-    sketch.push_back(block.subtask);
-    alignment.push_back(start);
-    start += block.actions.size();
-  }
   SketchAnnotation structure;
-  structure.sketch = std::move(sketch);
-  structure.alignment = std::move(alignment);
+  concatenate_blocks(expert, structure, source);
   return structure;
 }
 
@@ -243,10 +233,10 @@ std::string CraftWorld::render() const {
   return text.str();
 }
 
-Demonstration record_craft_demo(const CraftTask& task) {
+Demonstration record_craft_demonstration(const CraftTask& task) {
   auto shared = std::make_shared<const CraftTask>(task);
   CraftWorld world(shared);
-  return record_demonstration(task.name, world, task.expert_plan(), task.expert_structure());
+  return record_demonstration(task.name, world, task.expert);
 }
 
 }  // namespace plots

@@ -195,10 +195,17 @@ Demonstration record_piano_demonstration() {
 namespace registrars {
 
 void register_piano(Registry& registry) {
-  registry.add(EnvironmentEntry{
-      "piano",
-      "Piano, Bach Prelude in C mm. 1-4: five-fingered hand, 9 actions, hears only the note (aliased), H = 64, L = 24",
-      [] { return std::make_unique<PianoEnvironment>(); }, "piano.json", [] { return record_piano_demonstration(); }});
+  EnvironmentEntry entry;
+  entry.name = "piano";
+  entry.description =
+      "Piano, Bach Prelude in C mm. 1-4: five-fingered hand, 9 actions, hears only the note (aliased), H = 64, L = 24";
+  entry.make = [] { return std::make_unique<PianoEnvironment>(); };
+  entry.demo_file = "piano.json";
+  entry.record_demo = [] { return record_piano_demonstration(); };
+  // RMax+ and UCB+ did not learn Piano within the paper's 30,000 episodes.
+  entry.table1 = PaperTableRow{3, {{"sketch", {405}}, {"nosketch", {392}}, {"bps", {539}}, {"oracle", {206}},
+                                   {"rmax", {30000, true}}, {"ucb", {30000, true}}}};
+  registry.add(std::move(entry));
 }
 
 }  // namespace registrars

@@ -1,5 +1,6 @@
 #include "plots/domains/synthetic_chain.h"
 
+#include <limits>
 #include <map>
 
 #include "plots/registry.h"
@@ -84,15 +85,96 @@ Demonstration SyntheticChain::record(const std::string& environment_name) {
   return record_demonstration(environment_name, *this, correct_, structure_);
 }
 
-namespace registrars {
-
 namespace {
-void add_chain(Registry& registry, const std::string& name, const std::string& description, ChainSpec spec) {
-  registry.add(EnvironmentEntry{
-      name, description, [spec] { return std::make_unique<SyntheticChain>(spec); }, name + ".json",
-      [spec, name] { return SyntheticChain(spec).record(name); }});
+
+// A procedure longer than this would take gigabytes before the first episode.
+constexpr std::uint64_t kLongestChain = 100000000;
+
+// The parameters every chain takes, with `defaults` (one registered chain's
+// spec) as their defaults. A sketch is written with '.' between labels.
+ParameterSpecs chain_parameters(const ChainSpec& defaults) {
+  std::string sketch;
+  for (const std::string& label : defaults.sketch) sketch += (sketch.empty() ? "" : ".") + label;
+  return {
+      unsigned_parameter("horizon", defaults.horizon, "actions in the procedure (without a sketch)"),
+      unsigned_parameter("actions", static_cast<std::uint64_t>(defaults.num_actions), "number of actions k"),
+      unsigned_parameter("seed", defaults.seed, "draws the correct actions, subtasks and decoys"),
+      unsigned_parameter("alias_every", defaults.alias_every, "every n-th step has a decoy (0 = none)"),
+      unsigned_parameter("alias_depth", defaults.alias_depth, "a decoy dooms the run this many steps later"),
+      string_parameter("sketch", sketch, "subtask labels separated by '.', e.g. a.b.a (empty = none)"),
+      unsigned_parameter("min_subtask_length", defaults.min_subtask_length, "shortest subtask (with a sketch)"),
+      unsigned_parameter("max_subtask_length", defaults.max_subtask_length, "longest subtask (with a sketch)"),
+  };
 }
+
+ChainSpec chain_spec(const Parameters& parameters, const std::string& owner) {
+  ChainSpec spec;
+  const std::uint64_t actions = parameters.unsigned_integer("actions");
+  if (actions > static_cast<std::uint64_t>(std::numeric_limits<Action>::max())) {
+    throw InputError(owner + ": actions = " + std::to_string(actions) + " is too many");
+  }
+  spec.num_actions = static_cast<int>(actions);
+  spec.horizon = parameters.unsigned_integer("horizon");
+  if (spec.horizon > kLongestChain) {
+    throw InputError(owner + ": horizon = " + std::to_string(spec.horizon) + " is more than " +
+                     std::to_string(kLongestChain));
+  }
+  spec.seed = parameters.unsigned_integer("seed");
+  spec.alias_every = parameters.unsigned_integer("alias_every");
+  spec.alias_depth = parameters.unsigned_integer("alias_depth");
+  spec.min_subtask_length = parameters.unsigned_integer("min_subtask_length");
+  spec.max_subtask_length = parameters.unsigned_integer("max_subtask_length");
+  const std::string& sketch = parameters.string("sketch");
+  if (!sketch.empty()) {
+    if (parameters.given("horizon") && parameters.given("sketch")) {
+      throw InputError(owner + ": give either horizon or sketch; with a sketch the subtasks decide the length");
+    }
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = sketch.find('.', start);
+      const std::string label = sketch.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (label.empty()) throw InputError(owner + ": sketch '" + sketch + "' has an empty label");
+      spec.sketch.push_back(label);
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    if (spec.max_subtask_length > kLongestChain / spec.sketch.size()) {
+      throw InputError(owner + ": max_subtask_length = " + std::to_string(spec.max_subtask_length) + " is too long");
+    }
+  }
+  return spec;
+}
+
+void add_chain(Registry& registry, const std::string& name, const std::string& description, const ChainSpec& defaults) {
+  EnvironmentEntry entry;
+  entry.name = name;
+  entry.description = description;
+  entry.demo_file = name + ".json";
+  entry.is_fixture = true;
+  entry.parameters = chain_parameters(defaults);
+  entry.configure = [name](const Parameters& parameters) {
+    const std::string label = parameters.spec(name);
+    const ChainSpec spec = chain_spec(parameters, "environment '" + label + "'");
+    try {
+      SyntheticChain probe(spec);  // refuses a bad combination now, not at the first episode
+    } catch (const InputError& e) {
+      throw InputError("environment '" + label + "': " + e.what());
+    }
+    ConfiguredEnvironment configured;
+    configured.make = [spec] { return std::make_unique<SyntheticChain>(spec); };
+    configured.record_demo = [spec, name, label] {
+      Demonstration demo = SyntheticChain(spec).record(name);
+      demo.source = "<recorded " + label + " expert>";
+      return demo;
+    };
+    return configured;
+  };
+  registry.add(std::move(entry));
+}
+
 }  // namespace
+
+namespace registrars {
 
 void register_synthetic_chains(Registry& registry) {
   add_chain(registry, "chain", "synthetic Markov chain, k = 5 actions, H = 60, one advancing action per step",

@@ -23,7 +23,7 @@ TEST_CASE("Craft: the expert plans reproduce the committed demos") {
   for (const std::string name : {"island", "gem"}) {
     SECTION(name) {
       const CraftTask task = shipped_task(name);
-      const Demonstration recorded = record_craft_demo(task);
+      const Demonstration recorded = record_craft_demonstration(task);
       CHECK(demonstration_to_json(recorded) == read_text_file(data_path("demos/" + name + ".json")));
       CHECK(recorded.environment == name);
       // The registry's entry records the same demo and builds the same world.
@@ -66,9 +66,9 @@ TEST_CASE("Craft: island's repeated subtasks repeat with identical actions") {
   const CraftTask task = shipped_task("island");
   std::map<std::string, std::set<std::vector<Action>>> action_sequences;
   std::map<std::string, int> occurrences;
-  for (const CraftExpertBlock& block : task.expert) {
-    action_sequences[block.subtask].insert(block.actions);
-    ++occurrences[block.subtask];
+  for (const ExpertBlock& block : task.expert) {
+    action_sequences[block.label].insert(block.actions);
+    ++occurrences[block.label];
   }
   for (const auto& [label, sequences] : action_sequences) {
     INFO(label);

@@ -53,9 +53,16 @@ TEST_CASE("plots-run refuses bad continuous input with exit code 2") {
   auto not_a_number = run_command(kRun + " --env arm --tolerance nan");
   CHECK(not_a_number.exit_code == 2);
 
-  auto discrete_learner = run_command(kRun + " --env arm --agent bps");
-  CHECK(discrete_learner.exit_code == 2);
-  CHECK_THAT(discrete_learner.output, Contains("unknown continuous learner 'bps'") && Contains("cobyla-sketch"));
+  auto discrete_agent = run_command(kRun + " --env arm --agent bps");
+  CHECK(discrete_agent.exit_code == 2);
+  CHECK_THAT(discrete_agent.output, Contains("'bps' is a discrete agent, not a continuous one") &&
+                                        Contains("continuous agents: cobyla, cobyla-sketch"));
+
+  // An option the agent does not take is refused, naming its parameters.
+  auto hypotheses = run_command(kRun + " --env arm --hypotheses 5");
+  CHECK(hypotheses.exit_code == 2);
+  CHECK_THAT(hypotheses.output, Contains("agent 'cobyla-sketch' has no parameter 'hypotheses'") &&
+                                    Contains("evaluations_per_step (uint, default 60)"));
 
   auto discrete_plot = run_command(kRun + " --env chain --plot x.png");
   CHECK(discrete_plot.exit_code == 2);
@@ -84,11 +91,28 @@ TEST_CASE("plots-run --env arm exits 1 on a spent budget, showing the matched pr
   CHECK_THAT(result.output, Contains("not learned within budget") && Contains("longest matched prefix"));
 }
 
-TEST_CASE("plots-run --list shows continuous environments and learners") {
+TEST_CASE("plots-run --list shows continuous environments and agents") {
   const auto result = run_command(kRun + " --list");
   CHECK(result.exit_code == 0);
   CHECK_THAT(result.output, Contains("continuous environments:") && Contains("arm") &&
-                                Contains("continuous learners:") && Contains("cobyla-sketch"));
+                                Contains("continuous agents:") && Contains("cobyla-sketch") &&
+                                Contains("max_backups (uint, default 40)"));
+}
+
+TEST_CASE("plots-run --check --env arm runs the continuous conformance checks") {
+  const auto result = run_command(kRun + " --check --env arm");
+  CHECK(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("ok    deterministic") && Contains("ok    out-of-range actions refused") &&
+                                Contains("conforms: all 9 checks passed"));
+}
+
+TEST_CASE("plots-run takes agent parameters for continuous agents too") {
+  // Two evaluations per step cannot fit COBYLA's first model in two
+  // dimensions, so the agent backs up to its limit and gives up (exit 1).
+  const auto result = run_command(kRun + " --env arm --agent 'cobyla(evaluations_per_step=2,max_backups=3)' --json");
+  CHECK(result.exit_code == 1);
+  CHECK_THAT(result.output, Contains("\"outcome_id\": \"gave_up\"") && Contains("\"max_backups\": 3") &&
+                                Contains("\"evaluations_per_step\": 2") && Contains("\"backtracks\": 3"));
 }
 
 TEST_CASE("plots-run --plot draws the paths, or says clearly why it cannot") {

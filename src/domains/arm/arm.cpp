@@ -1,4 +1,4 @@
-#include "plots/continuous/arm.h"
+#include "plots/domains/arm.h"
 
 #include <array>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <box2d/box2d.h>
 
-#include "plots/registry.h"
+#include "plots/continuous/registry.h"
 
 namespace plots {
 
@@ -223,10 +223,11 @@ ContinuousDemonstration record_arm_demonstration() {
 namespace registrars {
 
 void register_arm_environment(Registry& registry) {
-  registry.add(ContinuousEnvironmentEntry{
+  continuous_section(registry).add(ContinuousEnvironmentEntry{
       kArmEnvironmentName,
       "Box2D planar arm, 2 links, joint speeds in [-2, 2] rad/s; reach a bowl, stir 3 times, withdraw (H = 34)",
-      [] { return std::make_unique<ArmEnvironment>(); }, kArmDemoFile, record_arm_demonstration});
+      [] { return std::make_unique<ArmEnvironment>(); }, kArmDemoFile, record_arm_demonstration,
+      /*is_fixture=*/false});
 }
 
 }  // namespace registrars

@@ -1,8 +1,7 @@
-// The Box2D arm and the conformance checks every registered continuous
-// environment gets: reset gives the demo's first observation, the same plan
-// gives bit-identical observations (twice, and on another instance), actions
-// out of bounds are refused, the committed demo is what the expert plan
-// regenerates.
+// The Box2D arm: its demo and sketch, bit-identical replays with two and
+// three links, its kinematics, and the refusal of bad specs and actions. The
+// contract checks every continuous environment gets are in
+// tests/conformance.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -39,67 +38,8 @@ bool identical(const std::vector<ContinuousObservation>& a, const std::vector<Co
 
 }  // namespace
 
-TEST_CASE("Every registered continuous environment conforms") {
-  const Registry& registry = Registry::builtin();
-  REQUIRE(!registry.continuous_environment_names().empty());
-  for (const std::string& name : registry.continuous_environment_names()) {
-    SECTION(name) {
-      const ContinuousEnvironmentEntry& entry = registry.continuous_environment(name);
-      auto environment = entry.make();
-      const ContinuousDemonstration demo = registry.default_continuous_demo(name);
-
-      // reset gives the demonstration's first observation, bit for bit, every time
-      CHECK(environment->reset() == demo.observations.front());
-      CHECK(environment->reset() == demo.observations.front());
-      check_fits(demo, *environment);
-
-      const ActionBounds bounds = environment->action_bounds();
-      check_action_bounds(bounds, name);
-      for (std::size_t i = 0; i < environment->action_dimension(); ++i) {
-        CHECK(!environment->action_component_name(i).empty());
-      }
-
-      // the same plan gives bit-identical observations, twice and on a second instance
-      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-        const auto plan = random_plan(bounds, demo.horizon(), seed);
-        const auto first = continuous_rollout(*environment, plan);
-        CHECK(identical(continuous_rollout(*environment, plan), first));
-        auto other = entry.make();
-        CHECK(identical(continuous_rollout(*other, plan), first));
-        for (const auto& observation : first) {
-          CHECK(static_cast<std::size_t>(observation.size()) == environment->observation_dimension());
-        }
-      }
-
-      // actions out of bounds, non-finite or of the wrong length are refused
-      environment->reset();
-      ContinuousAction above = bounds.upper;
-      above[0] = std::nextafter(bounds.upper[0], std::numeric_limits<double>::infinity());
-      CHECK_THROWS_AS(environment->step(above), ActionOutOfRange);
-      ContinuousAction below = bounds.lower;
-      below[below.size() - 1] -= 1e-9;
-      CHECK_THROWS_AS(environment->step(below), ActionOutOfRange);
-      ContinuousAction not_a_number = bounds.lower;
-      not_a_number[0] = std::numeric_limits<double>::quiet_NaN();
-      CHECK_THROWS_AS(environment->step(not_a_number), ActionOutOfRange);
-      CHECK_THROWS_AS(environment->step(ContinuousAction::Zero(bounds.lower.size() + 1)), ActionOutOfRange);
-      // ... before touching the state: the next valid action continues as if
-      // the refused ones had never been tried
-      auto untouched = entry.make();
-      untouched->reset();
-      CHECK(environment->step(bounds.upper) == untouched->step(bounds.upper));
-
-      // the committed demo is what the expert plan regenerates
-      if (entry.record_demo) {
-        CHECK(continuous_demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
-      }
-      CHECK(!environment->render().empty());
-    }
-  }
-}
-
 TEST_CASE("The arm demo is the stirring procedure with its sketch") {
-  const ContinuousDemonstration demo = Registry::builtin().default_continuous_demo("arm");
+  const ContinuousDemonstration demo = continuous_section(builtin_with_continuous()).default_demo("arm");
   CHECK(demo.horizon() == 34);
   CHECK(demo.horizon() >= 20);
   CHECK(demo.tolerance == kArmDemoTolerance);

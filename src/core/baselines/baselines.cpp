@@ -360,11 +360,13 @@ void register_tabular_baselines(Registry& registry) {
   registry.add(AgentEntry{"rmax",
                           "RMax+ (paper baseline): tabular model-based, optimistic untried actions, plans through its "
                           "model; states keyed by observation, refined when aliasing shows",
-                          [](const AgentConfig&) { return std::make_unique<TabularAgent>(TabularRule::rmax); }});
+                          [](const Parameters&) { return std::make_unique<TabularAgent>(TabularRule::rmax); },
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/5});
   registry.add(AgentEntry{"ucb",
                           "UCB+ (paper baseline): one bandit per state, every arm once, then the best; states keyed "
                           "as for rmax",
-                          [](const AgentConfig&) { return std::make_unique<TabularAgent>(TabularRule::ucb); }});
+                          [](const Parameters&) { return std::make_unique<TabularAgent>(TabularRule::ucb); },
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/6});
 }
 
 }  // namespace registrars

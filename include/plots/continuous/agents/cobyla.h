@@ -1,4 +1,4 @@
-// The COBYLA learners of the paper's continuous extension. Step by step, a
+// The COBYLA agents of the paper's continuous extension. Step by step, a
 // derivative-free local search (NLopt's LN_COBYLA, within the action bounds)
 // minimises the l2 distance between the observation the candidate action
 // reaches and the demonstrated one; every objective evaluation is one
@@ -15,9 +15,9 @@
 // episodes of random starts).
 //
 // A step that no search matches within its evaluation budget makes the
-// learner back up: the previous step is re-solved from a fresh random start
+// agent back up: the previous step is re-solved from a fresh random start
 // and the search resumes from there. After a bounded number of back-ups the
-// learner gives up, and the runner reports the longest matched prefix.
+// agent gives up, and the runner reports the longest matched prefix.
 #pragma once
 
 #include <cstddef>
@@ -25,7 +25,8 @@
 #include <optional>
 #include <vector>
 
-#include "plots/continuous/learner.h"
+#include "plots/continuous/agent.h"
+#include "plots/parameters.h"
 
 namespace plots {
 
@@ -34,7 +35,7 @@ struct CobylaOptions {
   bool seed_from_sketch = false;
   // Episodes one step's search may spend before it counts as failed.
   std::size_t evaluations_per_step = 60;
-  // Back-ups allowed in one learning run before the learner gives up.
+  // Back-ups allowed in one learning run before the agent gives up.
   std::size_t max_backups = 40;
   // COBYLA's initial trust-region radius, as a fraction of each component's
   // range: large for a random start (the solution may be anywhere in the
@@ -43,9 +44,9 @@ struct CobylaOptions {
   double seeded_start_step = 0.05;
 };
 
-class CobylaLearner final : public ContinuousLearner {
+class CobylaAgent final : public ContinuousAgent {
  public:
-  explicit CobylaLearner(CobylaOptions options = {});
+  explicit CobylaAgent(CobylaOptions options = {});
 
   // Throws InputError if seed_from_sketch is set and the demonstration has no
   // sketch with an alignment (naming the demo source).
@@ -67,7 +68,9 @@ class CobylaLearner final : public ContinuousLearner {
   AgentStats stats_;
 };
 
-// The registered variants with `config` applied (0 fields keep the defaults).
-std::unique_ptr<ContinuousLearner> make_cobyla_learner(bool seed_from_sketch, const ContinuousLearnerConfig& config);
+// The registered variants' parameters (evaluations_per_step, max_backups,
+// defaults as in CobylaOptions) and the agent they make.
+ParameterSpecs cobyla_parameters();
+std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters);
 
 }  // namespace plots

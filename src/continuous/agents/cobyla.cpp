@@ -1,4 +1,4 @@
-#include "plots/continuous/cobyla.h"
+#include "plots/continuous/agents/cobyla.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,18 +7,18 @@
 
 #include <nlopt.hpp>
 
-#include "plots/registry.h"
+#include "plots/continuous/registry.h"
 
 namespace plots {
 
-CobylaLearner::CobylaLearner(CobylaOptions options) : options_(options) {
+CobylaAgent::CobylaAgent(CobylaOptions options) : options_(options) {
   if (options_.evaluations_per_step < 1) throw InputError("cobyla: evaluations_per_step must be at least 1");
   for (double fraction : {options_.random_start_step, options_.seeded_start_step}) {
     if (!(fraction > 0.0 && fraction <= 1.0)) throw InputError("cobyla: initial step fractions must lie in (0, 1]");
   }
 }
 
-void CobylaLearner::start(const ContinuousTask& task) {
+void CobylaAgent::start(const ContinuousTask& task) {
   task_ = task;
   stats_ = {{"searches", 0},      {"seeded_starts", 0}, {"random_starts", 0}, {"seeded_first_try", 0},
             {"backtracks", 0},    {"gave_up", 0},       {"evaluations", 0}};
@@ -38,7 +38,7 @@ void CobylaLearner::start(const ContinuousTask& task) {
   }
 }
 
-std::optional<ContinuousAction> CobylaLearner::hypothesis_start(std::size_t step,
+std::optional<ContinuousAction> CobylaAgent::hypothesis_start(std::size_t step,
                                                                 const std::vector<ContinuousAction>& plan) const {
   if (!options_.seed_from_sketch) return std::nullopt;
   const std::vector<std::string>& sketch = *task_.structure.sketch;
@@ -56,7 +56,7 @@ std::optional<ContinuousAction> CobylaLearner::hypothesis_start(std::size_t step
   return std::nullopt;
 }
 
-ContinuousAction CobylaLearner::random_start(Rng& rng) const {
+ContinuousAction CobylaAgent::random_start(Rng& rng) const {
   ContinuousAction action(task_.bounds.lower.size());
   for (Eigen::Index i = 0; i < action.size(); ++i) {
     action[i] = task_.bounds.lower[i] + uniform_unit(rng) * (task_.bounds.upper[i] - task_.bounds.lower[i]);
@@ -124,11 +124,11 @@ double step_distance(const std::vector<double>& x, std::vector<double>& /*gradie
 
 }  // namespace
 
-void CobylaLearner::search(EpisodeOracle& oracle, Rng& rng) {
+void CobylaAgent::search(EpisodeOracle& oracle, Rng& rng) {
   const std::size_t horizon = task_.horizon;
   const std::size_t dimension = task_.action_dimension();
   std::vector<ContinuousAction> plan;
-  // failed_starts[t]: searches at step t that failed since the learner last
+  // failed_starts[t]: searches at step t that failed since the agent last
   // arrived there. The first search may start from the hypothesis; a retry
   // starts elsewhere.
   std::vector<std::size_t> failed_starts(horizon, 0);
@@ -212,27 +212,36 @@ void CobylaLearner::search(EpisodeOracle& oracle, Rng& rng) {
   }
 }
 
-AgentStats CobylaLearner::stats() const { return stats_; }
+AgentStats CobylaAgent::stats() const { return stats_; }
 
-std::unique_ptr<ContinuousLearner> make_cobyla_learner(bool seed_from_sketch, const ContinuousLearnerConfig& config) {
+ParameterSpecs cobyla_parameters() {
+  const CobylaOptions defaults;
+  return {unsigned_parameter("evaluations_per_step", defaults.evaluations_per_step,
+                             "episodes one step's search may spend before it fails"),
+          unsigned_parameter("max_backups", defaults.max_backups, "back-ups allowed before the agent gives up")};
+}
+
+std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters) {
   CobylaOptions options;
   options.seed_from_sketch = seed_from_sketch;
-  if (config.evaluations_per_step > 0) options.evaluations_per_step = config.evaluations_per_step;
-  if (config.max_backups > 0) options.max_backups = config.max_backups;
-  return std::make_unique<CobylaLearner>(options);
+  options.evaluations_per_step = static_cast<std::size_t>(parameters.unsigned_integer("evaluations_per_step"));
+  options.max_backups = static_cast<std::size_t>(parameters.unsigned_integer("max_backups"));
+  return std::make_unique<CobylaAgent>(options);
 }
 
 namespace registrars {
 
-void register_cobyla_learners(Registry& registry) {
-  registry.add(ContinuousLearnerEntry{
+void register_cobyla_agents(Registry& registry) {
+  ContinuousSection& section = continuous_section(registry);
+  section.add(ContinuousAgentEntry{
       "cobyla", "COBYLA action search per step from random starts, with bounded back-ups",
-      [](const ContinuousLearnerConfig& config) { return make_cobyla_learner(false, config); }});
-  registry.add(ContinuousLearnerEntry{
+      [](const Parameters& parameters) { return make_cobyla_agent(false, parameters); }, cobyla_parameters(), {}});
+  section.add(ContinuousAgentEntry{
       "cobyla-sketch",
       "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask (needs "
       "sketch + alignment)",
-      [](const ContinuousLearnerConfig& config) { return make_cobyla_learner(true, config); }});
+      [](const Parameters& parameters) { return make_cobyla_agent(true, parameters); }, cobyla_parameters(),
+      AgentNeeds{/*sketch=*/true, /*alignment=*/true}});
 }
 
 }  // namespace registrars

@@ -18,7 +18,4 @@ SketchAnnotation parse_sketch_annotation(const nlohmann::json& document, const s
 // or nothing when absent.
 std::string sketch_annotation_lines(const SketchAnnotation& structure);
 
-// Writes `text` to `path` through a temporary file renamed into place.
-void write_file_atomically(const std::string& path, const std::string& text);
-
 }  // namespace plots::detail

@@ -1,10 +1,10 @@
-// The continuous learner interface. An optimiser such as COBYLA evaluates
-// its objective many times per demonstrated step, and every evaluation is an
+// The continuous agent interface. An optimiser such as COBYLA evaluates its
+// objective many times per demonstrated step, and every evaluation is an
 // episode: reset, replay the learned prefix, try the candidate action. So
 // instead of proposing one action at a time (plots::Agent), a continuous
-// learner is handed an EpisodeOracle by the runner. The oracle's only
+// agent is handed an EpisodeOracle by the runner. The oracle's only
 // operation runs one counted episode for a given action sequence and says
-// how close each observation came to the demonstration; the learner never
+// how close each observation came to the demonstration; the agent never
 // holds the environment, never sees the demonstrated observations, and
 // cannot run an episode the runner does not count.
 #pragma once
@@ -22,7 +22,7 @@
 
 namespace plots {
 
-// What a learner is told before it starts. The demonstrated observations
+// What an agent is told before it starts. The demonstrated observations
 // stay with the runner, which judges every episode.
 struct ContinuousTask {
   ActionBounds bounds;                     // the action box
@@ -51,16 +51,16 @@ struct EpisodeReport {
 };
 
 // Thrown by EpisodeOracle::run_episode when no episode may run any more:
-// the episode budget is spent, or an earlier episode already reproduced the
-// whole demonstration. The runner catches it and ends the learning run, so
-// a learner may simply let it propagate.
+// the episode budget is spent, an earlier episode already reproduced the
+// whole demonstration, or the run's stop token was set. The runner catches
+// it and ends the learning run, so an agent may simply let it propagate.
 class NoEpisodesLeft : public Error {
  public:
   using Error::Error;
 };
 
-// The learner's only access to the environment. Constructed by the runner
-// for one learning run and valid only during ContinuousLearner::search; it
+// The agent's only access to the environment. Constructed by the runner
+// for one learning run and valid only during ContinuousAgent::search; it
 // resets, steps and counts.
 class EpisodeOracle {
  public:
@@ -71,7 +71,8 @@ class EpisodeOracle {
   // the first one that misses the tolerance. `actions` must hold between 1
   // and horizon() actions, each inside the bounds (ActionOutOfRange
   // otherwise, before anything is counted). Throws NoEpisodesLeft when
-  // episodes_remaining() is 0 or the demonstration is already reproduced.
+  // episodes_remaining() is 0, the demonstration is already reproduced, or
+  // the run was asked to stop.
   EpisodeReport run_episode(const std::vector<ContinuousAction>& actions);
 
   std::uint64_t episodes_used() const;
@@ -85,28 +86,17 @@ class EpisodeOracle {
   State& state_;
 };
 
-// Options a user can set on any continuous learner; 0 means the learner's
-// documented default.
-struct ContinuousLearnerConfig {
-  // Objective evaluations (episodes) one step's search may spend before it
-  // counts as failed.
-  std::size_t evaluations_per_step = 0;
-  // Back-ups (re-solving the previous step from another start) allowed in
-  // one learning run before the learner gives up.
-  std::size_t max_backups = 0;
-};
-
-class ContinuousLearner {
+class ContinuousAgent {
  public:
-  virtual ~ContinuousLearner() = default;
+  virtual ~ContinuousAgent() = default;
 
   // Called once before any episode. Throws InputError if the task lacks
-  // something the learner needs (a sketch, an alignment), naming the demo
+  // something the agent needs (a sketch, an alignment), naming the demo
   // source.
   virtual void start(const ContinuousTask& task) = 0;
 
   // Searches for a plan by running episodes through `oracle`, and returns
-  // when an episode has reproduced the whole demonstration or the learner
+  // when an episode has reproduced the whole demonstration or the agent
   // gives up. It must terminate: every path through it either runs an
   // episode (of which there are finitely many) or gets closer to returning.
   // All randomness comes from `rng`, which the runner seeds.

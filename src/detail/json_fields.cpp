@@ -1,4 +1,4 @@
-#include "json_fields.h"
+#include "detail/json_fields.h"
 
 namespace plots::detail {
 

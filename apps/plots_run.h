@@ -1,0 +1,71 @@
+// plots-run's parts: the options every mode reads, and the modes that live
+// in their own files (continuous environments).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "plots/conformance.h"
+#include "plots/registry.h"
+#include "plots/run_report.h"
+
+namespace CLI {
+class App;
+}
+
+namespace plots::cli {
+
+struct RunOptions {
+  std::string environment = "island";
+  std::string agent = "bps";
+  bool agent_given = false;
+  std::uint64_t seed = 1;
+  std::uint64_t max_episodes = 100000;
+  std::string demo_file;
+  std::vector<std::pair<std::string, std::string>> agent_arguments;  // from --hypotheses
+  bool json = false;
+  bool json_line = false;
+  bool render = false;
+  bool quiet = false;
+  std::string save_plan;
+  // Continuous environments only.
+  bool tolerance_given = false;
+  double tolerance = 0.0;
+  std::string plot_file;
+};
+
+// The report lines both kinds print: agent, result, episodes, steps,
+// backtracks, wall time.
+void print_report_lines(const RunReport& report);
+
+// Runner options from the command line, with progress on a terminal and
+// Ctrl-C as a stop request through `stop`.
+RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progress, const StopToken& stop);
+
+// Prints a --check report; kLearned when every check passed, else
+// kInternalError naming the first failure.
+int print_conformance(const std::string& environment, const std::string& demo_source, const ConformanceReport& report);
+
+// JSON of a result as --json or --jsonl asks.
+JsonOptions json_options(const RunOptions& options);
+
+// Learns a continuous environment's demo (--tolerance and --plot apply).
+int run_continuous(const RunOptions& options, const Registry& registry);
+
+// --check on a continuous environment.
+int check_continuous(const RunOptions& options, const Registry& registry);
+
+// Draws the initial state and the state `plan` reaches, on a fresh
+// environment of its own (never the runner's).
+template <class Factory, class Plan>
+std::string start_and_end_pictures(const Factory& make_environment, const Plan& plan, bool learned) {
+  auto view = make_environment();
+  view->reset();
+  std::string text = "\ninitial state:\n" + view->render();
+  for (const auto& action : plan) view->step(action);
+  return text + "\nafter the " + (learned ? "plan" : "matched prefix") + ":\n" + view->render();
+}
+
+}  // namespace plots::cli

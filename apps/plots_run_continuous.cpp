@@ -1,0 +1,128 @@
+// plots-run on a continuous environment: the same flags where they apply,
+// plus --tolerance and --plot.
+#include <cstdio>
+#include <iostream>
+
+#include "plot_scripts.h"
+#include "plots/continuous/conformance.h"
+#include "plots/continuous/figure.h"
+#include "plots/continuous/registry.h"
+#include "plots/continuous/runner.h"
+#include "plots_run.h"
+
+namespace plots::cli {
+
+namespace {
+
+// The discrete default agent means nothing here; without --agent take the
+// agent that uses the demo's structure.
+constexpr const char* kDefaultContinuousAgent = "cobyla-sketch";
+
+ContinuousDemonstration choose_continuous_demo(const ContinuousSection& section, const RunOptions& options) {
+  ContinuousDemonstration demo = options.demo_file.empty() ? section.default_demo(options.environment)
+                                                           : load_continuous_demonstration(options.demo_file);
+  if (demo.environment != options.environment) {
+    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but --env is '" +
+                     options.environment + "'");
+  }
+  return demo;
+}
+
+void print_continuous_summary(const ContinuousLearnResult& result) {
+  std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(), result.horizon,
+              result.tolerance, result.demo_source.c_str());
+  print_report_lines(result);
+  const char* label = result.learned() ? "plan" : "longest matched prefix";
+  std::printf("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
+              join(result.action_names, ", ").c_str());
+  for (std::size_t t = 0; t < result.plan.size(); ++t) {
+    std::printf("  %3zu:", t);
+    for (Eigen::Index i = 0; i < result.plan[t].size(); ++i) std::printf(" %8.4f", result.plan[t][i]);
+    std::printf("   %.4f\n", result.distances[t]);
+  }
+}
+
+PathFigure path_figure(const ContinuousLearnResult& result, const ContinuousDemonstration& demo,
+                       const ContinuousEnvironmentFactory& make) {
+  PathFigure figure;
+  figure.title = result.environment + ": demonstrated and learned end-effector paths (H = " +
+                 std::to_string(result.horizon) + ")";
+  figure.tolerance = result.tolerance;
+  figure.structure = demo.structure;
+  figure.demonstrated = demo.observations;
+  figure.learned_label = result.agent + ", seed " + std::to_string(result.seed) + ": " + describe(result.outcome) +
+                         " in " + std::to_string(result.episodes) + " episodes";
+  figure.learned = result.observations;
+  auto view = make();
+  view->reset();
+  figure.scene_start = view->scene();
+  for (const ContinuousAction& action : result.plan) view->step(action);
+  figure.scene_end = view->scene();
+  return figure;
+}
+
+}  // namespace
+
+int run_continuous(const RunOptions& options, const Registry& registry) {
+  if (!options.save_plan.empty()) {
+    throw InputError("--save-plan: plan files hold discrete plans; '" + options.environment + "' is continuous");
+  }
+  const ContinuousSection& section = continuous_section(registry);
+  if (parse_spec(options.environment, "--env").name != options.environment) {
+    throw InputError("environment '" + parse_spec(options.environment, "--env").name + "' takes no parameters");
+  }
+  const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
+  const ContinuousAgentChoice agent =
+      section.choose_agent(options.agent_given ? options.agent : kDefaultContinuousAgent, options.agent_arguments);
+  ContinuousDemonstration demo = choose_continuous_demo(section, options);
+  if (options.tolerance_given) {
+    check_tolerance(options.tolerance, "--tolerance");
+    demo.tolerance = options.tolerance;
+  }
+  std::optional<PlotScript> plotter;
+  if (!options.plot_file.empty()) {
+    check_writable(options.plot_file, "--plot");
+    plotter.emplace("plot_arm.py");
+  }
+  const ContinuousDemonstration demonstrated = demo;
+
+  TerminalProgress progress;
+  StopToken stop;
+  StopOnInterrupt interrupt(stop);
+  ContinuousEpisodeRunner runner(environment.make, std::move(demo), runner_options(options, progress, stop));
+  auto learner = agent.make();
+  ContinuousLearnResult result = runner.learn(*learner, agent.name);
+  progress.clear();
+  result.agent_parameters = agent.parameters;
+
+  if (!options.quiet) {
+    if (options.json || options.json_line) {
+      std::cout << to_json(result, json_options(options)) << "\n";
+    } else {
+      print_continuous_summary(result);
+    }
+    if (options.render) std::cout << start_and_end_pictures(environment.make, result.plan, result.learned());
+  }
+  if (plotter) {
+    // The figure's data lives beside the picture only while it is drawn.
+    const std::string data_path = options.plot_file + ".data.json";
+    try {
+      plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), data_path, options.plot_file);
+    } catch (...) {
+      std::remove(data_path.c_str());
+      throw;
+    }
+    std::remove(data_path.c_str());
+    if (!options.quiet && !options.json && !options.json_line) std::cout << "figure       " << options.plot_file << "\n";
+  }
+  return result.learned() ? kLearned : kNotLearned;
+}
+
+int check_continuous(const RunOptions& options, const Registry& registry) {
+  const ContinuousSection& section = continuous_section(registry);
+  const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
+  const ContinuousDemonstration demo = choose_continuous_demo(section, options);
+  return print_conformance(environment.name, demo.source, check_continuous_environment(environment.make, &demo));
+}
+
+}  // namespace plots::cli

@@ -1,0 +1,163 @@
+// The benchmark engine behind plots-bench (the paper's Table 1), usable on
+// any Registry. A benchmark is a list of jobs (environment spec x agent spec
+// x seed); each job is one learning run whose record depends on the job
+// alone, never on the thread or the machine that ran it (wall time aside),
+// so jobs can be mapped over any executor: run_benchmark's thread pool, or
+// one's own (run_benchmark_job is a pure function of the registry and the
+// job). summarize() turns records into one summary per (environment, agent)
+// pair: mean and sample standard deviation of episodes, success rate,
+// censoring (runs cut by the budget make the mean a lower bound), learning
+// curves. The writers give the table plots-bench prints, its CSV, JSON and
+// JSON Lines, and the curve data its plot script draws.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plots/registry.h"
+#include "plots/run_report.h"
+
+namespace plots {
+
+// The paper's budget, plots-bench's default.
+inline constexpr std::uint64_t kPaperBudget = 30000;
+
+struct BenchmarkJob {
+  std::string environment;  // an environment spec, NAME or NAME(key=value,...)
+  std::string agent;        // an agent spec
+  std::uint64_t seed = 1;
+};
+
+struct BenchmarkOptions {
+  std::uint64_t max_episodes = kPaperBudget;
+  // Sample each run's learning curve at curve_grid(max_episodes).
+  bool record_curves = false;
+};
+
+// What one job gave. `ran` is false when the agent does not apply to the
+// demo (then `not_applicable` says why) or the job was never run (stopped).
+struct RunRecord {
+  BenchmarkJob job;
+  std::string environment;        // the registered names
+  std::string agent;
+  std::size_t horizon = 0;
+  std::optional<PaperFigure> paper;  // the environment's Table 1 figure for this agent
+  std::string demo_source;
+  std::string demo_sha256;
+
+  bool ran = false;
+  std::optional<std::string> not_applicable;
+  Outcome outcome = Outcome::budget_exhausted;
+  std::uint64_t episodes = 0;
+  std::uint64_t steps = 0;
+  long long backtracks = 0;
+  std::size_t plan_length = 0;
+  double wall_seconds = 0.0;
+  // The fraction of the procedure learned after each grid point's episodes
+  // (only with record_curves).
+  std::vector<float> curve;
+};
+
+// The jobs of environments x agents x seeds first_seed .. first_seed +
+// seeds - 1, environment-major. Throws InputError if the seeds overflow.
+std::vector<BenchmarkJob> benchmark_jobs(const std::vector<std::string>& environments,
+                                         const std::vector<std::string>& agents, std::uint64_t first_seed,
+                                         std::uint64_t seeds);
+
+// Runs one job. Throws InputError for a bad spec or demo; an agent that
+// does not apply is a record with `not_applicable`, not an error.
+RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options);
+
+// Where a benchmark run stands, for a progress display.
+using BenchmarkProgress = std::function<void(std::size_t finished, std::size_t total)>;
+
+// Runs every job on `threads` threads (each environment's demo is loaded
+// once, up front, so a bad demo fails before anything runs) and returns the
+// records in job order. The records equal run_benchmark_job's for the same
+// jobs. `progress` is called from the calling thread about every 200 ms;
+// when `stop` is requested, unstarted jobs are left with ran = false and
+// the finished ones are returned. The first exception a run throws stops
+// the others and is rethrown.
+std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector<BenchmarkJob>& jobs,
+                                     const BenchmarkOptions& options, unsigned threads,
+                                     const BenchmarkProgress& progress = {}, const StopToken* stop = nullptr);
+
+// One (environment, agent) pair over its seeds.
+struct PairSummary {
+  std::string environment;  // specs, as in the jobs
+  std::string agent;
+  std::size_t horizon = 0;
+  std::optional<PaperFigure> paper;
+  std::optional<std::string> not_applicable;
+  std::size_t runs = 0;
+  std::size_t learned = 0;
+  bool censored = false;  // some run hit the budget: the mean is a lower bound
+  double episodes_mean = 0, episodes_sd = 0, steps_mean = 0, wall_mean = 0;
+  std::uint64_t episodes_max = 0;
+  // Learning curves over the seeds: mean and the 25th..75th percentile band.
+  std::vector<double> curve_mean, curve_lower, curve_upper;
+};
+
+// One summary per pair, in the order the pairs first appear in `records`;
+// records that did not run count only towards `not_applicable`.
+std::vector<PairSummary> summarize(const std::vector<RunRecord>& records);
+
+// --- learning curves ---
+// Episode counts at which curves are sampled: about 200 points spaced evenly
+// on a log scale from 1 to the budget.
+std::vector<std::uint64_t> curve_grid(std::uint64_t budget);
+// The fraction of the procedure learned after e episodes: the longest
+// prefix any of the first e episodes matched, over H.
+std::vector<float> sample_curve(const std::vector<std::uint32_t>& matched_per_episode, std::size_t horizon,
+                                const std::vector<std::uint64_t>& grid);
+
+// --- choosing what to run ---
+// Environments with a Table 1 row, in the paper's row order.
+std::vector<std::string> paper_environments(const Registry& registry);
+// Every discrete environment: the paper's rows first, then the rest by name.
+std::vector<std::string> all_environments(const Registry& registry);
+// Every discrete agent: the paper's columns first, then the rest by name.
+std::vector<std::string> benchmark_agents(const Registry& registry);
+// A comma-separated list of specs, where commas inside a spec's parentheses
+// belong to the spec: "chain(horizon=9,actions=3),gem". Throws InputError
+// naming `flag` for an empty item or one given twice.
+std::vector<std::string> split_specs(const std::string& text, const std::string& flag);
+
+// --- writing results ---
+// The table plots-bench prints, with the footnotes (censoring, n/a reasons).
+std::string benchmark_table(const std::vector<PairSummary>& summaries);
+
+// One CSV row per run that ran; every column but the last (wall_seconds)
+// depends only on the job.
+std::string runs_csv(const std::vector<RunRecord>& records);
+
+// What a benchmark's JSON records besides the runs.
+struct BenchmarkSetting {
+  std::vector<std::string> environments;
+  std::vector<std::string> agents;
+  std::uint64_t seeds = 0;
+  std::uint64_t first_seed = 1;
+  std::uint64_t max_episodes = kPaperBudget;
+  unsigned threads = 1;
+  std::string command;   // the command line, for the record
+  double total_wall_seconds = 0.0;
+  bool complete = true;  // false when the run was interrupted
+};
+
+// The configuration, the machine, provenance (plots version and commit, each
+// demo's source and hash), the summaries and every run.
+std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<PairSummary>& summaries,
+                           const std::vector<RunRecord>& records);
+
+// One run as one line of JSON (for JSON Lines), with its provenance.
+std::string run_record_json_line(const RunRecord& record, std::uint64_t max_episodes);
+
+// The data scripts/plot_curves.py draws: the grid and each pair's curves.
+std::string curves_json(const std::vector<PairSummary>& summaries, const std::vector<std::uint64_t>& grid,
+                        std::uint64_t seeds, std::uint64_t max_episodes);
+
+}  // namespace plots

@@ -1,0 +1,100 @@
+// The continuous module's section of a plots::Registry: continuous
+// environments and agents by name, with the same metadata and parameters as
+// discrete entries. The core registry knows of this section only its kind
+// ("continuous"); names stay unique across kinds, so `--env arm` means one
+// thing. The continuous library's own entries (the arm, the COBYLA agents)
+// are added by add_continuous_builtin_entries.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plots/continuous/agent.h"
+#include "plots/continuous/demonstration.h"
+#include "plots/continuous/environment.h"
+#include "plots/registry.h"
+
+namespace plots {
+
+struct ContinuousEnvironmentEntry {
+  std::string name;
+  std::string description;
+  ContinuousEnvironmentFactory make;
+  // The committed demonstration: absolute, or relative to <data>/demos/.
+  std::string demo_file;
+  std::function<ContinuousDemonstration()> record_demo;  // from the expert plan; may be empty
+  bool is_fixture = false;
+};
+
+using ContinuousAgentFactory = std::function<std::unique_ptr<ContinuousAgent>(const Parameters& parameters)>;
+
+struct ContinuousAgentEntry {
+  std::string name;
+  std::string description;
+  ContinuousAgentFactory make;  // gets every declared parameter
+  ParameterSpecs parameters;
+  AgentNeeds needs;
+
+  std::unique_ptr<ContinuousAgent> make_default() const { return make(default_parameters(parameters)); }
+};
+
+// A continuous agent chosen by a spec, as AgentChoice for discrete ones.
+struct ContinuousAgentChoice {
+  std::string name;
+  Parameters parameters;
+  ContinuousAgentFactory make_with;
+  AgentNeeds needs;
+
+  std::unique_ptr<ContinuousAgent> make() const { return make_with(parameters); }
+  std::string spec() const { return parameters.spec(name); }
+};
+
+class ContinuousSection final : public RegistrySection {
+ public:
+  static constexpr const char* kKind = "continuous";
+
+  std::string kind() const override { return kKind; }
+  std::unique_ptr<RegistrySection> clone() const override { return std::make_unique<ContinuousSection>(*this); }
+
+  // Throw Error on a missing factory or a name taken by an entry of any kind.
+  void add(ContinuousEnvironmentEntry entry);
+  void add(ContinuousAgentEntry entry);
+
+  // Throw InputError listing the registered names when `name` is unknown.
+  const ContinuousEnvironmentEntry& environment(const std::string& name) const;
+  const ContinuousAgentEntry& agent(const std::string& name) const;
+
+  std::vector<std::string> environment_names() const;  // sorted
+  std::vector<std::string> agent_names() const;        // sorted
+  bool has_environment(const std::string& name) const { return environments_.count(name) != 0; }
+
+  // The committed demo of a registered continuous environment, loaded and checked.
+  ContinuousDemonstration default_demo(const std::string& environment_name) const;
+
+  // The agent a spec NAME or NAME(key=value,...) chooses (with `extra`
+  // arguments from flags), as Registry::choose_agent.
+  ContinuousAgentChoice choose_agent(const std::string& spec,
+                                     const std::vector<std::pair<std::string, std::string>>& extra = {}) const;
+
+ private:
+  std::map<std::string, ContinuousEnvironmentEntry> environments_;
+  std::map<std::string, ContinuousAgentEntry> agents_;
+};
+
+// The continuous section of `registry`, added empty on first use.
+ContinuousSection& continuous_section(Registry& registry);
+
+// The continuous section of `registry`, or an empty one if it has none.
+const ContinuousSection& continuous_section(const Registry& registry);
+
+// Adds the continuous library's entries (the generated list of
+// plots_add_continuous_registrar calls) to `registry`'s continuous section.
+void add_continuous_builtin_entries(Registry& registry);
+
+// Registry::builtin() with the continuous library's entries, built once.
+const Registry& builtin_with_continuous();
+
+}  // namespace plots

@@ -1,0 +1,114 @@
+#include "plots/continuous/registry.h"
+
+#include "plots/data_files.h"
+
+namespace plots {
+
+namespace {
+
+template <class Map>
+std::vector<std::string> sorted_names(const Map& entries) {
+  std::vector<std::string> names;
+  for (const auto& [name, entry] : entries) names.push_back(name);
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text.empty() ? "(none)" : text;
+}
+
+}  // namespace
+
+void ContinuousSection::add(ContinuousEnvironmentEntry entry) {
+  if (!entry.make) throw Error("registry: continuous environment '" + entry.name + "' has no factory");
+  registry().claim_environment_name(entry.name, kKind);
+  const std::string name = entry.name;
+  environments_.emplace(name, std::move(entry));
+}
+
+void ContinuousSection::add(ContinuousAgentEntry entry) {
+  if (!entry.make) throw Error("registry: continuous agent '" + entry.name + "' has no factory");
+  default_parameters(entry.parameters);  // throws on a malformed declaration
+  registry().claim_agent_name(entry.name, kKind);
+  const std::string name = entry.name;
+  agents_.emplace(name, std::move(entry));
+}
+
+const ContinuousEnvironmentEntry& ContinuousSection::environment(const std::string& name) const {
+  auto it = environments_.find(name);
+  if (it != environments_.end()) return it->second;
+  if (auto kind = registry().environment_kind(name)) {
+    throw InputError("'" + name + "' is a " + *kind + " environment, not a continuous one");
+  }
+  throw InputError("unknown environment '" + name + "'; " + registry().list_environments());
+}
+
+const ContinuousAgentEntry& ContinuousSection::agent(const std::string& name) const {
+  auto it = agents_.find(name);
+  if (it != agents_.end()) return it->second;
+  const std::string known = "continuous agents: " + joined(agent_names());
+  if (auto kind = registry().agent_kind(name)) {
+    throw InputError("'" + name + "' is a " + *kind + " agent, not a continuous one; " + known);
+  }
+  throw InputError("unknown agent '" + name + "'; " + known);
+}
+
+std::vector<std::string> ContinuousSection::environment_names() const { return sorted_names(environments_); }
+std::vector<std::string> ContinuousSection::agent_names() const { return sorted_names(agents_); }
+
+ContinuousDemonstration ContinuousSection::default_demo(const std::string& environment_name) const {
+  const ContinuousEnvironmentEntry& entry = environment(environment_name);
+  if (entry.demo_file.empty()) {
+    throw InputError("continuous environment '" + environment_name + "' has no committed demonstration");
+  }
+  ContinuousDemonstration demo = load_continuous_demonstration(demo_path(entry.demo_file));
+  if (demo.environment != environment_name) {
+    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
+                     environment_name + "'");
+  }
+  return demo;
+}
+
+ContinuousAgentChoice ContinuousSection::choose_agent(const std::string& spec,
+                                                      const std::vector<std::pair<std::string, std::string>>& extra) const {
+  ParsedSpec parsed = parse_spec(spec, "agent");
+  const ContinuousAgentEntry& entry = agent(parsed.name);
+  for (const auto& argument : extra) {
+    for (const auto& given : parsed.arguments) {
+      if (given.first == argument.first) {
+        throw InputError("agent '" + entry.name + "': parameter '" + argument.first + "' is given twice");
+      }
+    }
+    parsed.arguments.push_back(argument);
+  }
+  ContinuousAgentChoice choice;
+  choice.name = entry.name;
+  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, "agent '" + entry.name + "'");
+  choice.make_with = entry.make;
+  choice.needs = entry.needs;
+  return choice;
+}
+
+ContinuousSection& continuous_section(Registry& registry) {
+  if (RegistrySection* section = registry.section(ContinuousSection::kKind)) {
+    return dynamic_cast<ContinuousSection&>(*section);
+  }
+  return dynamic_cast<ContinuousSection&>(registry.add_section(std::make_unique<ContinuousSection>()));
+}
+
+const ContinuousSection& continuous_section(const Registry& registry) {
+  if (const RegistrySection* section = registry.section(ContinuousSection::kKind)) {
+    return dynamic_cast<const ContinuousSection&>(*section);
+  }
+  // An empty section belongs to a registry too: its lookups name the registry's entries.
+  static const Registry empty_owner = [] {
+    Registry owner;
+    continuous_section(owner);
+    return owner;
+  }();
+  return dynamic_cast<const ContinuousSection&>(*empty_owner.section(ContinuousSection::kKind));
+}
+
+}  // namespace plots

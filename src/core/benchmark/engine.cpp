@@ -1,0 +1,296 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "plots/benchmark.h"
+#include "plots/episode_runner.h"
+
+namespace plots {
+
+std::vector<BenchmarkJob> benchmark_jobs(const std::vector<std::string>& environments,
+                                         const std::vector<std::string>& agents, std::uint64_t first_seed,
+                                         std::uint64_t seeds) {
+  if (seeds > 0 && first_seed > std::numeric_limits<std::uint64_t>::max() - (seeds - 1)) {
+    throw InputError("seeds " + std::to_string(first_seed) + " onwards would overflow");
+  }
+  std::vector<BenchmarkJob> jobs;
+  for (const std::string& environment : environments) {
+    for (const std::string& agent : agents) {
+      for (std::uint64_t s = 0; s < seeds; ++s) jobs.push_back(BenchmarkJob{environment, agent, first_seed + s});
+    }
+  }
+  return jobs;
+}
+
+namespace {
+
+// An environment spec resolved once: its factory, its demo and its paper row.
+struct PreparedEnvironment {
+  EnvironmentChoice choice;
+  Demonstration demo;
+  std::string demo_sha256;
+  std::optional<PaperTableRow> table1;
+};
+
+PreparedEnvironment prepare_environment(const Registry& registry, const std::string& spec) {
+  PreparedEnvironment prepared;
+  prepared.choice = registry.choose_environment(spec);
+  prepared.demo = prepared.choice.demo();
+  prepared.demo_sha256 = demonstration_sha256(prepared.demo);
+  prepared.table1 = registry.environment(prepared.choice.name).table1;
+  return prepared;
+}
+
+RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice& agent, const BenchmarkJob& job,
+                       const BenchmarkOptions& options) {
+  RunRecord record;
+  record.job = job;
+  record.environment = environment.choice.name;
+  record.agent = agent.name;
+  record.horizon = environment.demo.horizon();
+  record.demo_source = environment.demo.source;
+  record.demo_sha256 = environment.demo_sha256;
+  if (environment.table1) {
+    auto it = environment.table1->episodes.find(agent.name);
+    if (it != environment.table1->episodes.end()) record.paper = it->second;
+  }
+  if (auto unmet = agent.needs.unmet(environment.demo.structure, environment.demo.source)) {
+    record.not_applicable = "agent '" + agent.name + "' cannot learn this demo: " + *unmet;
+    return record;
+  }
+  RunnerOptions runner_options;
+  runner_options.seed = job.seed;
+  runner_options.max_episodes = options.max_episodes;
+  runner_options.record_curve = options.record_curves;
+  EpisodeRunner runner(environment.choice.make, environment.demo, runner_options);
+  auto made = agent.make();
+  const LearnResult result = runner.learn(*made, agent.name);
+  record.ran = true;
+  record.outcome = result.outcome;
+  record.episodes = result.episodes;
+  record.steps = result.steps;
+  record.backtracks = result.backtracks;
+  record.plan_length = result.plan.size();
+  record.wall_seconds = result.wall_seconds;
+  if (options.record_curves) {
+    record.curve = sample_curve(result.matched_per_episode, result.horizon, curve_grid(options.max_episodes));
+  }
+  return record;
+}
+
+}  // namespace
+
+RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options) {
+  const PreparedEnvironment environment = prepare_environment(registry, job.environment);
+  return run_prepared(environment, registry.choose_agent(job.agent), job, options);
+}
+
+std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector<BenchmarkJob>& jobs,
+                                     const BenchmarkOptions& options, unsigned threads,
+                                     const BenchmarkProgress& progress, const StopToken* stop) {
+  // Every spec is resolved and every demo loaded before the first run, so a
+  // bad spec or demo is reported before any time is spent.
+  std::map<std::string, PreparedEnvironment> environments;
+  std::map<std::string, AgentChoice> agents;
+  for (const BenchmarkJob& job : jobs) {
+    if (!environments.count(job.environment)) environments.emplace(job.environment, prepare_environment(registry, job.environment));
+    if (!agents.count(job.agent)) agents.emplace(job.agent, registry.choose_agent(job.agent));
+  }
+
+  std::vector<RunRecord> records(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) records[i].job = jobs[i];
+  std::mutex failure_guard;
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next_job{0};
+  std::atomic<std::size_t> finished{0};
+  std::atomic<bool> failed{false};
+  auto stopping = [&] { return failed.load() || (stop && stop->stop_requested()); };
+
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t index = next_job.fetch_add(1);
+      if (index >= jobs.size() || stopping()) return;
+      const BenchmarkJob& job = jobs[index];
+      try {
+        records[index] = run_prepared(environments.at(job.environment), agents.at(job.agent), job, options);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_guard);
+        if (!failure) failure = std::current_exception();
+        failed = true;
+      }
+      ++finished;
+    }
+  };
+
+  const unsigned pool_size = static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), std::max<std::size_t>(1, jobs.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < pool_size; ++t) pool.emplace_back(worker);
+  while (finished.load() < jobs.size() && !stopping()) {
+    if (progress) progress(finished.load(), jobs.size());
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (std::thread& thread : pool) thread.join();
+  if (progress) progress(finished.load(), jobs.size());
+  if (failure) std::rethrow_exception(failure);
+  return records;
+}
+
+namespace {
+
+double quantile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(values.size() - 1, below + 1);
+  return values[below] + (values[above] - values[below]) * (position - static_cast<double>(below));
+}
+
+}  // namespace
+
+std::vector<PairSummary> summarize(const std::vector<RunRecord>& records) {
+  std::vector<PairSummary> pairs;
+  std::vector<std::vector<const RunRecord*>> runs_of;
+  std::map<std::pair<std::string, std::string>, std::size_t> index_of;
+  for (const RunRecord& record : records) {
+    const auto key = std::make_pair(record.job.environment, record.job.agent);
+    auto [it, fresh] = index_of.emplace(key, pairs.size());
+    if (fresh) {
+      PairSummary pair;
+      pair.environment = record.job.environment;
+      pair.agent = record.job.agent;
+      pairs.push_back(pair);
+      runs_of.emplace_back();
+    }
+    PairSummary& pair = pairs[it->second];
+    if (!record.environment.empty()) {
+      pair.horizon = record.horizon;
+      pair.paper = record.paper;
+    }
+    if (record.not_applicable && !pair.not_applicable) pair.not_applicable = record.not_applicable;
+    if (record.ran) runs_of[it->second].push_back(&record);
+  }
+
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    PairSummary& pair = pairs[p];
+    const auto& runs = runs_of[p];
+    if (pair.not_applicable || runs.empty()) continue;
+    pair.runs = runs.size();
+    double sum = 0, steps = 0, wall = 0;
+    for (const RunRecord* run : runs) {
+      pair.learned += run->outcome == Outcome::learned;
+      pair.censored |= run->outcome == Outcome::budget_exhausted;
+      pair.episodes_max = std::max(pair.episodes_max, run->episodes);
+      sum += static_cast<double>(run->episodes);
+      steps += static_cast<double>(run->steps);
+      wall += run->wall_seconds;
+    }
+    const double n = static_cast<double>(runs.size());
+    pair.episodes_mean = sum / n;
+    pair.steps_mean = steps / n;
+    pair.wall_mean = wall / n;
+    double squares = 0;
+    for (const RunRecord* run : runs) squares += std::pow(static_cast<double>(run->episodes) - pair.episodes_mean, 2);
+    pair.episodes_sd = runs.size() > 1 ? std::sqrt(squares / (n - 1)) : 0.0;  // sample standard deviation
+    const std::size_t points = runs.front()->curve.size();
+    for (std::size_t g = 0; g < points; ++g) {
+      std::vector<double> values;
+      for (const RunRecord* run : runs) values.push_back(g < run->curve.size() ? run->curve[g] : 0.0);
+      double total = 0;
+      for (double v : values) total += v;
+      pair.curve_mean.push_back(total / n);
+      pair.curve_lower.push_back(quantile(values, 0.25));
+      pair.curve_upper.push_back(quantile(values, 0.75));
+    }
+  }
+  return pairs;
+}
+
+std::vector<std::uint64_t> curve_grid(std::uint64_t budget) {
+  std::vector<std::uint64_t> grid;
+  const int points = 200;
+  const double top = std::log(static_cast<double>(std::max<std::uint64_t>(1, budget)));
+  for (int i = 0; i <= points; ++i) {
+    const auto episodes = static_cast<std::uint64_t>(std::llround(std::exp(top * i / points)));
+    if (grid.empty() || episodes > grid.back()) grid.push_back(std::max<std::uint64_t>(1, episodes));
+  }
+  if (grid.back() != budget) grid.push_back(budget);
+  return grid;
+}
+
+std::vector<float> sample_curve(const std::vector<std::uint32_t>& matched_per_episode, std::size_t horizon,
+                                const std::vector<std::uint64_t>& grid) {
+  std::vector<float> samples;
+  samples.reserve(grid.size());
+  const double length = static_cast<double>(std::max<std::size_t>(1, horizon));
+  std::uint32_t best = 0;
+  std::size_t seen = 0;
+  for (std::uint64_t episodes : grid) {
+    while (seen < matched_per_episode.size() && seen < episodes) {
+      best = std::max(best, matched_per_episode[seen]);
+      ++seen;
+    }
+    samples.push_back(static_cast<float>(best / length));
+  }
+  return samples;
+}
+
+std::vector<std::string> paper_environments(const Registry& registry) {
+  std::vector<std::pair<int, std::string>> rows;
+  for (const std::string& name : registry.environment_names()) {
+    if (const auto& row = registry.environment(name).table1) rows.emplace_back(row->row, name);
+  }
+  std::sort(rows.begin(), rows.end());
+  std::vector<std::string> names;
+  for (const auto& [row, name] : rows) names.push_back(name);
+  return names;
+}
+
+std::vector<std::string> all_environments(const Registry& registry) {
+  std::vector<std::string> names = paper_environments(registry);
+  for (const std::string& name : registry.environment_names()) {
+    if (!registry.environment(name).table1) names.push_back(name);
+  }
+  return names;
+}
+
+std::vector<std::string> benchmark_agents(const Registry& registry) {
+  std::vector<std::string> names = registry.agent_names();
+  auto column = [&](const std::string& name) {
+    return registry.agent(name).table1_column.value_or(std::numeric_limits<int>::max());
+  };
+  std::stable_sort(names.begin(), names.end(),
+                   [&](const std::string& a, const std::string& b) { return column(a) < column(b); });
+  return names;
+}
+
+std::vector<std::string> split_specs(const std::string& text, const std::string& flag) {
+  std::vector<std::string> specs;
+  std::string current;
+  int depth = 0;
+  auto finish = [&] {
+    if (current.empty()) throw InputError(flag + ": empty name in '" + text + "'");
+    if (std::find(specs.begin(), specs.end(), current) != specs.end()) {
+      throw InputError(flag + ": '" + current + "' is listed twice");
+    }
+    specs.push_back(current);
+    current.clear();
+  };
+  for (char c : text) {
+    if (c == ',' && depth == 0) {
+      finish();
+      continue;
+    }
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    current += c;
+  }
+  finish();
+  return specs;
+}
+
+}  // namespace plots

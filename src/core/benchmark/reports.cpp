@@ -1,0 +1,227 @@
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "plots/benchmark.h"
+#include "plots/version.h"
+
+namespace plots {
+
+namespace {
+
+std::string format_fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string paper_label(const std::optional<PaperFigure>& figure) {
+  if (!figure) return "-";
+  return format_fixed(figure->episodes, 0) + (figure->at_least ? "+" : "");
+}
+
+std::string episodes_label(const PairSummary& pair) {
+  return format_fixed(pair.episodes_mean, 1) + (pair.censored ? "+" : "") + " ± " + format_fixed(pair.episodes_sd, 1);
+}
+
+// Display width in code points, so "±" is one column.
+std::size_t display_width(const std::string& text) {
+  std::size_t count = 0;
+  for (unsigned char c : text) count += (c & 0xC0) != 0x80;
+  return count;
+}
+
+// A CSV field, quoted when it holds a comma or a quote (a spec may).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+// The processor, for the record a benchmark's numbers need ("" if unknown).
+std::string cpu_model() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "";
+}
+
+nlohmann::json figure_json(const std::optional<PaperFigure>& figure) {
+  return figure ? nlohmann::json(figure->episodes) : nlohmann::json(nullptr);
+}
+
+nlohmann::json run_json(const RunRecord& run) {
+  return {{"environment", run.job.environment},
+          {"agent", run.job.agent},
+          {"seed", run.job.seed},
+          {"outcome", outcome_id(run.outcome)},
+          {"episodes", run.episodes},
+          {"steps", run.steps},
+          {"backtracks", run.backtracks},
+          {"plan_length", run.plan_length},
+          {"horizon", run.horizon},
+          {"wall_seconds", run.wall_seconds}};
+}
+
+}  // namespace
+
+std::string benchmark_table(const std::vector<PairSummary>& summaries) {
+  const std::vector<std::string> header = {"environment", "agent", "H", "learned", "episodes (mean ± sd)", "paper",
+                                           "steps (mean)", "wall s (mean)"};
+  std::vector<std::vector<std::string>> rows;
+  for (const PairSummary& pair : summaries) {
+    if (pair.not_applicable) {
+      rows.push_back({pair.environment, pair.agent, std::to_string(pair.horizon), "n/a", "n/a (see below)",
+                      paper_label(pair.paper), "", ""});
+      continue;
+    }
+    rows.push_back({pair.environment, pair.agent, std::to_string(pair.horizon),
+                    std::to_string(pair.learned) + "/" + std::to_string(pair.runs), episodes_label(pair),
+                    paper_label(pair.paper), format_fixed(pair.steps_mean, 0), format_fixed(pair.wall_mean, 4)});
+  }
+  std::vector<std::size_t> widths(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    widths[c] = display_width(header[c]);
+    for (const auto& row : rows) widths[c] = std::max(widths[c], display_width(row[c]));
+  }
+  std::string table;
+  auto add_row = [&](const std::vector<std::string>& cells) {
+    std::string line;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const bool numeric = c == 2 || c >= 5;
+      const std::size_t width = display_width(cells[c]);
+      const std::string pad(widths[c] > width ? widths[c] - width : 0, ' ');
+      line += numeric ? pad + cells[c] : cells[c] + pad;
+      if (c + 1 < cells.size()) line += "  ";
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    table += line + "\n";
+  };
+  add_row(header);
+  for (const auto& row : rows) add_row(row);
+  if (std::any_of(summaries.begin(), summaries.end(), [](const PairSummary& p) { return p.censored; })) {
+    table += "+ some runs were not learned within the budget; they count as the budget, so the mean is a lower bound "
+             "(as the paper's \"30000+\")\n";
+  }
+  for (const PairSummary& pair : summaries) {
+    if (pair.not_applicable) table += "n/a: " + pair.agent + " on " + pair.environment + ": " + *pair.not_applicable + "\n";
+  }
+  return table;
+}
+
+std::string runs_csv(const std::vector<RunRecord>& records) {
+  std::string text = "environment,agent,seed,outcome,episodes,steps,backtracks,plan_length,horizon,wall_seconds\n";
+  for (const RunRecord& run : records) {
+    if (!run.ran) continue;
+    text += csv_field(run.job.environment) + "," + csv_field(run.job.agent) + "," + std::to_string(run.job.seed) + "," +
+            outcome_id(run.outcome) + "," + std::to_string(run.episodes) + "," + std::to_string(run.steps) + "," +
+            std::to_string(run.backtracks) + "," + std::to_string(run.plan_length) + "," +
+            std::to_string(run.horizon) + "," + format_fixed(run.wall_seconds, 6) + "\n";
+  }
+  return text;
+}
+
+std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<PairSummary>& summaries,
+                           const std::vector<RunRecord>& records) {
+  nlohmann::json document;
+  document["tool"] = "plots-bench";
+  document["plots_version"] = version();
+  document["git_commit"] = git_commit();
+  document["command"] = setting.command;
+  document["complete"] = setting.complete;
+  document["configuration"] = {{"environments", setting.environments}, {"agents", setting.agents},
+                               {"seeds", setting.seeds},               {"first_seed", setting.first_seed},
+                               {"max_episodes", setting.max_episodes}, {"jobs", setting.threads}};
+  document["machine"] = {{"hardware_threads", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
+  document["total_wall_seconds"] = setting.total_wall_seconds;
+
+  // Each environment's demo, once: where it came from and its content hash.
+  nlohmann::json demos = nlohmann::json::object();
+  for (const RunRecord& run : records) {
+    if (!run.demo_source.empty() && !demos.contains(run.job.environment)) {
+      demos[run.job.environment] = {{"source", run.demo_source}, {"sha256", run.demo_sha256}};
+    }
+  }
+  document["demos"] = demos;
+
+  document["summary"] = nlohmann::json::array();
+  for (const PairSummary& pair : summaries) {
+    nlohmann::json entry = {{"environment", pair.environment}, {"agent", pair.agent}, {"horizon", pair.horizon}};
+    entry["paper_episodes"] = figure_json(pair.paper);
+    entry["paper_lower_bound"] = pair.paper ? pair.paper->at_least : false;
+    if (pair.not_applicable) {
+      entry["not_applicable"] = *pair.not_applicable;
+    } else {
+      entry.update({{"runs", pair.runs},
+                    {"learned", pair.learned},
+                    {"success_rate", pair.runs ? static_cast<double>(pair.learned) / static_cast<double>(pair.runs) : 0.0},
+                    {"episodes_mean", pair.episodes_mean},
+                    {"episodes_sd", pair.episodes_sd},
+                    {"episodes_lower_bound", pair.censored},
+                    {"steps_mean", pair.steps_mean},
+                    {"wall_seconds_mean", pair.wall_mean}});
+    }
+    document["summary"].push_back(entry);
+  }
+  document["runs"] = nlohmann::json::array();
+  for (const RunRecord& run : records) {
+    if (run.ran) document["runs"].push_back(run_json(run));
+  }
+  return document.dump(2) + "\n";
+}
+
+std::string run_record_json_line(const RunRecord& record, std::uint64_t max_episodes) {
+  nlohmann::json line = run_json(record);
+  line["max_episodes"] = max_episodes;
+  line["demo"] = {{"source", record.demo_source}, {"sha256", record.demo_sha256}};
+  line["plots_version"] = version();
+  line["git_commit"] = git_commit();
+  return line.dump() + "\n";
+}
+
+std::string curves_json(const std::vector<PairSummary>& summaries, const std::vector<std::uint64_t>& grid,
+                        std::uint64_t seeds, std::uint64_t max_episodes) {
+  nlohmann::json curves;
+  curves["episodes"] = grid;
+  curves["band"] = "25th to 75th percentile over seeds";
+  curves["seeds"] = seeds;
+  curves["max_episodes"] = max_episodes;
+  curves["environments"] = nlohmann::json::array();
+  // One panel per environment, in the order the summaries name them.
+  std::vector<std::string> order;
+  for (const PairSummary& pair : summaries) {
+    if (std::find(order.begin(), order.end(), pair.environment) == order.end()) order.push_back(pair.environment);
+  }
+  for (const std::string& environment : order) {
+    nlohmann::json panel = {{"name", environment}};
+    std::uint64_t episodes_max = 1;
+    panel["agents"] = nlohmann::json::array();
+    for (const PairSummary& pair : summaries) {
+      if (pair.environment != environment) continue;
+      panel["horizon"] = pair.horizon;
+      if (pair.not_applicable || pair.runs == 0) continue;
+      episodes_max = std::max(episodes_max, pair.episodes_max);
+      panel["agents"].push_back({{"name", pair.agent},
+                                 {"runs", pair.runs},
+                                 {"learned", pair.learned},
+                                 {"mean", pair.curve_mean},
+                                 {"lower", pair.curve_lower},
+                                 {"upper", pair.curve_upper}});
+    }
+    panel["max_episodes_observed"] = episodes_max;
+    curves["environments"].push_back(panel);
+  }
+  return curves.dump() + "\n";
+}
+
+}  // namespace plots

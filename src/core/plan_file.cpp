@@ -1,0 +1,231 @@
+#include "plots/plan_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include "detail/json_fields.h"
+#include "plots/data_files.h"
+#include "plots/version.h"
+
+namespace plots {
+
+std::string describe(DemoOrigin origin) {
+  switch (origin) {
+    case DemoOrigin::committed: return "committed";
+    case DemoOrigin::file: return "file";
+    case DemoOrigin::recorded: return "recorded";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> PlanFile::plan_names() const {
+  std::vector<std::string> names;
+  for (Action action : plan) {
+    const auto index = static_cast<std::size_t>(action);
+    names.push_back(action >= 0 && index < action_names.size() ? action_names[index] : "?");
+  }
+  return names;
+}
+
+namespace {
+
+nlohmann::json values_json(const std::map<std::string, ParameterValue>& values) {
+  nlohmann::json object = nlohmann::json::object();
+  for (const auto& [name, value] : values) {
+    std::visit([&object, &name = name](const auto& typed) { object[name] = typed; }, value);
+  }
+  return object;
+}
+
+std::map<std::string, ParameterValue> parse_values(const nlohmann::json& object, const std::string& source,
+                                                   const std::string& field) {
+  detail::expect_object(object, source, field);
+  std::map<std::string, ParameterValue> values;
+  for (const auto& member : object.items()) {
+    const nlohmann::json& value = member.value();
+    const std::string where = field + "." + member.key();
+    if (value.is_boolean()) {
+      values[member.key()] = value.get<bool>();
+    } else if (value.is_number_unsigned()) {
+      values[member.key()] = value.get<std::uint64_t>();
+    } else if (value.is_number_integer()) {
+      values[member.key()] = value.get<std::int64_t>();
+    } else if (value.is_number()) {
+      values[member.key()] = value.get<double>();
+    } else {
+      values[member.key()] = detail::expect_string(value, source, where);
+    }
+  }
+  return values;
+}
+
+std::uint64_t expect_unsigned(const nlohmann::json& value, const std::string& source, const std::string& field) {
+  const long long number = detail::expect_integer(value, source, field);
+  if (number < 0) throw InputError(detail::at(source, field) + " is negative (" + std::to_string(number) + ")");
+  return static_cast<std::uint64_t>(number);
+}
+
+}  // namespace
+
+std::string plan_file_json(const PlanFile& plan) {
+  nlohmann::json document;
+  document["format"] = "plots-plan";
+  document["format_version"] = plan.format_version;
+  document["environment"] = plan.environment_spec;
+  document["environment_parameters"] = values_json(plan.environment_parameters);
+  document["action_names"] = plan.action_names;
+  document["plan"] = plan.plan;
+  document["plan_names"] = plan.plan_names();
+  document["demo"] = {{"origin", describe(plan.demo_origin)}, {"source", plan.demo_source}, {"sha256", plan.demo_sha256}};
+  document["agent"] = plan.agent_spec;
+  document["agent_parameters"] = values_json(plan.agent_parameters);
+  document["seed"] = plan.seed;
+  document["episodes"] = plan.episodes;
+  document["plots_version"] = plan.plots_version;
+  document["git_commit"] = plan.git_commit;
+  return document.dump(2) + "\n";
+}
+
+PlanFile parse_plan_file(const std::string& json_text, const std::string& source) {
+  using detail::at;
+  using detail::require;
+  const nlohmann::json document = detail::parse_json(json_text, source);
+  detail::expect_object(document, source, "(top level)");
+  if (detail::expect_string(require(document, "format", source), source, "format") != "plots-plan") {
+    throw InputError(at(source, "format") + " is not \"plots-plan\": this is not a plots plan file");
+  }
+  PlanFile plan;
+  const long long version = detail::expect_integer(require(document, "format_version", source), source, "format_version");
+  if (version != kPlanFileFormatVersion) {
+    throw InputError(at(source, "format_version") + " is " + std::to_string(version) + "; this plots reads version " +
+                     std::to_string(kPlanFileFormatVersion));
+  }
+  plan.format_version = static_cast<int>(version);
+  plan.environment_spec = detail::expect_string(require(document, "environment", source), source, "environment");
+  if (auto it = document.find("environment_parameters"); it != document.end()) {
+    plan.environment_parameters = parse_values(*it, source, "environment_parameters");
+  }
+  const nlohmann::json& names = require(document, "action_names", source);
+  detail::expect_array(names, source, "action_names");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    plan.action_names.push_back(detail::expect_string(names[i], source, detail::indexed("action_names", i)));
+  }
+  const nlohmann::json& actions = require(document, "plan", source);
+  detail::expect_array(actions, source, "plan");
+  for (std::size_t t = 0; t < actions.size(); ++t) {
+    const std::string field = detail::indexed("plan", t);
+    const long long action = detail::expect_integer(actions[t], source, field);
+    if (action < 0 || static_cast<unsigned long long>(action) >= plan.action_names.size()) {
+      throw InputError(at(source, field) + " is " + std::to_string(action) + ", not one of the " +
+                       std::to_string(plan.action_names.size()) + " actions in 'action_names'");
+    }
+    plan.plan.push_back(static_cast<Action>(action));
+  }
+  const nlohmann::json& demo = require(document, "demo", source);
+  detail::expect_object(demo, source, "demo");
+  const std::string origin = detail::expect_string(require(demo, "origin", source, "demo"), source, "demo.origin");
+  if (origin == "committed") {
+    plan.demo_origin = DemoOrigin::committed;
+  } else if (origin == "file") {
+    plan.demo_origin = DemoOrigin::file;
+  } else if (origin == "recorded") {
+    plan.demo_origin = DemoOrigin::recorded;
+  } else {
+    throw InputError(at(source, "demo.origin") + " is '" + origin + "'; it is committed, file or recorded");
+  }
+  plan.demo_source = detail::expect_string(require(demo, "source", source, "demo"), source, "demo.source");
+  plan.demo_sha256 = detail::expect_string(require(demo, "sha256", source, "demo"), source, "demo.sha256");
+  if (plan.demo_sha256.size() != 64 || plan.demo_sha256.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    throw InputError(at(source, "demo.sha256") + " is not 64 lowercase hex digits");
+  }
+  plan.agent_spec = detail::expect_string(require(document, "agent", source), source, "agent");
+  if (auto it = document.find("agent_parameters"); it != document.end()) {
+    plan.agent_parameters = parse_values(*it, source, "agent_parameters");
+  }
+  plan.seed = expect_unsigned(require(document, "seed", source), source, "seed");
+  plan.episodes = expect_unsigned(require(document, "episodes", source), source, "episodes");
+  plan.plots_version = detail::expect_string(require(document, "plots_version", source), source, "plots_version");
+  plan.git_commit = detail::expect_string(require(document, "git_commit", source), source, "git_commit");
+  return plan;
+}
+
+PlanFile plan_file_of(const LearnResult& result, DemoOrigin origin) {
+  PlanFile plan;
+  plan.environment_spec = result.environment_parameters.spec(result.environment);
+  plan.environment_parameters = result.environment_parameters.values();
+  plan.action_names = result.action_names;
+  plan.plan = result.plan;
+  plan.demo_origin = origin;
+  plan.demo_source = result.demo_source;
+  plan.demo_sha256 = result.demo_sha256;
+  plan.agent_spec = result.agent_parameters.spec(result.agent);
+  plan.agent_parameters = result.agent_parameters.values();
+  plan.seed = result.seed;
+  plan.episodes = result.episodes;
+  plan.plots_version = version();
+  plan.git_commit = git_commit();
+  return plan;
+}
+
+PlanFile load_plan_file(const std::string& path) { return parse_plan_file(read_text_file(path), path); }
+
+void save_plan_file(const PlanFile& plan, const std::string& path) {
+  write_text_file_atomically(path, plan_file_json(plan));
+}
+
+std::string ReplayReport::text(const std::vector<std::string>& plan_names) const {
+  auto values = [](const Observation& observation) { return nlohmann::json(observation).dump(); };
+  if (!reset_matches) {
+    return "diverges at reset: the environment starts at " + values(reached) + ", the demonstration at " +
+           values(expected);
+  }
+  if (reproduced) {
+    return "reproduces the demonstration: " + std::to_string(matched) + " of " + std::to_string(horizon) + " steps";
+  }
+  if (matched < plan_length && matched < horizon) {
+    const std::string action = matched < plan_names.size() ? " ('" + plan_names[matched] + "')" : "";
+    return "diverges at step " + std::to_string(matched) + action + " after " + std::to_string(matched) +
+           " matching steps: expected " + values(expected) + ", reached " + values(reached);
+  }
+  return "matches " + std::to_string(matched) + " steps but the plan has " + std::to_string(plan_length) +
+         " actions and the demonstration " + std::to_string(horizon);
+}
+
+ReplayReport replay_plan(const PlanFile& plan, Environment& environment, const Demonstration& demo) {
+  const auto actions = static_cast<std::size_t>(environment.num_actions());
+  if (actions != plan.action_names.size()) {
+    throw InputError("the plan file lists " + std::to_string(plan.action_names.size()) + " actions but environment '" +
+                     plan.environment_spec + "' has " + std::to_string(actions) +
+                     "; it was saved for another version of the environment");
+  }
+  for (std::size_t a = 0; a < actions; ++a) {
+    const std::string name = environment.action_name(static_cast<Action>(a));
+    if (name != plan.action_names[a]) {
+      throw InputError("action " + std::to_string(a) + " is '" + plan.action_names[a] + "' in the plan file but '" +
+                       name + "' in environment '" + plan.environment_spec +
+                       "'; it was saved for another version of the environment");
+    }
+  }
+  ReplayReport report;
+  report.horizon = demo.horizon();
+  report.plan_length = plan.plan.size();
+  const Observation initial = environment.reset();
+  if (initial != demo.observations[0]) {
+    report.reset_matches = false;
+    report.expected = demo.observations[0];
+    report.reached = initial;
+    return report;
+  }
+  for (std::size_t t = 0; t < plan.plan.size() && t < demo.horizon(); ++t) {
+    const Observation next = environment.step(plan.plan[t]);
+    if (next != demo.observations[t + 1]) {
+      report.expected = demo.observations[t + 1];
+      report.reached = next;
+      return report;
+    }
+    ++report.matched;
+  }
+  report.reproduced = report.matched == demo.horizon() && plan.plan.size() == demo.horizon();
+  return report;
+}
+
+}  // namespace plots

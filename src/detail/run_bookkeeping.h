@@ -1,0 +1,54 @@
+// Internal: the accounting both runners (discrete and continuous) do around
+// their episode loops, in one place: the report's labels and provenance, the
+// learning curve, the progress callback and its throttle, the stop token, and
+// the closing figures (agent counters, backtracks, wall time).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "plots/run_report.h"
+
+namespace plots::detail {
+
+class RunBookkeeping {
+ public:
+  // Fills `report`'s labels and provenance and starts the clock.
+  RunBookkeeping(RunReport& report, const RunnerOptions& options, std::string environment, std::string agent,
+                 std::size_t horizon, std::string demo_source, std::string demo_sha256);
+
+  bool stop_requested() const { return options_.stop && options_.stop->stop_requested(); }
+
+  // An episode (already counted in report.episodes and report.steps) ended
+  // having matched `matched` steps; `longest` is the longest prefix matched
+  // so far.
+  void episode_ended(std::size_t matched, std::size_t longest);
+
+  // Fills the closing figures from the agent's counters and reports progress
+  // a last time.
+  void finish(AgentStats agent_stats, std::size_t longest);
+
+ private:
+  double elapsed() const;
+  void report_progress(std::size_t longest);
+
+  RunReport& report_;
+  const RunnerOptions& options_;
+  std::chrono::steady_clock::time_point started_;
+  std::chrono::steady_clock::time_point last_progress_;
+};
+
+// The fields every result's JSON has, whatever its kind: labels, counts,
+// provenance (with the plots version and commit), the curve if asked.
+nlohmann::json run_report_json(const RunReport& report, const JsonOptions& options);
+
+// `document` as JSON text, indented or on one line.
+std::string dump(const nlohmann::json& document, const JsonOptions& options);
+
+// Every parameter's value, typed.
+nlohmann::json parameters_json(const Parameters& parameters);
+
+}  // namespace plots::detail
