@@ -120,7 +120,8 @@ void request_stop_on_interrupt(int) {
 
 StopOnInterrupt::StopOnInterrupt(StopToken& stop) {
   interrupt_target = &stop;
-  std::signal(SIGINT, request_stop_on_interrupt);
+  // A program started with SIGINT ignored (in the background) keeps it so.
+  if (std::signal(SIGINT, request_stop_on_interrupt) == SIG_IGN) std::signal(SIGINT, SIG_IGN);
 }
 
 StopOnInterrupt::~StopOnInterrupt() {

@@ -70,7 +70,8 @@ class TerminalProgress {
 };
 
 // While alive, the first Ctrl-C (SIGINT) requests `stop` instead of killing
-// the process; a second one kills it as usual.
+// the process; a second one kills it as usual. SIGINT stays ignored where
+// it was (a program started in the background).
 class StopOnInterrupt {
  public:
   explicit StopOnInterrupt(StopToken& stop);

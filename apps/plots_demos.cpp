@@ -48,10 +48,11 @@ void warn_about_unchanged_steps(const Demonstration& demo, const std::string& pa
   std::string listed;
   for (std::size_t i = 0; i < steps.size() && i < 10; ++i) listed += (i ? ", " : "") + std::to_string(steps[i]);
   if (steps.size() > 10) listed += ", ... (" + std::to_string(steps.size()) + " in all)";
-  std::cerr << "plots-demos: warning: " << path << ": expert step" << (steps.size() > 1 ? "s " : " ") << listed
-            << " leave" << (steps.size() > 1 ? "" : "s")
-            << " the observation unchanged; an observer cannot tell what they did, so any action that changes "
-               "nothing visible reproduces them\n";
+  const bool one = steps.size() == 1;
+  std::cerr << "plots-demos: warning: " << path << ": expert step" << (one ? " " : "s ") << listed
+            << (one ? " leaves" : " leave") << " the observation unchanged; an observer cannot tell what "
+            << (one ? "it" : "they") << " did, so any action that changes nothing visible reproduces "
+            << (one ? "it" : "them") << "\n";
 }
 
 int run(int argc, char** argv) {

@@ -80,7 +80,7 @@ ChosenDemo choose_demo(const EnvironmentChoice& environment, const std::string& 
     chosen.origin = DemoOrigin::file;
   } else {
     chosen.demo = environment.demo();
-    chosen.origin = environment.parameters.any_given() ? DemoOrigin::recorded : DemoOrigin::committed;
+    chosen.origin = environment.demo_origin;
   }
   if (chosen.demo.environment != environment.name) {
     throw InputError(chosen.demo.source + ": field 'environment' is '" + chosen.demo.environment + "' but --env is '" +

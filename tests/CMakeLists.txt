@@ -5,6 +5,9 @@ include(Catch)
 add_library(plots_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(plots_catch_main PUBLIC Catch2::Catch2)
 
+# Plugin libraries the loader's tests load.
+add_subdirectory(plugins)
+
 # Tests mirror the source tree: every folder holding *_test.cpp files becomes
 # one executable (tests/domains/craft -> plots_tests_domains_craft), so a new
 # component's tests join the suite without editing this file.
@@ -18,7 +21,7 @@ list(REMOVE_DUPLICATES plots_test_dirs)
 
 foreach(dir IN LISTS plots_test_dirs)
   file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${dir})
-  if(relative MATCHES "^consumer")
+  if(relative MATCHES "^(consumer|plugins)")
     continue()
   endif()
   string(REPLACE "/" "_" suffix ${relative})
@@ -33,21 +36,33 @@ foreach(dir IN LISTS plots_test_dirs)
     PLOTS_DEMOS_PATH="$<TARGET_FILE:plots-demos>"
     PLOTS_BENCH_PATH="$<TARGET_FILE:plots-bench>"
     PLOTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PLOTS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  add_dependencies(${target} plots-run plots-demos plots-bench)
+    PLOTS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    PLOTS_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+  add_dependencies(${target} plots-run plots-demos plots-bench ${PLOTS_TEST_PLUGINS})
   catch_discover_tests(${target} TEST_PREFIX "${relative}: " PROPERTIES TIMEOUT 300)
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 
-# A user's project built against the *installed* package: find_package(plots),
-# its own environment through the public headers only, learned with BPS.
-if(NOT PLOTS_SANITIZE)
-  add_test(NAME "consumer: find_package(plots) from the installed tree"
+# The package as users consume it (tests/consumer/): projects built against
+# the *installed* tree (a discrete-only one where Box2D and NLopt cannot be
+# found, a continuous one, the tea example plugin run by the installed tools),
+# and an install tree that is moved before its tools run.
+if(NOT PLOTS_SANITIZE AND PLOTS_SHARED_LIBS)
+  add_test(NAME "consumer: find_package(plots), components, and the tea plugin from the installed tree"
     COMMAND ${CMAKE_COMMAND}
       -DPLOTS_BUILD_DIR=${PROJECT_BINARY_DIR}
       -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DTEA_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/tea
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
       -DGENERATOR=${CMAKE_GENERATOR}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-  set_tests_properties("consumer: find_package(plots) from the installed tree" PROPERTIES TIMEOUT 300)
+  add_test(NAME "consumer: a moved install tree runs plots-run, plots-bench and plots-demos"
+    COMMAND ${CMAKE_COMMAND}
+      -DPLOTS_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/relocated-work
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_relocated_test.cmake)
+  set_tests_properties("consumer: find_package(plots), components, and the tea plugin from the installed tree"
+                       "consumer: a moved install tree runs plots-run, plots-bench and plots-demos"
+                       PROPERTIES TIMEOUT 300)
 endif()

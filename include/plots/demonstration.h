@@ -55,6 +55,16 @@ struct Demonstration {
   const std::optional<std::vector<std::size_t>>& alignment() const { return structure.alignment; }
 };
 
+// Where a demonstration a run used came from, so that a replay can find it
+// again.
+enum class DemoOrigin {
+  committed,  // the registered environment's committed demo
+  file,       // a file the user gave (--demo)
+  recorded,   // recorded from the environment's expert plan (for its parameters)
+};
+
+std::string describe(DemoOrigin origin);  // "committed", "file", "recorded"
+
 // Reads and validates a demonstration file. Throws InputError naming the
 // file, the field and the position for malformed JSON, missing or mistyped
 // fields, an empty or ragged observation sequence, or an invalid sketch or

@@ -25,16 +25,6 @@ namespace plots {
 
 inline constexpr int kPlanFileFormatVersion = 1;
 
-// Where the demonstration a plan reproduces came from, so a replay can find
-// it again.
-enum class DemoOrigin {
-  committed,  // the registered environment's committed demo
-  file,       // a file the user gave (--demo)
-  recorded,   // recorded from the environment's expert plan for its parameters
-};
-
-std::string describe(DemoOrigin origin);  // "committed", "file", "recorded"
-
 struct PlanFile {
   int format_version = kPlanFileFormatVersion;
   std::string environment_spec;  // NAME or NAME(key=value,...): what a replay chooses

@@ -109,9 +109,11 @@ struct EnvironmentChoice {
   std::string name;
   Parameters parameters;
   EnvironmentFactory make;
-  // The committed demonstration when no parameter was given; otherwise the
-  // one recorded from the expert plan for these parameters.
+  // The committed demonstration when no parameter was given (or, for an
+  // entry without one, the one recorded from its expert plan); otherwise
+  // the one recorded from the expert plan for these parameters.
   std::function<Demonstration()> demo;
+  DemoOrigin demo_origin = DemoOrigin::committed;
 
   // The canonical spec, NAME(key=value,...) with the given parameters.
   std::string spec() const { return parameters.spec(name); }

@@ -9,6 +9,15 @@
 
 namespace plots {
 
+std::string describe(DemoOrigin origin) {
+  switch (origin) {
+    case DemoOrigin::committed: return "committed";
+    case DemoOrigin::file: return "file";
+    case DemoOrigin::recorded: return "recorded";
+  }
+  return "unknown";
+}
+
 void SketchAnnotation::validate(std::size_t horizon, const std::string& where) const {
   if (sketch) {
     if (sketch->empty()) throw InputError(detail::at(where, "sketch") + " is empty; omit it instead");

@@ -91,22 +91,20 @@ ParsedSpec parse_spec(const std::string& text, const std::string& what) {
   const std::string quoted = what + " '" + text + "'";
   ParsedSpec parsed;
   const auto open = text.find('(');
+  const auto close = text.find(')', open == std::string::npos ? 0 : open);
+  if (open == std::string::npos && close != std::string::npos) throw InputError(quoted + ": ')' without '('");
   parsed.name = trimmed(text.substr(0, open));
   if (parsed.name.empty()) throw InputError(quoted + ": no name before the parameters");
   if (!is_name(parsed.name)) {
     throw InputError(quoted + ": '" + parsed.name + "' is not a name (letters, digits, '_', '-', '.')");
   }
-  if (open == std::string::npos) {
-    if (text.find(')') != std::string::npos) throw InputError(quoted + ": ')' without '('");
-    return parsed;
-  }
-  const auto close = text.find(')', open);
+  if (open == std::string::npos) return parsed;
   if (close == std::string::npos) throw InputError(quoted + ": missing ')' after the parameters");
+  const std::string inside = text.substr(open + 1, close - open - 1);
+  if (inside.find('(') != std::string::npos) throw InputError(quoted + ": a value may not contain '('");
   if (!trimmed(text.substr(close + 1)).empty()) {
     throw InputError(quoted + ": unexpected text after ')': '" + text.substr(close + 1) + "'");
   }
-  const std::string inside = text.substr(open + 1, close - open - 1);
-  if (inside.find('(') != std::string::npos) throw InputError(quoted + ": a value may not contain '('");
   if (trimmed(inside).empty()) return parsed;  // NAME() is NAME
 
   std::set<std::string> seen;

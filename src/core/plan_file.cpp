@@ -8,14 +8,6 @@
 
 namespace plots {
 
-std::string describe(DemoOrigin origin) {
-  switch (origin) {
-    case DemoOrigin::committed: return "committed";
-    case DemoOrigin::file: return "file";
-    case DemoOrigin::recorded: return "recorded";
-  }
-  return "unknown";
-}
 
 std::vector<std::string> PlanFile::plan_names() const {
   std::vector<std::string> names;

@@ -223,7 +223,12 @@ EnvironmentChoice Registry::choose_environment(const std::string& spec) const {
   choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, owner);
   if (!choice.parameters.any_given()) {
     choice.make = entry.make;
-    choice.demo = [demo_file = entry.demo_file, name = entry.name] { return load_committed_demo(demo_file, name); };
+    if (entry.demo_file.empty() && entry.record_demo) {
+      choice.demo = entry.record_demo;
+      choice.demo_origin = DemoOrigin::recorded;
+    } else {
+      choice.demo = [demo_file = entry.demo_file, name = entry.name] { return load_committed_demo(demo_file, name); };
+    }
     return choice;
   }
   ConfiguredEnvironment configured = entry.configure(choice.parameters);
@@ -233,6 +238,7 @@ EnvironmentChoice Registry::choose_environment(const std::string& spec) const {
   }
   choice.make = std::move(configured.make);
   choice.demo = std::move(configured.record_demo);
+  choice.demo_origin = DemoOrigin::recorded;
   return choice;
 }
 

@@ -1,7 +1,10 @@
 // plots-run as a user runs it: output, exit codes, and clear errors on bad input.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "support/test_support.h"
 
@@ -90,4 +93,163 @@ TEST_CASE("plots-run reports a demo no plan reproduces with exit code 1") {
   const auto result = run_command(kRun + " --env chain --demo " + impossible);
   CHECK(result.exit_code == 1);
   CHECK_THAT(result.output, Contains("no plan reproduces this demonstration"));
+}
+
+TEST_CASE("plots-run takes environment and agent parameters, and refuses those that do not apply") {
+  const auto chain = run_command(kRun + " --env 'chain(horizon=500,actions=3)' --agent bps --json");
+  CHECK(chain.exit_code == 0);
+  CHECK_THAT(chain.output, Contains("\"horizon\": 500") && Contains("\"plan_length\": 500") &&
+                               Contains("\"environment_parameters\": {") && Contains("\"actions\": 3") &&
+                               Contains("<recorded chain(actions=3,horizon=500) expert>"));
+
+  const auto sketch = run_command(kRun + " --env island --agent 'sketch(hypotheses=3)' --json");
+  CHECK(sketch.exit_code == 0);
+  CHECK_THAT(sketch.output, Contains("\"agent_parameters\": {\n    \"hypotheses\": 3"));
+  const auto flag = run_command(kRun + " --env island --agent sketch --hypotheses 3 --json");
+  CHECK(flag.exit_code == 0);
+  CHECK_THAT(flag.output, Contains("\"hypotheses\": 3"));
+
+  const auto not_applicable = run_command(kRun + " --env chain --agent bps --hypotheses 5");
+  CHECK(not_applicable.exit_code == 2);
+  CHECK_THAT(not_applicable.output, Contains("agent 'bps' has no parameter 'hypotheses'; valid parameters: none"));
+  const auto bad_key = run_command(kRun + " --env 'chain(horizn=5)'");
+  CHECK(bad_key.exit_code == 2);
+  CHECK_THAT(bad_key.output, Contains("environment 'chain' has no parameter 'horizn'") &&
+                                 Contains("horizon (uint, default 60)"));
+  const auto bad_value = run_command(kRun + " --env 'chain(horizon=-3)'");
+  CHECK(bad_value.exit_code == 2);
+  CHECK_THAT(bad_value.output, Contains("must be a non-negative whole number, got '-3'"));
+  const auto none = run_command(kRun + " --env 'island(size=3)'");
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.output, Contains("environment 'island' takes no parameters"));
+}
+
+TEST_CASE("plots-run --list shows every entry's parameters with types and defaults") {
+  const auto result = run_command(kRun + " --list");
+  CHECK(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("horizon (uint, default 60)") && Contains("alias_every (uint, default 10)") &&
+                                Contains("sketch (string, default b1.b2.b1.b3.b1.b2.b1.b3.b1.b2)") &&
+                                Contains("hypotheses (uint, default 8)"));
+}
+
+TEST_CASE("plots-run --jsonl prints the result on one line") {
+  const auto result = run_command(kRun + " --env chain --agent bps --jsonl");
+  CHECK(result.exit_code == 0);
+  REQUIRE(!result.output.empty());
+  CHECK(result.output.find('\n') == result.output.size() - 1);
+  const nlohmann::json document = nlohmann::json::parse(result.output);
+  CHECK(document["outcome_id"] == "learned");
+  CHECK(document["demo"]["sha256"].get<std::string>().size() == 64);
+  CHECK(document["max_episodes"] == 100000);
+  CHECK(run_command(kRun + " --env chain --json --jsonl").exit_code == 2);
+}
+
+TEST_CASE("plots-run --save-plan writes a plan file that --replay checks step by step") {
+  const std::string plan = plots::testing::scratch_path("island.plan.json");
+  std::remove(plan.c_str());
+  const auto saved = run_command(kRun + " --env island --agent sketch --seed 4 --save-plan " + plan);
+  REQUIRE(saved.exit_code == 0);
+  CHECK_THAT(saved.output, Contains("plan file    " + plan));
+  nlohmann::json document = nlohmann::json::parse(plots::read_text_file(plan));
+  CHECK(document["environment"] == "island");
+  CHECK(document["agent"] == "sketch");
+  CHECK(document["seed"] == 4);
+  CHECK(document["demo"]["origin"] == "committed");
+  CHECK(document["plan"].size() == 67);
+  CHECK(document["plan_names"][0] == document["action_names"][document["plan"][0].get<int>()]);
+
+  const auto replayed = run_command(kRun + " --replay " + plan);
+  CHECK(replayed.exit_code == 0);
+  CHECK_THAT(replayed.output, Contains("replay       reproduces the demonstration: 67 of 67 steps"));
+
+  // One wrong action: the replay says where it diverges, exit 1.
+  const int first = document["plan"][10].get<int>();
+  document["plan"][10] = (first + 1) % 5;
+  const std::string tampered = write_scratch("island-tampered.plan.json", document.dump(2));
+  const auto diverged = run_command(kRun + " --replay " + tampered);
+  CHECK(diverged.exit_code == 1);
+  CHECK_THAT(diverged.output, Contains("diverges at step 10"));
+
+  // A malformed plan file is a usage error naming the file.
+  const std::string broken = write_scratch("broken.plan.json", R"({"format": "plots-plan", "format_version": 1})");
+  const auto malformed = run_command(kRun + " --replay " + broken);
+  CHECK(malformed.exit_code == 2);
+  CHECK_THAT(malformed.output, Contains(broken + ": field 'environment' is missing"));
+
+  // Nothing is saved for a run that did not learn.
+  const std::string unsaved = plots::testing::scratch_path("unsaved.plan.json");
+  std::remove(unsaved.c_str());
+  const auto budget = run_command(kRun + " --env chain --agent bps --max-episodes 3 --save-plan " + unsaved);
+  CHECK(budget.exit_code == 1);
+  CHECK_THAT(budget.output, Contains("nothing saved"));
+  CHECK(!std::ifstream(unsaved).good());
+}
+
+TEST_CASE("plots-run --replay refuses a plan whose demonstration changed (SHA-256 mismatch)") {
+  const std::string demo = plots::testing::scratch_path("chain-copy.json");
+  const std::string committed = plots::read_text_file(std::string(PLOTS_SOURCE_DIR) + "/data/demos/chain.json");
+  write_scratch("chain-copy.json", committed);
+  const std::string plan = plots::testing::scratch_path("chain-copy.plan.json");
+  REQUIRE(run_command(kRun + " --env chain --demo " + demo + " --save-plan " + plan).exit_code == 0);
+  CHECK(nlohmann::json::parse(plots::read_text_file(plan))["demo"]["origin"] == "file");
+  CHECK(run_command(kRun + " --replay " + plan).exit_code == 0);
+  // The same observations, written differently: another file, another hash.
+  write_scratch("chain-copy.json", committed + "\n");
+  const auto changed = run_command(kRun + " --replay " + plan);
+  CHECK(changed.exit_code == 2);
+  CHECK_THAT(changed.output, Contains("SHA-256") && Contains(demo) && Contains("the demonstration is not the same"));
+}
+
+TEST_CASE("plots-run --check passes a sound environment and names the check a broken one fails (exit 3)") {
+  const auto island = run_command(kRun + " --check --env island");
+  CHECK(island.exit_code == 0);
+  CHECK_THAT(island.output, Contains("ok    deterministic") && Contains("conforms: all 9 checks passed"));
+  const auto chain = run_command(kRun + " --check --env 'chain(horizon=200,alias_every=7)'");
+  CHECK(chain.exit_code == 0);
+
+  const auto broken = run_command(kRun + " --plugin " + plots::testing::test_plugin("broken_plugin") +
+                                  " --check --env leaky-reset");
+  CHECK(broken.exit_code == 3);
+  CHECK_THAT(broken.output, Contains("FAIL  reset restores the initial state") &&
+                                Contains("check 'reset restores the initial state' failed") &&
+                                Contains("reset() leaves state behind"));
+}
+
+TEST_CASE("plots-run --plugin adds a plugin's entries; a bad plugin is a usage error naming it") {
+  const std::string good = plots::testing::test_plugin("good_plugin");
+  const auto learned = run_command(kRun + " --plugin " + good + " --env plugin-counter --agent plugin-bps");
+  CHECK(learned.exit_code == 0);
+  CHECK_THAT(learned.output, Contains("environment  plugin-counter (H = 4") && Contains("result       learned"));
+  const auto listed = run_command(kRun + " --plugin " + good + " --list");
+  CHECK_THAT(listed.output, Contains("plugin-counter") && Contains("plugin-bps"));
+
+  const auto missing = run_command(kRun + " --plugin /nonexistent/libtea.so --list");
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("plugin '/nonexistent/libtea.so': no such file"));
+  const std::string not_a_plugin = plots::testing::test_plugin("not_a_plugin");
+  const auto wrong = run_command(kRun + " --plugin " + not_a_plugin + " --list");
+  CHECK(wrong.exit_code == 2);
+  CHECK_THAT(wrong.output, Contains(not_a_plugin) && Contains("not a plots plugin"));
+  const auto abi = run_command(kRun + " --plugin " + plots::testing::test_plugin("wrong_abi_plugin") + " --list");
+  CHECK(abi.exit_code == 2);
+  CHECK_THAT(abi.output, Contains("plugin ABI version"));
+  const auto clash = run_command(kRun + " --plugin " + plots::testing::test_plugin("duplicate_plugin") + " --list");
+  CHECK(clash.exit_code == 2);
+  CHECK_THAT(clash.output, Contains("agent 'bps' is registered twice"));
+}
+
+TEST_CASE("plots-run shows progress on a terminal, and Ctrl-C stops learning with exit 1") {
+  // `script` gives plots-run a terminal; a 20000-step chain takes BPS far
+  // longer than the second after which one SIGINT arrives (timeout
+  // --foreground sends it to plots-run alone, as one Ctrl-C would).
+  const std::string interrupt = "timeout --foreground --preserve-status -s INT 1 ";
+  const std::string long_chain = " --env 'chain(horizon=20000)' --agent bps";
+  const auto stopped = run_command("script -qec \"" + interrupt + kRun + long_chain + "\" /dev/null");
+  CHECK(stopped.exit_code == 1);
+  CHECK_THAT(stopped.output, Contains("episodes, ") && Contains("longest match ") && Contains("of 20000 steps,"));
+  CHECK_THAT(stopped.output, Contains("result       stopped before it was learned"));
+  // Without a terminal there is no progress line.
+  const auto quiet = run_command(interrupt + kRun + long_chain);
+  CHECK(quiet.exit_code == 1);
+  CHECK(!Contains("of 20000 steps,").match(quiet.output));
 }

@@ -1,23 +1,54 @@
-# Installs the built plots into a scratch prefix, then configures, builds and
-# runs the consumer project against it.
+# The package as users get it: installs the built plots into a scratch
+# prefix, then
+#  - builds a discrete-only project where Box2D and NLopt cannot be found,
+#  - builds a project that asks for the continuous component,
+#  - builds the tea example plugin (examples/tea) and runs it through the
+#    installed plots-run, plots-bench and plots-demos with --plugin.
+include(${CMAKE_CURRENT_LIST_DIR}/consumer_helpers.cmake)
+
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${PLOTS_BUILD_DIR} --prefix ${prefix}
-                RESULT_VARIABLE rc OUTPUT_QUIET)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "installing plots into ${prefix} failed (${rc})")
+install_plots(${PLOTS_BUILD_DIR} ${prefix})
+set(bin ${prefix}/bin)
+
+# The core library does not depend on the continuous module's libraries.
+find_program(readelf readelf)
+if(readelf)
+  file(GLOB core_library ${prefix}/lib*/libplots.so)
+  execute_process(COMMAND ${readelf} -d ${core_library} OUTPUT_VARIABLE dynamic)
+  if(dynamic MATCHES "box2d|nlopt|plots_continuous")
+    message(FATAL_ERROR "libplots.so needs a continuous library:\n${dynamic}")
+  endif()
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
-                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "configuring the consumer project failed (${rc})")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "building the consumer project failed (${rc})")
-endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the consumer did not learn its demo (${rc})")
-endif()
+
+build_against(${CONSUMER_SOURCE_DIR}/discrete ${WORK_DIR}/discrete ${prefix}
+              -DCMAKE_DISABLE_FIND_PACKAGE_box2d=ON -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON)
+expect(DESCRIPTION "a discrete-only consumer learns its demo" EXIT 0 CONTAINS "learned the counter pattern"
+       COMMAND ${WORK_DIR}/discrete/consumer)
+
+build_against(${CONSUMER_SOURCE_DIR}/continuous ${WORK_DIR}/continuous ${prefix})
+expect(DESCRIPTION "a continuous consumer learns its demo" EXIT 0 CONTAINS "learned the slider"
+       COMMAND ${WORK_DIR}/continuous/continuous_consumer)
+
+# The tea plugin, written outside the tree against the installed package.
+build_against(${TEA_SOURCE_DIR} ${WORK_DIR}/tea ${prefix})
+set(tea ${WORK_DIR}/tea/libtea.so)
+expect(DESCRIPTION "plots-run learns tea through --plugin" EXIT 0
+       CONTAINS "environment  tea (H = 83" "result       learned"
+       COMMAND ${bin}/plots-run --plugin ${tea} --env tea --agent sketch)
+expect(DESCRIPTION "plots-run --check passes tea" EXIT 0 CONTAINS "ok    reset restores the initial state" "conforms"
+       COMMAND ${bin}/plots-run --plugin ${tea} --check --env tea)
+expect(DESCRIPTION "plots-bench runs tea" EXIT 0 CONTAINS "1 environments (tea) x 2 agents" "tea          bps"
+       "3/3"
+       COMMAND ${bin}/plots-bench --plugin ${tea} --envs tea --agents bps,oracle --seeds 3 --jobs 2
+               --csv ${WORK_DIR}/tea.csv)
+expect(DESCRIPTION "plots-demos finds the tea demo up to date" EXIT 0 CONTAINS "ok     ${WORK_DIR}/tea/tea.json"
+       COMMAND ${bin}/plots-demos --plugin ${tea} --env tea)
+expect(DESCRIPTION "a bare plugin name is found in PLOTS_PLUGIN_PATH" EXIT 0 CONTAINS "tea for three"
+       COMMAND ${CMAKE_COMMAND} -E env PLOTS_PLUGIN_PATH=/nonexistent:${WORK_DIR}/tea ${bin}/plots-run --plugin tea --list)
+expect(DESCRIPTION "plots-run saves tea's learned plan" EXIT 0 CONTAINS "plan file"
+       COMMAND ${bin}/plots-run --plugin ${tea} --env tea --agent oracle --save-plan ${WORK_DIR}/tea.plan.json)
+expect(DESCRIPTION "plots-run replays tea's plan" EXIT 0 CONTAINS "reproduces the demonstration: 83 of 83 steps"
+       COMMAND ${bin}/plots-run --plugin ${tea} --replay ${WORK_DIR}/tea.plan.json)
+expect(DESCRIPTION "without the plugin, tea is unknown" EXIT 2 CONTAINS "unknown environment 'tea'"
+       COMMAND ${bin}/plots-run --env tea)

@@ -52,6 +52,11 @@ inline CommandResult run_command(const std::string& command_line) {
   return result;
 }
 
+// One of the plugin libraries built in tests/plugins/.
+inline std::string test_plugin(const std::string& name) {
+  return std::string(PLOTS_TEST_PLUGIN_DIR) + "/lib" + name + ".so";
+}
+
 // A path under the tests' scratch directory.
 inline std::string scratch_path(const std::string& name) { return std::string(PLOTS_TEST_TMP_DIR) + "/" + name; }
 

@@ -153,18 +153,74 @@ TEST_CASE("plots-bench: the paper's figure is shown beside ours and budgets are 
   }
 }
 
-TEST_CASE("plots-bench: by default the synthetic chains are left out") {
+TEST_CASE("plots-bench: by default, the environments with a Table 1 row, in the paper's order") {
   const auto result = run_command(kBench + " --agents bps --seeds 1 --max-episodes 1");
   REQUIRE(result.exit_code == 0);
   const plots::Registry& registry = plots::Registry::builtin();
-  auto synthetic = [](const std::string& name) { return name == "chain" || name.rfind("chain-", 0) == 0; };
-  const auto names = registry.environment_names();
-  // With nothing but the chains registered, the chains are benchmarked.
-  const bool only_synthetic = std::all_of(names.begin(), names.end(), synthetic);
-  for (const std::string& name : names) {
+  for (const std::string& name : registry.environment_names()) {
     INFO(name);
-    CHECK(table_row(result.output, name, "bps").empty() == (synthetic(name) && !only_synthetic));
+    CHECK(table_row(result.output, name, "bps").empty() == !registry.environment(name).table1.has_value());
   }
+  CHECK_THAT(result.output, Contains("4 environments (island, gem, piano, cpr)"));
+  // 'all' adds the rest, the fixtures included.
+  const auto all = run_command(kBench + " --envs all --agents bps --seeds 1 --max-episodes 1");
+  REQUIRE(all.exit_code == 0);
+  CHECK(!table_row(all.output, "chain-sketch", "bps").empty());
+}
+
+TEST_CASE("plots-bench: specs with parameters, JSON Lines, and n/a decided from the agents' needs") {
+  const std::string csv = scratch_path("bench_specs.csv");
+  const std::string jsonl = scratch_path("bench_specs.jsonl");
+  const auto result = run_command(kBench + " --envs 'chain(horizon=30,actions=3),chain-sketch(seed=4)' --agents "
+                                  "bps,'sketch(hypotheses=2)' --seeds 2 --csv " + csv + " --jsonl " + jsonl);
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("2 environments (chain(horizon=30,actions=3), chain-sketch(seed=4)) x 2 agents"));
+  CHECK_THAT(table_row(result.output, "chain(horizon=30,actions=3)", "bps"), Contains("30") && Contains("2/2"));
+  // The chain has no sketch: PLOTS-Sketch does not apply, and is not run.
+  CHECK_THAT(table_row(result.output, "chain(horizon=30,actions=3)", "sketch(hypotheses=2)"), Contains("n/a"));
+  CHECK_THAT(result.output, Contains("n/a: sketch(hypotheses=2) on chain(horizon=30,actions=3): agent 'sketch' cannot "
+                                     "learn this demo: <recorded chain(actions=3,horizon=30) expert> has no sketch"));
+  CHECK_THAT(table_row(result.output, "chain-sketch(seed=4)", "sketch(hypotheses=2)"), Contains("2/2"));
+  const auto rows = read_csv(csv);
+  REQUIRE(rows.size() == 1 + 3 * 2);
+  CHECK(rows[1][0] == "\"chain(horizon=30");  // a spec with a comma is quoted
+  std::istringstream lines(read_file(jsonl));
+  std::string line;
+  std::size_t count = 0;
+  while (std::getline(lines, line)) {
+    const nlohmann::json run = nlohmann::json::parse(line);
+    CHECK(run.contains("plots_version"));
+    CHECK(run["demo"]["sha256"].get<std::string>().size() == 64);
+    ++count;
+  }
+  CHECK(count == 6);
+}
+
+TEST_CASE("plots-bench runs a plugin's environments and agents") {
+  const auto result = run_command(kBench + " --plugin " + plots::testing::test_plugin("good_plugin") +
+                                  " --envs plugin-counter --agents bps,plugin-bps --seeds 3");
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(table_row(result.output, "plugin-counter", "plugin-bps"), Contains("3/3"));
+  const auto missing = run_command(kBench + " --plugin /nonexistent/libx.so --envs chain");
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("plugin '/nonexistent/libx.so': no such file"));
+}
+
+TEST_CASE("plots-bench: Ctrl-C keeps the finished runs, marked incomplete, and exits 1") {
+  // Each run replays a 3000-step chain's prefix thousands of times, so 50 of
+  // them take far longer than the second after which SIGINT arrives.
+  const std::string csv = scratch_path("bench_interrupted.csv");
+  const std::string json = scratch_path("bench_interrupted.json");
+  std::remove(csv.c_str());
+  const auto result = run_command("timeout --foreground --preserve-status -s INT 1 " + kBench +
+                                  " --envs 'chain(horizon=3000)' --agents bps --seeds 50 --jobs 1 --csv " + csv +
+                                  " --json " + json);
+  CHECK(result.exit_code == 1);
+  CHECK_THAT(result.output, Contains("interrupted: "));
+  const nlohmann::json document = nlohmann::json::parse(read_file(json));
+  CHECK(document["complete"] == false);
+  CHECK(document["runs"].size() < 50);
+  CHECK(read_csv(csv).size() == 1 + document["runs"].size());
 }
 
 TEST_CASE("plots-bench: --plot draws a PNG and keeps the curve data") {
@@ -223,6 +279,9 @@ TEST_CASE("plots-bench refuses bad arguments with exit code 2 and a clear messag
       {"--envs chain --plot curves.svg", "must name a .png file"},
       {"--envs chain --curves c.json", "only used with --plot"},
       {"--envs chain --csv /nonexistent/dir/runs.csv", "directory '/nonexistent/dir' does not exist"},
+      {"--envs 'chain(horizn=3)'", "environment 'chain' has no parameter 'horizn'"},
+      {"--envs chain --agents 'bps(hypotheses=3)'", "agent 'bps' has no parameter 'hypotheses'"},
+      {"--envs chain --jsonl /nonexistent/dir/runs.jsonl", "does not exist"},
       {"--frobnicate", "frobnicate"},
   };
   for (const Case& c : cases) {
