@@ -83,12 +83,12 @@ void register_learning(const plots::Registry& registry) {
                                    [&entry, &agent_entry, environment, &registry](benchmark::State& state) {
                                      const plots::Demonstration demo = registry.default_demo(environment);
                                      // An agent that cannot work on this demo (it needs a sketch
-                                     // the demo lacks) is skipped, saying why.
-                                     try {
-                                       time_learning(state, entry.make, demo, agent_entry);
-                                     } catch (const plots::InputError& e) {
-                                       state.SkipWithError(e.what());
+                                     // the demo lacks, by its registry entry) is skipped, saying why.
+                                     if (auto unmet = agent_entry.needs.unmet(demo.structure, demo.source)) {
+                                       state.SkipWithError(unmet->c_str());
+                                       return;
                                      }
+                                     time_learning(state, entry.make, demo, agent_entry);
                                    })
           ->Unit(benchmark::kMillisecond);
     }

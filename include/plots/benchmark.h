@@ -44,6 +44,8 @@ struct RunRecord {
   BenchmarkJob job;
   std::string environment;        // the registered names
   std::string agent;
+  Parameters environment_parameters;  // every value, for the provenance
+  Parameters agent_parameters;
   std::size_t horizon = 0;
   std::optional<PaperFigure> paper;  // the environment's Table 1 figure for this agent
   std::string demo_source;
@@ -148,8 +150,9 @@ struct BenchmarkSetting {
   bool complete = true;  // false when the run was interrupted
 };
 
-// The configuration, the machine, provenance (plots version and commit, each
-// demo's source and hash), the summaries and every run.
+// The configuration, the machine, provenance (plots version and commit; for
+// each environment spec its parameters and demo source and hash; for each
+// agent spec its parameters), the summaries and every run.
 std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<PairSummary>& summaries,
                            const std::vector<RunRecord>& records);
 

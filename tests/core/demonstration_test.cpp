@@ -88,3 +88,41 @@ TEST_CASE("Saved demonstrations load back identically") {
   CHECK(loaded.alignment() == demo.alignment());
   CHECK(demonstration_to_json(loaded) == demonstration_to_json(demo));
 }
+
+TEST_CASE("Recording from labelled blocks gives the sketch and the alignment with the observations") {
+  ChainSpec spec;
+  spec.horizon = 7;
+  SyntheticChain chain(spec);
+  const std::vector<Action>& expert = chain.expert_plan();
+  const std::vector<ExpertBlock> blocks = {{"first", {expert[0], expert[1]}},
+                                           {"second", {expert[2]}},
+                                           {"first", {expert[3], expert[4], expert[5], expert[6]}}};
+  const Demonstration demo = record_demonstration("chain", chain, blocks);
+  CHECK(demo.observations == rollout(chain, expert));
+  REQUIRE(demo.sketch());
+  CHECK(*demo.sketch() == std::vector<std::string>{"first", "second", "first"});
+  CHECK(*demo.alignment() == std::vector<std::size_t>{0, 2, 3});
+
+  CHECK_THROWS_WITH(record_demonstration("chain", chain, {{"first", {expert[0]}}, {"", {expert[1]}}}),
+                    Catch::Contains("recording 'chain': expert block 1 has an empty label"));
+  CHECK_THROWS_WITH(record_demonstration("chain", chain, {{"first", {}}}),
+                    Catch::Contains("expert block 0 ('first') has no actions"));
+}
+
+TEST_CASE("Steps that leave the observation unchanged are found, and the content hash is the file's") {
+  Demonstration demo = parse_demonstration(
+      R"({"environment": "chain", "observations": [[0], [1], [1], [2], [2], [2]]})", "flat.json");
+  CHECK(unchanged_observation_steps(demo) == std::vector<std::size_t>{1, 3, 4});
+  // The hash is of the bytes read, so two spellings of one demo differ.
+  const Demonstration spaced = parse_demonstration(
+      R"({"environment": "chain",  "observations": [[0], [1], [1], [2], [2], [2]]})", "spaced.json");
+  CHECK(spaced.observations == demo.observations);
+  CHECK(demonstration_sha256(spaced) != demonstration_sha256(demo));
+  CHECK(demonstration_sha256(demo).size() == 64);
+  // Made in memory, it is the hash of the file saving it would write.
+  Demonstration in_memory = demo;
+  in_memory.content_sha256.clear();
+  const std::string path = plots::testing::scratch_path("flat.json");
+  save_demonstration(in_memory, path);
+  CHECK(demonstration_sha256(in_memory) == demonstration_sha256(load_demonstration(path)));
+}

@@ -26,7 +26,6 @@ struct ContinuousEnvironmentEntry {
   // The committed demonstration: absolute, or relative to <data>/demos/.
   std::string demo_file;
   std::function<ContinuousDemonstration()> record_demo;  // from the expert plan; may be empty
-  bool is_fixture = false;
 };
 
 using ContinuousAgentFactory = std::function<std::unique_ptr<ContinuousAgent>(const Parameters& parameters)>;

@@ -53,6 +53,8 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
   record.job = job;
   record.environment = environment.choice.name;
   record.agent = agent.name;
+  record.environment_parameters = environment.choice.parameters;
+  record.agent_parameters = agent.parameters;
   record.horizon = environment.demo.horizon();
   record.demo_source = environment.demo.source;
   record.demo_sha256 = environment.demo_sha256;

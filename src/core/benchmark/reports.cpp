@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "detail/run_bookkeeping.h"
 #include "plots/benchmark.h"
 #include "plots/version.h"
 
@@ -145,14 +146,22 @@ std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<Pa
   document["machine"] = {{"hardware_threads", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
   document["total_wall_seconds"] = setting.total_wall_seconds;
 
-  // Each environment's demo, once: where it came from and its content hash.
-  nlohmann::json demos = nlohmann::json::object();
+  // Each spec once: what it resolved to, and for an environment its demo.
+  nlohmann::json environments = nlohmann::json::object();
+  nlohmann::json agents = nlohmann::json::object();
   for (const RunRecord& run : records) {
-    if (!run.demo_source.empty() && !demos.contains(run.job.environment)) {
-      demos[run.job.environment] = {{"source", run.demo_source}, {"sha256", run.demo_sha256}};
+    if (run.environment.empty()) continue;  // never started
+    if (!environments.contains(run.job.environment)) {
+      environments[run.job.environment] = {{"name", run.environment},
+                                           {"parameters", detail::parameters_json(run.environment_parameters)},
+                                           {"demo", {{"source", run.demo_source}, {"sha256", run.demo_sha256}}}};
+    }
+    if (!agents.contains(run.job.agent)) {
+      agents[run.job.agent] = {{"name", run.agent}, {"parameters", detail::parameters_json(run.agent_parameters)}};
     }
   }
-  document["demos"] = demos;
+  document["environments"] = environments;
+  document["agents"] = agents;
 
   document["summary"] = nlohmann::json::array();
   for (const PairSummary& pair : summaries) {
@@ -183,6 +192,8 @@ std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<Pa
 std::string run_record_json_line(const RunRecord& record, std::uint64_t max_episodes) {
   nlohmann::json line = run_json(record);
   line["max_episodes"] = max_episodes;
+  line["environment_parameters"] = detail::parameters_json(record.environment_parameters);
+  line["agent_parameters"] = detail::parameters_json(record.agent_parameters);
   line["demo"] = {{"source", record.demo_source}, {"sha256", record.demo_sha256}};
   line["plots_version"] = version();
   line["git_commit"] = git_commit();

@@ -226,8 +226,7 @@ void register_arm_environment(Registry& registry) {
   continuous_section(registry).add(ContinuousEnvironmentEntry{
       kArmEnvironmentName,
       "Box2D planar arm, 2 links, joint speeds in [-2, 2] rad/s; reach a bowl, stir 3 times, withdraw (H = 34)",
-      [] { return std::make_unique<ArmEnvironment>(); }, kArmDemoFile, record_arm_demonstration,
-      /*is_fixture=*/false});
+      [] { return std::make_unique<ArmEnvironment>(); }, kArmDemoFile, record_arm_demonstration});
 }
 
 }  // namespace registrars

@@ -136,7 +136,12 @@ TEST_CASE("The CSV quotes specs with commas; the JSON records provenance; JSON L
   CHECK(document["plots_version"] == version());
   CHECK(document["git_commit"] == git_commit());
   CHECK(document["complete"] == true);
-  CHECK(document["demos"]["chain(horizon=20,actions=3)"]["sha256"] == records[0].demo_sha256);
+  const nlohmann::json& environment = document["environments"]["chain(horizon=20,actions=3)"];
+  CHECK(environment["name"] == "chain");
+  CHECK(environment["parameters"]["horizon"] == 20);
+  CHECK(environment["parameters"]["alias_every"] == 0);  // defaults are recorded too
+  CHECK(environment["demo"]["sha256"] == records[0].demo_sha256);
+  CHECK(document["agents"]["bps"]["parameters"] == nlohmann::json::object());
   CHECK(document["runs"].size() == 2);
 
   const std::string line = run_record_json_line(records[1], 30000);
@@ -146,6 +151,7 @@ TEST_CASE("The CSV quotes specs with commas; the JSON records provenance; JSON L
   CHECK(run["seed"] == 2);
   CHECK(run["max_episodes"] == 30000);
   CHECK(run["demo"]["source"] == "<recorded chain(actions=3,horizon=20) expert>");
+  CHECK(run["environment_parameters"]["actions"] == 3);
 }
 
 TEST_CASE("A stop request leaves unstarted jobs unrun and returns the finished ones") {
