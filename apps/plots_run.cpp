@@ -115,14 +115,7 @@ int run_discrete(const RunOptions& options, const Registry& registry) {
   result.environment_parameters = environment.parameters;
   result.agent_parameters = agent.parameters;
 
-  if (!options.quiet) {
-    if (options.json || options.json_line) {
-      std::cout << to_json(result, json_options(options)) << "\n";
-    } else {
-      print_summary(result);
-    }
-    if (options.render) std::cout << start_and_end_pictures(environment.make, result.plan, result.learned());
-  }
+  print_result(options, result, environment.make, print_summary);
   if (!options.save_plan.empty()) {
     if (result.learned()) {
       save_plan_file(plan_file_of(result, chosen.origin), options.save_plan);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -57,15 +58,24 @@ int run_continuous(const RunOptions& options, const Registry& registry);
 // --check on a continuous environment.
 int check_continuous(const RunOptions& options, const Registry& registry);
 
-// Draws the initial state and the state `plan` reaches, on a fresh
-// environment of its own (never the runner's).
-template <class Factory, class Plan>
-std::string start_and_end_pictures(const Factory& make_environment, const Plan& plan, bool learned) {
+// Prints a result of either kind as the options ask: JSON, JSON Lines or
+// `print_summary`, then with --render the initial state and the state the
+// plan reaches, drawn on a fresh environment of its own (never the runner's).
+template <class Result, class Factory, class Summary>
+void print_result(const RunOptions& options, const Result& result, const Factory& make_environment,
+                  const Summary& print_summary) {
+  if (options.quiet) return;
+  if (options.json || options.json_line) {
+    std::cout << to_json(result, json_options(options)) << "\n";
+  } else {
+    print_summary(result);
+  }
+  if (!options.render) return;
   auto view = make_environment();
   view->reset();
-  std::string text = "\ninitial state:\n" + view->render();
-  for (const auto& action : plan) view->step(action);
-  return text + "\nafter the " + (learned ? "plan" : "matched prefix") + ":\n" + view->render();
+  std::cout << "\ninitial state:\n" << view->render();
+  for (const auto& action : result.plan) view->step(action);
+  std::cout << "\nafter the " << (result.learned() ? "plan" : "matched prefix") << ":\n" << view->render();
 }
 
 }  // namespace plots::cli

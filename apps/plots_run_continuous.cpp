@@ -95,14 +95,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
   progress.clear();
   result.agent_parameters = agent.parameters;
 
-  if (!options.quiet) {
-    if (options.json || options.json_line) {
-      std::cout << to_json(result, json_options(options)) << "\n";
-    } else {
-      print_continuous_summary(result);
-    }
-    if (options.render) std::cout << start_and_end_pictures(environment.make, result.plan, result.learned());
-  }
+  print_result(options, result, environment.make, print_continuous_summary);
   if (plotter) {
     // The figure's data lives beside the picture only while it is drawn.
     const std::string data_path = options.plot_file + ".data.json";

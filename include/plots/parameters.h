@@ -106,6 +106,12 @@ Parameters resolve_parameters(const ParameterSpecs& specs,
                               const std::vector<std::pair<std::string, std::string>>& arguments,
                               const std::string& owner);
 
+// The arguments of `parsed` followed by `extra` (from command-line flags
+// such as --hypotheses), resolved as above. A key given in both is an
+// InputError.
+Parameters resolve_parameters(const ParameterSpecs& specs, const ParsedSpec& parsed,
+                              const std::vector<std::pair<std::string, std::string>>& extra, const std::string& owner);
+
 // Every parameter at its default.
 Parameters default_parameters(const ParameterSpecs& specs);
 

@@ -84,13 +84,16 @@ struct EnvironmentEntry {
   std::function<ConfiguredEnvironment(const Parameters&)> configure;
 };
 
-// Builds an agent. `parameters` holds every parameter the entry declares.
-using AgentFactory = std::function<std::unique_ptr<Agent>(const Parameters& parameters)>;
+// An agent of either kind (plots::Agent, or plots::ContinuousAgent in the
+// continuous section) as its registry entry describes it.
+template <class AgentType>
+struct BasicAgentEntry {
+  using Factory = std::function<std::unique_ptr<AgentType>(const Parameters& parameters)>;
 
-struct AgentEntry {
   std::string name;
   std::string description;
-  AgentFactory make;
+  // Builds the agent; `parameters` holds every parameter the entry declares.
+  Factory make;
   ParameterSpecs parameters;
   // What it needs from the demonstration; a benchmark reports the pair "not
   // applicable" when the demo lacks it, without running.
@@ -99,9 +102,13 @@ struct AgentEntry {
   // order benchmarks list agents in.
   std::optional<int> table1_column;
 
-  // The agent with every parameter at its default.
-  std::unique_ptr<Agent> make_default() const { return make(default_parameters(parameters)); }
+  // The agent with every parameter at its default. (Calling `make` with an
+  // empty Parameters fails for an agent that declares some.)
+  std::unique_ptr<AgentType> make_default() const { return make(default_parameters(parameters)); }
 };
+
+using AgentEntry = BasicAgentEntry<Agent>;
+using AgentFactory = AgentEntry::Factory;
 
 // An environment chosen by a spec: the entry's name, every parameter's
 // value, and what a run needs for them.
@@ -119,16 +126,34 @@ struct EnvironmentChoice {
   std::string spec() const { return parameters.spec(name); }
 };
 
-// An agent chosen by a spec.
-struct AgentChoice {
+// An agent chosen by a spec: its name, every parameter's value, and what
+// makes it.
+template <class AgentType>
+struct BasicAgentChoice {
   std::string name;
   Parameters parameters;
-  AgentFactory make_with;
+  typename BasicAgentEntry<AgentType>::Factory make_with;
   AgentNeeds needs;
 
-  std::unique_ptr<Agent> make() const { return make_with(parameters); }
+  std::unique_ptr<AgentType> make() const { return make_with(parameters); }
+  // The canonical spec, NAME(key=value,...) with the given parameters.
   std::string spec() const { return parameters.spec(name); }
+
+  // `entry` with the arguments of `parsed` and `extra` (from flags); throws
+  // InputError naming the agent and its valid parameters for a key it does
+  // not take.
+  static BasicAgentChoice of(const BasicAgentEntry<AgentType>& entry, const ParsedSpec& parsed,
+                             const std::vector<std::pair<std::string, std::string>>& extra) {
+    BasicAgentChoice choice;
+    choice.name = entry.name;
+    choice.parameters = resolve_parameters(entry.parameters, parsed, extra, "agent '" + entry.name + "'");
+    choice.make_with = entry.make;
+    choice.needs = entry.needs;
+    return choice;
+  }
 };
+
+using AgentChoice = BasicAgentChoice<Agent>;
 
 class Registry;
 

@@ -59,26 +59,13 @@ struct ContinuousKind {
   }
   std::string render(ContinuousEnvironment& environment) const { return environment.render(); }
   const char* no_rendering() const { return ContinuousEnvironment::kNoRendering; }
-  std::string demo_problem(ContinuousEnvironment& environment) const {
-    if (!demo) return "";
-    try {
-      check_fits(*demo, environment);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
+  std::string demo_problem(ContinuousEnvironment& environment) const { return detail::demo_fit_problem(demo, environment); }
 };
 
 }  // namespace
 
 ConformanceReport check_continuous_environment(const ContinuousEnvironmentFactory& make,
                                                const ContinuousDemonstration* demo, const ConformanceOptions& options) {
-  if (!make) {
-    ConformanceReport report;
-    report.checks.push_back({"builds", false, "no environment factory given"});
-    return report;
-  }
   return detail::run_conformance_checks(ContinuousKind{make, demo}, options);
 }
 

@@ -1,25 +1,11 @@
 #include "plots/continuous/registry.h"
 
-#include "plots/data_files.h"
+#include "detail/registry_support.h"
 
 namespace plots {
 
-namespace {
-
-template <class Map>
-std::vector<std::string> sorted_names(const Map& entries) {
-  std::vector<std::string> names;
-  for (const auto& [name, entry] : entries) names.push_back(name);
-  return names;
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text.empty() ? "(none)" : text;
-}
-
-}  // namespace
+using detail::joined;
+using detail::sorted_names;
 
 void ContinuousSection::add(ContinuousEnvironmentEntry entry) {
   if (!entry.make) throw Error("registry: continuous environment '" + entry.name + "' has no factory");
@@ -59,36 +45,14 @@ std::vector<std::string> ContinuousSection::environment_names() const { return s
 std::vector<std::string> ContinuousSection::agent_names() const { return sorted_names(agents_); }
 
 ContinuousDemonstration ContinuousSection::default_demo(const std::string& environment_name) const {
-  const ContinuousEnvironmentEntry& entry = environment(environment_name);
-  if (entry.demo_file.empty()) {
-    throw InputError("continuous environment '" + environment_name + "' has no committed demonstration");
-  }
-  ContinuousDemonstration demo = load_continuous_demonstration(demo_path(entry.demo_file));
-  if (demo.environment != environment_name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
-                     environment_name + "'");
-  }
-  return demo;
+  return detail::load_registered_demo(environment(environment_name).demo_file, environment_name,
+                                      load_continuous_demonstration);
 }
 
 ContinuousAgentChoice ContinuousSection::choose_agent(const std::string& spec,
                                                       const std::vector<std::pair<std::string, std::string>>& extra) const {
-  ParsedSpec parsed = parse_spec(spec, "agent");
-  const ContinuousAgentEntry& entry = agent(parsed.name);
-  for (const auto& argument : extra) {
-    for (const auto& given : parsed.arguments) {
-      if (given.first == argument.first) {
-        throw InputError("agent '" + entry.name + "': parameter '" + argument.first + "' is given twice");
-      }
-    }
-    parsed.arguments.push_back(argument);
-  }
-  ContinuousAgentChoice choice;
-  choice.name = entry.name;
-  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, "agent '" + entry.name + "'");
-  choice.make_with = entry.make;
-  choice.needs = entry.needs;
-  return choice;
+  const ParsedSpec parsed = parse_spec(spec, "agent");
+  return ContinuousAgentChoice::of(agent(parsed.name), parsed, extra);
 }
 
 ContinuousSection& continuous_section(Registry& registry) {

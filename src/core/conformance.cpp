@@ -63,26 +63,13 @@ struct DiscreteKind {
   }
   std::string render(Environment& environment) const { return environment.render(); }
   const char* no_rendering() const { return Environment::kNoRendering; }
-  std::string demo_problem(Environment& environment) const {
-    if (!demo) return "";
-    try {
-      check_fits(*demo, environment);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
+  std::string demo_problem(Environment& environment) const { return detail::demo_fit_problem(demo, environment); }
 };
 
 }  // namespace
 
 ConformanceReport check_environment(const EnvironmentFactory& make, const Demonstration* demo,
                                     const ConformanceOptions& options) {
-  if (!make) {
-    ConformanceReport report;
-    report.checks.push_back({"builds", false, "no environment factory given"});
-    return report;
-  }
   return detail::run_conformance_checks(DiscreteKind{make, demo}, options);
 }
 

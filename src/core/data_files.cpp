@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "plots/errors.h"
@@ -57,13 +58,21 @@ std::string find_installed_or_source(const std::string& what, const std::string&
   return "";
 }
 
+// The folder an environment variable names, if it is set; throws
+// InputError if it names something else.
+std::optional<std::string> directory_from_environment(const char* variable) {
+  const char* value = std::getenv(variable);
+  if (!value || !*value) return std::nullopt;
+  if (!fs::is_directory(value)) {
+    throw InputError(std::string(variable) + " is set to '" + value + "', which is not a directory");
+  }
+  return std::string(value);
+}
+
 }  // namespace
 
 std::string data_directory() {
-  if (const char* from_environment = std::getenv("PLOTS_DATA_DIR"); from_environment && *from_environment) {
-    if (fs::is_directory(from_environment)) return from_environment;
-    throw InputError(std::string("PLOTS_DATA_DIR is set to '") + from_environment + "', which is not a directory");
-  }
+  if (auto chosen = directory_from_environment("PLOTS_DATA_DIR")) return *chosen;
   std::string searched;
   std::string found = find_installed_or_source("data", "data", searched);
   if (!found.empty()) return found;
@@ -79,10 +88,7 @@ std::string demo_path(const std::string& demo_file) {
 }
 
 std::string scripts_directory() {
-  if (const char* from_environment = std::getenv("PLOTS_SCRIPTS_DIR"); from_environment && *from_environment) {
-    if (fs::is_directory(from_environment)) return from_environment;
-    throw InputError(std::string("PLOTS_SCRIPTS_DIR is set to '") + from_environment + "', which is not a directory");
-  }
+  if (auto chosen = directory_from_environment("PLOTS_SCRIPTS_DIR")) return *chosen;
   std::string searched;
   std::string found = find_installed_or_source("scripts", "scripts", searched);
   if (!found.empty()) return found;

@@ -189,6 +189,18 @@ Parameters resolve_parameters(const ParameterSpecs& specs,
   return parameters;
 }
 
+Parameters resolve_parameters(const ParameterSpecs& specs, const ParsedSpec& parsed,
+                              const std::vector<std::pair<std::string, std::string>>& extra, const std::string& owner) {
+  std::vector<std::pair<std::string, std::string>> arguments = parsed.arguments;
+  for (const auto& argument : extra) {
+    for (const auto& given : parsed.arguments) {
+      if (given.first == argument.first) throw InputError(owner + ": parameter '" + argument.first + "' is given twice");
+    }
+    arguments.push_back(argument);
+  }
+  return resolve_parameters(specs, arguments, owner);
+}
+
 Parameters default_parameters(const ParameterSpecs& specs) {
   Parameters parameters;
   for (const ParameterSpec& spec : specs) {

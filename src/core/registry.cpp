@@ -2,24 +2,14 @@
 
 #include <algorithm>
 
-#include "plots/data_files.h"
+#include "detail/registry_support.h"
 
 namespace plots {
 
 namespace {
 
-template <class Map>
-std::vector<std::string> sorted_names(const Map& entries) {
-  std::vector<std::string> names;
-  for (const auto& [name, entry] : entries) names.push_back(name);
-  return names;  // std::map keeps them sorted
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text.empty() ? "(none)" : text;
-}
+using detail::joined;
+using detail::sorted_names;
 
 std::vector<std::string> names_of_kind(const std::map<std::string, std::string>& kinds, const std::string& kind) {
   std::vector<std::string> names;
@@ -196,13 +186,7 @@ std::vector<std::string> Registry::agent_names() const { return sorted_names(age
 namespace {
 
 Demonstration load_committed_demo(const std::string& demo_file, const std::string& environment_name) {
-  if (demo_file.empty()) throw InputError("environment '" + environment_name + "' has no committed demonstration");
-  Demonstration demo = load_demonstration(demo_path(demo_file));
-  if (demo.environment != environment_name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
-                     environment_name + "'");
-  }
-  return demo;
+  return detail::load_registered_demo(demo_file, environment_name, load_demonstration);
 }
 
 }  // namespace
@@ -244,22 +228,8 @@ EnvironmentChoice Registry::choose_environment(const std::string& spec) const {
 
 AgentChoice Registry::choose_agent(const std::string& spec,
                                    const std::vector<std::pair<std::string, std::string>>& extra) const {
-  ParsedSpec parsed = parse_spec(spec, "agent");
-  const AgentEntry& entry = agent(parsed.name);
-  for (const auto& argument : extra) {
-    for (const auto& given : parsed.arguments) {
-      if (given.first == argument.first) {
-        throw InputError("agent '" + entry.name + "': parameter '" + argument.first + "' is given twice");
-      }
-    }
-    parsed.arguments.push_back(argument);
-  }
-  AgentChoice choice;
-  choice.name = entry.name;
-  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, "agent '" + entry.name + "'");
-  choice.make_with = entry.make;
-  choice.needs = entry.needs;
-  return choice;
+  const ParsedSpec parsed = parse_spec(spec, "agent");
+  return AgentChoice::of(agent(parsed.name), parsed, extra);
 }
 
 }  // namespace plots

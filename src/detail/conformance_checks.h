@@ -15,6 +15,7 @@
 //   std::string action_problem(Environment&) const;  // "" when every action has a name
 //   std::string render(Environment&) const;  const char* no_rendering() const;
 //   std::string demo_problem(Environment&) const;  // "" without a demo or when it fits
+//   a `factory` member that converts to bool (false: none given)
 //   std::size_t default_plan_length() const;
 #pragma once
 
@@ -45,9 +46,25 @@ inline void run_check(ConformanceReport& report, const std::string& name, const 
   report.checks.push_back(std::move(result));
 }
 
+// Why `demo` (if any) does not fit `environment`, or "" when it does.
+template <class Demo, class Environment>
+std::string demo_fit_problem(const Demo* demo, Environment& environment) {
+  if (!demo) return "";
+  try {
+    check_fits(*demo, environment);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 template <class Kind>
 ConformanceReport run_conformance_checks(const Kind& kind, const ConformanceOptions& options) {
   ConformanceReport report;
+  if (!kind.factory) {
+    report.checks.push_back({"builds", false, "no environment factory given"});
+    return report;
+  }
   typename Kind::EnvironmentPtr environment;
   run_check(report, "builds", [&] {
     environment = kind.make();

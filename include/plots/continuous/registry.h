@@ -28,28 +28,11 @@ struct ContinuousEnvironmentEntry {
   std::function<ContinuousDemonstration()> record_demo;  // from the expert plan; may be empty
 };
 
-using ContinuousAgentFactory = std::function<std::unique_ptr<ContinuousAgent>(const Parameters& parameters)>;
-
-struct ContinuousAgentEntry {
-  std::string name;
-  std::string description;
-  ContinuousAgentFactory make;  // gets every declared parameter
-  ParameterSpecs parameters;
-  AgentNeeds needs;
-
-  std::unique_ptr<ContinuousAgent> make_default() const { return make(default_parameters(parameters)); }
-};
-
-// A continuous agent chosen by a spec, as AgentChoice for discrete ones.
-struct ContinuousAgentChoice {
-  std::string name;
-  Parameters parameters;
-  ContinuousAgentFactory make_with;
-  AgentNeeds needs;
-
-  std::unique_ptr<ContinuousAgent> make() const { return make_with(parameters); }
-  std::string spec() const { return parameters.spec(name); }
-};
+// The entry and the choice of a continuous agent are those of a discrete one
+// (plots/registry.h) with ContinuousAgent for Agent.
+using ContinuousAgentEntry = BasicAgentEntry<ContinuousAgent>;
+using ContinuousAgentFactory = ContinuousAgentEntry::Factory;
+using ContinuousAgentChoice = BasicAgentChoice<ContinuousAgent>;
 
 class ContinuousSection final : public RegistrySection {
  public:

@@ -235,13 +235,14 @@ void register_cobyla_agents(Registry& registry) {
   ContinuousSection& section = continuous_section(registry);
   section.add(ContinuousAgentEntry{
       "cobyla", "COBYLA action search per step from random starts, with bounded back-ups",
-      [](const Parameters& parameters) { return make_cobyla_agent(false, parameters); }, cobyla_parameters(), {}});
+      [](const Parameters& parameters) { return make_cobyla_agent(false, parameters); }, cobyla_parameters(), {},
+      std::nullopt});
   section.add(ContinuousAgentEntry{
       "cobyla-sketch",
       "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask (needs "
       "sketch + alignment)",
       [](const Parameters& parameters) { return make_cobyla_agent(true, parameters); }, cobyla_parameters(),
-      AgentNeeds{/*sketch=*/true, /*alignment=*/true}});
+      AgentNeeds{/*sketch=*/true, /*alignment=*/true}, std::nullopt});
 }
 
 }  // namespace registrars
