@@ -130,7 +130,7 @@ int run_discrete(const RunOptions& options, const Registry& registry) {
 int check_discrete(const RunOptions& options, const Registry& registry) {
   const EnvironmentChoice environment = registry.choose_environment(options.environment);
   const Demonstration demo = choose_demo(environment, options.demo_file).demo;
-  return print_conformance(environment.spec(), demo.source, check_environment(environment.make, &demo));
+  return print_conformance(options, environment.spec(), demo.source, check_environment(environment.make, &demo));
 }
 
 int replay(const std::string& path, const RunOptions& options, const Registry& registry) {
@@ -253,13 +253,14 @@ RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progre
   return runner;
 }
 
-int print_conformance(const std::string& environment, const std::string& demo_source, const ConformanceReport& report) {
-  std::cout << "conformance of " << environment << " (demo " << demo_source << "):\n" << report.text();
+int print_conformance(const RunOptions& options, const std::string& environment, const std::string& demo_source,
+                      const ConformanceReport& report) {
+  if (!options.quiet) std::cout << "conformance of " << environment << " (demo " << demo_source << "):\n" << report.text();
   if (const ConformanceCheck* failure = report.first_failure()) {
     std::cerr << "plots-run: environment error: check '" << failure->name << "' failed: " << failure->problem << "\n";
     return kInternalError;
   }
-  std::cout << "conforms: all " << report.checks.size() << " checks passed\n";
+  if (!options.quiet) std::cout << "conforms: all " << report.checks.size() << " checks passed\n";
   return kLearned;
 }
 

@@ -45,9 +45,10 @@ void print_report_lines(const RunReport& report);
 // Ctrl-C as a stop request through `stop`.
 RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progress, const StopToken& stop);
 
-// Prints a --check report; kLearned when every check passed, else
-// kInternalError naming the first failure.
-int print_conformance(const std::string& environment, const std::string& demo_source, const ConformanceReport& report);
+// Prints a --check report (unless --quiet); kLearned when every check
+// passed, else kInternalError, naming the first failure on stderr.
+int print_conformance(const RunOptions& options, const std::string& environment, const std::string& demo_source,
+                      const ConformanceReport& report);
 
 // JSON of a result as --json or --jsonl asks.
 JsonOptions json_options(const RunOptions& options);

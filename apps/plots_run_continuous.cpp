@@ -115,7 +115,8 @@ int check_continuous(const RunOptions& options, const Registry& registry) {
   const ContinuousSection& section = continuous_section(registry);
   const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
   const ContinuousDemonstration demo = choose_continuous_demo(section, options);
-  return print_conformance(environment.name, demo.source, check_continuous_environment(environment.make, &demo));
+  return print_conformance(options, environment.name, demo.source,
+                           check_continuous_environment(environment.make, &demo));
 }
 
 }  // namespace plots::cli

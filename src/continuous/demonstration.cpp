@@ -76,14 +76,8 @@ ContinuousDemonstration parse_continuous_demonstration(const std::string& json_t
   const nlohmann::json& observations = detail::require(document, "observations", source);
   detail::expect_array(observations, source, "observations");
   for (std::size_t t = 0; t < observations.size(); ++t) {
-    const std::string field = detail::indexed("observations", t);
+    const std::string field = detail::check_observation_row(observations, t, source);
     const nlohmann::json& row = observations[t];
-    detail::expect_array(row, source, field);
-    if (row.empty()) throw InputError(detail::at(source, field) + " is an empty observation");
-    if (t > 0 && row.size() != observations[0].size()) {
-      throw InputError(detail::at(source, field) + " has " + std::to_string(row.size()) +
-                       " values but observations[0] has " + std::to_string(observations[0].size()));
-    }
     ContinuousObservation observation(static_cast<Eigen::Index>(row.size()));
     for (std::size_t i = 0; i < row.size(); ++i) {
       const std::string cell = detail::indexed(field, i);
@@ -107,13 +101,8 @@ std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo
   text += "  \"environment\": " + nlohmann::json(demo.environment).dump() + ",\n";
   text += "  \"tolerance\": " + json_number(demo.tolerance) + ",\n";
   text += detail::sketch_annotation_lines(demo.structure);
-  text += "  \"observations\": [\n";
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    text += "    " + json_vector(demo.observations[t]);
-    text += (t + 1 < demo.observations.size()) ? ",\n" : "\n";
-  }
-  text += "  ]\n}\n";
-  return text;
+  text += detail::observation_lines(demo.observations, json_vector);
+  return text + "}\n";
 }
 
 void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path) {
@@ -127,13 +116,7 @@ std::string continuous_demonstration_sha256(const ContinuousDemonstration& demo)
 
 void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& environment) {
   const std::size_t dimension = environment.observation_dimension();
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    if (static_cast<std::size_t>(demo.observations[t].size()) != dimension) {
-      throw InputError(detail::at(demo.source, detail::indexed("observations", t)) + " has " +
-                       std::to_string(demo.observations[t].size()) + " values but environment '" + demo.environment +
-                       "' observes " + std::to_string(dimension));
-    }
-  }
+  detail::check_observation_sizes(demo.observations, dimension, demo.source, demo.environment);
   const ContinuousObservation initial = environment.reset();
   if (static_cast<std::size_t>(initial.size()) != dimension) {
     throw EnvironmentContractError("environment '" + demo.environment + "': reset() returned " +

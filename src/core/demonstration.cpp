@@ -79,6 +79,18 @@ SketchAnnotation parse_sketch_annotation(const nlohmann::json& document, const s
   return structure;
 }
 
+std::string check_observation_row(const nlohmann::json& observations, std::size_t t, const std::string& source) {
+  const std::string field = indexed("observations", t);
+  const nlohmann::json& row = observations[t];
+  expect_array(row, source, field);
+  if (row.empty()) throw InputError(at(source, field) + " is an empty observation");
+  if (t > 0 && row.size() != observations[0].size()) {
+    throw InputError(at(source, field) + " has " + std::to_string(row.size()) + " values but observations[0] has " +
+                     std::to_string(observations[0].size()));
+  }
+  return field;
+}
+
 std::string sketch_annotation_lines(const SketchAnnotation& structure) {
   std::string text;
   if (structure.sketch) text += "  \"sketch\": " + nlohmann::json(*structure.sketch).dump() + ",\n";
@@ -103,14 +115,8 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
   if (observations.size() < 2) throw InputError(detail::at(source, "observations") + " holds only the initial observation; a procedure needs at least one action");
 
   for (std::size_t t = 0; t < observations.size(); ++t) {
-    const std::string field = detail::indexed("observations", t);
+    const std::string field = detail::check_observation_row(observations, t, source);
     const nlohmann::json& row = observations[t];
-    detail::expect_array(row, source, field);
-    if (row.empty()) throw InputError(detail::at(source, field) + " is an empty observation");
-    if (t > 0 && row.size() != observations[0].size()) {
-      throw InputError(detail::at(source, field) + " has " + std::to_string(row.size()) +
-                       " values but observations[0] has " + std::to_string(observations[0].size()));
-    }
     Observation observation;
     observation.reserve(row.size());
     for (std::size_t i = 0; i < row.size(); ++i) {
@@ -137,13 +143,9 @@ std::string demonstration_to_json(const Demonstration& demo) {
   std::string text = "{\n";
   text += "  \"environment\": " + nlohmann::json(demo.environment).dump() + ",\n";
   text += detail::sketch_annotation_lines(demo.structure);
-  text += "  \"observations\": [\n";
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    text += "    " + nlohmann::json(demo.observations[t]).dump();
-    text += (t + 1 < demo.observations.size()) ? ",\n" : "\n";
-  }
-  text += "  ]\n}\n";
-  return text;
+  text += detail::observation_lines(demo.observations,
+                                    [](const Observation& observation) { return nlohmann::json(observation).dump(); });
+  return text + "}\n";
 }
 
 void save_demonstration(const Demonstration& demo, const std::string& path) {
@@ -155,14 +157,7 @@ std::string demonstration_sha256(const Demonstration& demo) {
 }
 
 void check_fits(const Demonstration& demo, Environment& environment) {
-  const std::size_t size = environment.observation_size();
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    if (demo.observations[t].size() != size) {
-      throw InputError(detail::at(demo.source, detail::indexed("observations", t)) + " has " +
-                       std::to_string(demo.observations[t].size()) + " values but environment '" +
-                       demo.environment + "' observes " + std::to_string(size));
-    }
-  }
+  detail::check_observation_sizes(demo.observations, environment.observation_size(), demo.source, demo.environment);
   if (environment.reset() != demo.observations[0]) {
     throw InputError(detail::at(demo.source, "observations[0]") +
                      " is not the initial observation of environment '" + demo.environment +
