@@ -16,6 +16,20 @@ option(PLOTS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 # Shared, so that a plugin and the tool that loads it share one copy of the
 # library (and so one registry); static builds cannot load plugins.
 option(PLOTS_SHARED_LIBS "Build plots and plots_continuous as shared libraries" ON)
+option(PLOTS_BUILD_APPS "Build the command-line tools (plots-run, plots-demos, plots-bench)" ON)
+# The Python package (python/): scikit-build-core builds it (`pip install .`),
+# and then this project is a wheel: the libraries, the extension module and
+# the data, none of the tools, tests or C++ development files.
+option(PLOTS_BUILD_PYTHON "Build the Python extension module plots._core (python/)" OFF)
+if(SKBUILD)
+  set(PLOTS_BUILD_PYTHON ON)
+  set(PLOTS_BUILD_APPS OFF)
+  set(PLOTS_BUILD_TESTS OFF)
+  set(PLOTS_BUILD_BENCHMARKS OFF)
+  if(NOT PLOTS_SHARED_LIBS)
+    message(FATAL_ERROR "the Python package needs PLOTS_SHARED_LIBS: a plugin and the module share one library")
+  endif()
+endif()
 
 include(GNUInstallDirs)
 
@@ -71,6 +85,12 @@ foreach(library plots plots_continuous)
     POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  if(SKBUILD)
+    # A wheel cannot hold symbolic links: one file per library, named by its
+    # soname, which is also what a plugin built elsewhere asks the loader for
+    # (and so gets the copy the module already loaded: one registry).
+    set_target_properties(${library} PROPERTIES VERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  endif()
 endforeach()
 target_include_directories(plots PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -83,7 +103,9 @@ set_target_properties(plots_continuous PROPERTIES EXPORT_NAME continuous INSTALL
 # folder beside the file holding its code (the library, or for a static
 # build the program), wherever the tree was moved; while it runs from this
 # build tree, in the source tree.
-if(PLOTS_SHARED_LIBS)
+if(SKBUILD)
+  set(plots_code_to_share share/plots)  # site-packages/plots/share/plots, beside the library
+elseif(PLOTS_SHARED_LIBS)
   set(plots_code_to_share ${plots_lib_to_share})
 else()
   set(plots_code_to_share ${plots_bin_to_share})
@@ -151,7 +173,12 @@ configure_file(src/core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ver
 target_sources(plots PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
 
 # --- tools, tests, benchmarks ----------------------------------------------
-add_subdirectory(apps)
+if(PLOTS_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(PLOTS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PLOTS_BUILD_TESTS)
   enable_testing()
@@ -163,6 +190,13 @@ if(PLOTS_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeList
 endif()
 
 # --- install and package config --------------------------------------------
+if(SKBUILD)
+  # The wheel: site-packages/plots/ holds the libraries beside the module
+  # (which finds them through its RPATH $ORIGIN) and share/plots/data.
+  install(TARGETS plots plots_continuous LIBRARY DESTINATION plots NAMELINK_SKIP)
+  install(DIRECTORY data/ DESTINATION plots/share/plots/data)
+  return()
+endif()
 # Two export sets: find_package(plots) loads the core alone, and the
 # continuous component (with its dependencies) only when asked for.
 install(TARGETS plots EXPORT plotsTargets

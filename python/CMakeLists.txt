@@ -1,0 +1,26 @@
+# The extension module plots._core: nanobind bindings over the same
+# libraries the tools use. scikit-build-core builds it for `pip install .`
+# (pyproject.toml at the repository root); the pure-Python part of the
+# package (the Gymnasium environments, plots.bench over an executor) is in
+# python/plots/.
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(nanobind CONFIG REQUIRED)
+
+nanobind_add_module(plots_python NB_STATIC
+  src/module.cpp
+  src/python_environment.cpp)
+set_target_properties(plots_python PROPERTIES OUTPUT_NAME _core)
+target_include_directories(plots_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(plots_python PRIVATE plots::plots plots::continuous)
+# The libraries sit beside the module in site-packages/plots/.
+set_target_properties(plots_python PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS plots_python LIBRARY DESTINATION plots)
+
+# Type stubs for editors, generated from the built module so that they
+# always match it (docstrings and signatures included).
+nanobind_add_stub(plots_python_stub
+  MODULE _core
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi
+  PYTHON_PATH $<TARGET_FILE_DIR:plots_python>
+  DEPENDS plots_python)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi DESTINATION plots)

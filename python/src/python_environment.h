@@ -1,0 +1,89 @@
+// An environment written in Python, seen by the C++ runner as a
+// plots::Environment: the trampoline that lets EpisodeRunner, the
+// conformance checks and the demo recorder drive a Python object with
+// `num_actions`, `reset()` and `step(action)` returning a sequence of
+// integers (optionally `observation_size`, `action_names`, `render()`).
+// Every call takes the GIL itself, so the runner may run with the GIL
+// released. What the Python object returns is checked here, where the type
+// is known: a non-integer element, a value outside int32, or an observation
+// whose length is not observation_size is an EnvironmentContractError
+// naming the method, the step and the position. An exception the Python
+// code raises travels through the runner as nanobind::python_error and
+// reaches the caller as itself.
+#pragma once
+
+#include <nanobind/nanobind.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "plots/environment.h"
+
+namespace plots::python {
+
+// How a Python environment is made. A class (or any callable that is not an
+// environment itself) is called for each fresh instance, as the runner's
+// factory contract asks; an instance is shared by every "instance" the
+// runner makes, which then relies on reset() alone.
+class PythonEnvironmentSource {
+ public:
+  // Reads num_actions and the observation size (observation_size, or the
+  // length of a first reset()). Throws EnvironmentContractError naming
+  // `label` when the object lacks them. Needs the GIL.
+  PythonEnvironmentSource(nanobind::object object, std::string label);
+  // Drops the Python reference under the GIL, wherever it is destroyed.
+  ~PythonEnvironmentSource();
+  PythonEnvironmentSource(const PythonEnvironmentSource&) = delete;
+  PythonEnvironmentSource& operator=(const PythonEnvironmentSource&) = delete;
+
+  // A factory for the runner; holds a shared reference to this source.
+  static EnvironmentFactory factory(std::shared_ptr<PythonEnvironmentSource> source);
+
+  // True for an object with reset and step; false for a class or callable
+  // that makes one.
+  static bool is_environment(const nanobind::handle& object);
+
+  const std::string& label() const { return label_; }
+  int num_actions() const { return num_actions_; }
+  std::size_t observation_size() const { return observation_size_; }
+
+ private:
+  friend class PythonEnvironment;
+  nanobind::object make_instance() const;  // needs the GIL
+
+  nanobind::object object_;
+  bool shared_instance_ = false;
+  std::string label_;
+  int num_actions_ = 0;
+  std::size_t observation_size_ = 0;
+};
+
+// One instance as a plots::Environment.
+class PythonEnvironment final : public Environment {
+ public:
+  explicit PythonEnvironment(std::shared_ptr<PythonEnvironmentSource> source);
+  ~PythonEnvironment() override;
+
+  int num_actions() const override { return source_->num_actions(); }
+  std::string action_name(Action action) const override;
+  std::size_t observation_size() const override { return source_->observation_size(); }
+  Observation reset() override;
+  std::string render() const override;
+
+ protected:
+  Observation apply(Action action) override;
+
+ private:
+  std::shared_ptr<PythonEnvironmentSource> source_;
+  nanobind::object instance_;
+  std::size_t steps_since_reset_ = 0;
+};
+
+// A Python sequence of integers as an observation; `what` ("step(2) after 3
+// steps") names it in the EnvironmentContractError for a bad element or
+// length (`expected_size` 0: any length).
+Observation observation_from_python(const nanobind::handle& sequence, std::size_t expected_size,
+                                    const std::string& what);
+
+}  // namespace plots::python

@@ -1,0 +1,244 @@
+"""plots.learn on registered environments (against plots-run) and on
+environments written in Python (the trampoline and its contract checks)."""
+
+import json
+import random
+import subprocess
+import threading
+
+import pytest
+
+import plots
+from conftest import CORRIDOR_BLOCKS, Corridor
+
+
+@pytest.mark.parametrize("environment,agent,seed", [
+    ("island", "sketch", 1), ("island", "sketch", 7), ("gem", "bps", 3),
+    ("chain(horizon=12,actions=3)", "bps", 5), ("cpr", "nosketch", 2),
+])
+def test_learn_gives_the_episodes_plots_run_gives(plots_run, environment, agent, seed):
+    result = plots.learn(environment, agent=agent, seed=seed, max_episodes=30000)
+    cli = subprocess.run([plots_run, "--env", environment, "--agent", agent, "--seed", str(seed),
+                          "--max-episodes", "30000", "--json"], capture_output=True, text=True)
+    assert cli.returncode in (0, 1), cli.stderr
+    expected = json.loads(cli.stdout)
+    assert (result.episodes, result.steps, result.outcome) == (expected["episodes"], expected["steps"],
+                                                               expected["outcome"])
+    assert result.plan == expected["plan"]
+    assert result.plan_names == expected["plan_names"]
+    assert result.backtracks == expected["backtracks"]
+    assert result.demo_sha256 == expected["demo"]["sha256"] if "demo" in expected else True
+
+
+def test_learn_result_holds_the_plan_with_action_names():
+    result = plots.learn("island", agent="sketch", seed=1)
+    assert result.learned and result.outcome == "learned"
+    assert len(result.plan) == result.horizon == plots.demonstration("island").horizon
+    assert result.plan_names == [result.action_names[a] for a in result.plan]
+    assert isinstance(result.agent_stats, dict) and all(isinstance(v, int) for v in result.agent_stats.values())
+    assert result.episodes >= 1 and result.steps >= result.horizon
+    assert json.loads(result.to_json())["episodes"] == result.episodes
+
+
+def test_a_gymnasium_environment_learns_on_its_spec():
+    gymnasium = pytest.importorskip("gymnasium")
+    env = gymnasium.make("plots/Chain-v0", horizon=10, actions=3)
+    by_env = plots.learn(env.unwrapped, agent="bps", seed=4)
+    by_spec = plots.learn("chain(actions=3,horizon=10)", agent="bps", seed=4)
+    assert (by_env.episodes, by_env.plan) == (by_spec.episodes, by_spec.plan)
+    assert by_env.environment_parameters == {"actions": 3, "horizon": 10, **{k: v for k, v in
+                                             by_env.environment_parameters.items() if k not in ("actions", "horizon")}}
+
+
+def corridor_demo():
+    return plots.record_demonstration(Corridor, blocks=CORRIDOR_BLOCKS, environment_name="corridor")
+
+
+@pytest.mark.parametrize("agent", plots.agents())
+def test_every_discrete_agent_learns_a_python_environment(agent):
+    demo = corridor_demo()
+    result = plots.learn(Corridor, agent=agent, demo=demo, seed=1, max_episodes=20000)
+    assert result.learned, (agent, result.outcome, result.episodes)
+    # The plan must really reproduce the demonstration on a fresh instance.
+    env = Corridor()
+    assert [env.reset()] + [env.step(a) for a in result.plan] == demo.observations
+    assert result.plan_names == [Corridor.action_names[a] for a in result.plan]
+
+
+def test_an_instance_is_driven_as_well_as_a_class():
+    result = plots.learn(Corridor(), agent="bps", demo=corridor_demo(), seed=2)
+    assert result.learned and result.plan == [2, 2, 0, 0, 2]
+
+
+def test_episodes_on_a_python_environment_are_counted_by_the_runner():
+    # bps over 3 actions and H = 5 searches depth-first: its episodes and steps
+    # are the same whether the environment is in C++ or Python, so compare
+    # with a second run rather than a constant, and with the counted resets.
+    resets = []
+
+    class Counting(Corridor):
+        def reset(self):
+            resets.append(1)
+            return super().reset()
+
+    result = plots.learn(Counting, agent="bps", demo=corridor_demo(), seed=1, check=False)
+    # The runner resets once per episode plus once for the verification on a
+    # fresh instance; the probe that reads the size needs no reset (there is
+    # observation_size? no: Corridor has none, so one more).
+    assert len(resets) == result.episodes + 2
+    again = plots.learn(Corridor, agent="bps", demo=corridor_demo(), seed=1)
+    assert (again.episodes, again.steps) == (result.episodes, result.steps)
+
+
+class Nondeterministic(Corridor):
+    def __init__(self):
+        super().__init__()
+        self.random = random.Random()
+
+    def step(self, action):
+        observation = super().step(action)
+        return [observation[0] + self.random.choice([0, 0, 1])]
+
+
+class LeakingReset(Corridor):
+    """reset() puts the position back but not the worn-out motor: after six
+    moves in total the corridor stops moving."""
+
+    def __init__(self):
+        super().__init__()
+        self.moves = 0
+
+    def step(self, action):
+        self.moves += 1
+        if self.moves > 6:
+            return [self.position]
+        return super().step(action)
+
+
+def test_a_nondeterministic_python_environment_raises_contract_error():
+    with pytest.raises(plots.ContractError, match="deterministic|reset"):
+        plots.learn(Nondeterministic, agent="sketch", demo=corridor_demo())
+
+
+def test_a_reset_that_leaks_state_raises_contract_error_naming_reset():
+    with pytest.raises(plots.ContractError, match="reset\\(\\) leaves state behind"):
+        plots.learn(LeakingReset, agent="sketch", demo=corridor_demo())
+
+
+def test_the_runner_itself_catches_nondeterminism_without_the_check():
+    # Without the conformance check, the runner's own verification on a fresh
+    # instance finds the plan does not replay (the leak makes a fresh
+    # instance behave unlike the tired one), or the search fails to learn.
+    result_or_error = None
+    try:
+        result_or_error = plots.learn(LeakingReset, agent="bps", demo=corridor_demo(), check=False, max_episodes=500)
+    except plots.ContractError as error:
+        assert "not deterministic" in str(error) or "diverges" in str(error)
+        return
+    assert not result_or_error.learned
+
+
+def test_observations_of_the_wrong_length_raise_contract_error():
+    class Growing(Corridor):
+        observation_size = 1
+
+        def step(self, action):
+            return super().step(action) + ([7] if action == 0 else [])
+
+    with pytest.raises(plots.ContractError, match="observation length|length 2"):
+        plots.learn(Growing, agent="sketch", demo=corridor_demo())
+
+
+def test_a_non_integer_observation_is_refused_by_position():
+    class Strings(Corridor):
+        def step(self, action):
+            return [0, "x"][:1] if action else ["x"]
+
+    with pytest.raises(plots.ContractError, match="element 0 is 'x'"):
+        plots.learn(Strings, agent="bps", demo=corridor_demo(), check=False)
+
+
+def test_an_exception_in_python_code_reaches_the_caller_as_itself():
+    class Broken(Corridor):
+        def step(self, action):
+            raise ZeroDivisionError("the simulator divided by zero")
+
+    with pytest.raises(ZeroDivisionError, match="divided by zero"):
+        plots.learn(Broken, agent="bps", demo=corridor_demo(), check=False)
+
+
+def test_bad_input_raises_input_error_which_is_a_value_error():
+    with pytest.raises(plots.InputError, match="unknown|registered"):
+        plots.learn("no-such-environment")
+    with pytest.raises(ValueError):
+        plots.learn("island", agent="no-such-agent")
+    with pytest.raises(plots.InputError, match="pass demo="):
+        plots.learn(Corridor)
+    with pytest.raises(plots.InputError, match="field 'environment' is 'gem'"):
+        plots.learn("island", demo=plots.demonstration("gem"))
+    with pytest.raises(plots.InputError, match="horizon"):
+        plots.learn("chain(horizon=x)")
+    with pytest.raises(plots.ContractError, match="num_actions"):
+        plots.learn(object, demo=corridor_demo())
+
+
+def test_sketch_needs_a_sketch_and_says_so():
+    demo = plots.record_demonstration(Corridor, plan=[2, 2, 0, 0, 2], environment_name="corridor")
+    with pytest.raises(plots.InputError, match="sketch"):
+        plots.learn(Corridor, agent="sketch", demo=demo)
+
+
+def test_learning_releases_the_gil_so_another_thread_can_stop_it():
+    # A budget no run reaches: only the stop token ends this run. The main
+    # thread can request the stop only if learn() released the GIL; if it had
+    # not, time.sleep could not return and join() would time out.
+    stop = plots.StopToken()
+    started = threading.Event()
+    results = []
+
+    def run():
+        started.set()
+        results.append(plots.learn("chain(horizon=100000,actions=5)", agent="bps", seed=1,
+                                   max_episodes=10**12, stop=stop))
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    started.wait()
+    import time
+    time.sleep(0.3)
+    stop.request_stop()
+    thread.join(timeout=60)
+    assert not thread.is_alive()
+    assert results[0].outcome == "stopped" and results[0].episodes > 0
+
+
+def test_learners_on_threads_give_what_they_give_alone():
+    specs = [("island", "sketch", 1), ("gem", "bps", 2), ("island", "bps", 3), ("gem", "sketch", 4)]
+    alone = [plots.learn(e, agent=a, seed=s).episodes for e, a, s in specs]
+    together = [None] * len(specs)
+
+    def run(i):
+        e, a, s = specs[i]
+        together[i] = plots.learn(e, agent=a, seed=s).episodes
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(len(specs))]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert together == alone
+
+
+def test_check_reports_each_contract_check():
+    report = plots.check("island")
+    assert report.passed and {c.name for c in report.checks} >= {"deterministic", "reset restores the initial state"}
+    leaking = plots.check(LeakingReset, demo=corridor_demo())
+    assert not leaking.passed
+    assert [c.name for c in leaking.checks if not c.passed][0] == "reset restores the initial state"
+
+
+def test_continuous_learning_on_the_arm():
+    result = plots.learn("arm", agent="cobyla-sketch", seed=1, max_episodes=20000)
+    assert isinstance(result, plots.ContinuousLearnResult)
+    assert result.learned and len(result.plan) == result.horizon
+    assert all(d <= result.tolerance for d in result.distances)
