@@ -16,8 +16,11 @@ every continuous one. An episode replays the demonstration's procedure:
 - ``truncated`` when ``max_steps`` steps (a constructor argument, at most H;
   H by default, where termination comes first) have been taken;
 - ``info``: ``step`` (steps since reset), ``matched_prefix`` (demonstrated
-  steps reproduced so far), ``episode`` (resets of this environment) and
-  ``matched`` (whether this step reproduced its observation);
+  steps reproduced so far), ``episode`` (the episode's number: resets since
+  the environment was made or last reset with a seed, since a seed starts a
+  new run, and Gymnasium's checker asks that a seeded reset and a step give
+  the same info every time) and ``matched`` (whether this step reproduced
+  its observation); the attribute ``episodes`` counts every reset;
 - ``render()`` with ``render_mode="ansi"``: the text picture.
 
 An environment's parameters are keyword arguments:
@@ -80,12 +83,13 @@ class _ProcedureEnv(gymnasium.Env):
         self.horizon = horizon
         self.max_steps = max_steps
         self.episodes = 0
+        self._episode = 0
         self._step = 0
         self._matched_prefix = 0
         self._running = False
 
     def _info(self, matched=None):
-        info = {"step": self._step, "matched_prefix": self._matched_prefix, "episode": self.episodes}
+        info = {"step": self._step, "matched_prefix": self._matched_prefix, "episode": self._episode}
         if matched is not None:
             info["matched"] = matched
         return info
@@ -96,6 +100,7 @@ class _ProcedureEnv(gymnasium.Env):
         super().reset(seed=seed)
         observation = self._reset()
         self.episodes += 1
+        self._episode = 1 if seed is not None else self._episode + 1
         self._step = 0
         self._matched_prefix = 0
         self._running = True

@@ -263,22 +263,34 @@ void check_python_environment(const ResolvedEnvironment& environment, const Demo
   }
 }
 
-// Runs `learn` with the GIL released, turning Ctrl-C into a stop: the
-// progress callback (on the learning thread, every 100 ms) takes the GIL to
-// look for a pending signal, sets the stop token, and the call raises
-// KeyboardInterrupt once the runner has returned.
+// Runs `learn` with the GIL released. The runner's progress callback (on
+// the learning thread, every 100 ms) takes the GIL to call the user's
+// `progress` with the counts so far and to look for a pending signal: Ctrl-C
+// (or an exception `progress` raises) sets the stop token, and once the
+// runner has returned the call raises KeyboardInterrupt (or that exception).
 template <class Learn>
-auto run_without_gil(RunnerOptions& options, StopToken* user_stop, Learn&& learn) {
+auto run_without_gil(RunnerOptions& options, StopToken* user_stop, const nb::object& progress, Learn&& learn) {
   StopToken own_stop;
   StopToken* stop = user_stop ? user_stop : &own_stop;
   options.stop = stop;
-  bool interrupted = false;
+  std::optional<nb::python_error> raised;
   options.progress_interval = std::chrono::milliseconds(100);
-  options.on_progress = [stop, &interrupted](const LearnProgress&) {
+  options.on_progress = [stop, &progress, &raised](const LearnProgress& at) {
     nb::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      PyErr_Clear();
-      interrupted = true;
+    if (raised) return;
+    try {
+      if (!progress.is_none()) {
+        nb::dict counts;
+        counts["episodes"] = at.episodes;
+        counts["steps"] = at.steps;
+        counts["longest_matched"] = at.longest_matched;
+        counts["horizon"] = at.horizon;
+        counts["wall_seconds"] = at.wall_seconds;
+        progress(counts);
+      }
+      if (PyErr_CheckSignals() != 0) throw nb::python_error();
+    } catch (nb::python_error& error) {
+      raised.emplace(std::move(error));
       stop->request_stop();
     }
   };
@@ -286,10 +298,7 @@ auto run_without_gil(RunnerOptions& options, StopToken* user_stop, Learn&& learn
     nb::gil_scoped_release release;
     return learn(options);
   }();
-  if (interrupted) {
-    PyErr_SetNone(PyExc_KeyboardInterrupt);
-    throw nb::python_error();
-  }
+  if (raised) throw std::move(*raised);
   return result;
 }
 
@@ -303,7 +312,8 @@ RunnerOptions runner_options(std::uint64_t seed, std::uint64_t max_episodes, boo
 
 ContinuousLearnResult learn_continuous(const std::string& spec, const std::string& agent_spec, const nb::handle& demo,
                                        std::optional<double> tolerance, std::uint64_t seed,
-                                       std::uint64_t max_episodes, bool record_curve, StopToken* stop) {
+                                       std::uint64_t max_episodes, bool record_curve, StopToken* stop,
+                                       const nb::object& progress) {
   const ContinuousSection& section = continuous_section(module_registry());
   const ContinuousEnvironmentEntry& entry = continuous_entry(spec);
   const ContinuousAgentChoice agent = section.choose_agent(agent_spec);
@@ -325,7 +335,7 @@ ContinuousLearnResult learn_continuous(const std::string& spec, const std::strin
   }
   RunnerOptions options = runner_options(seed, max_episodes, record_curve);
   auto learner = agent.make();
-  ContinuousLearnResult result = run_without_gil(options, stop, [&](RunnerOptions& with_progress) {
+  ContinuousLearnResult result = run_without_gil(options, stop, progress, [&](RunnerOptions& with_progress) {
     ContinuousEpisodeRunner runner(entry.make, std::move(chosen), with_progress);
     return runner.learn(*learner, agent.name);
   });
@@ -335,10 +345,10 @@ ContinuousLearnResult learn_continuous(const std::string& spec, const std::strin
 
 nb::object learn(const nb::handle& environment, const std::string& agent_spec, const nb::handle& demo,
                  std::uint64_t seed, std::uint64_t max_episodes, bool check, bool record_curve,
-                 std::optional<double> tolerance, StopToken* stop) {
+                 std::optional<double> tolerance, StopToken* stop, const nb::object& progress) {
   if (auto spec = spec_of(environment); spec && is_continuous_environment(*spec)) {
     const std::string agent = agent_spec.empty() ? "cobyla-sketch" : agent_spec;
-    return nb::cast(learn_continuous(*spec, agent, demo, tolerance, seed, max_episodes, record_curve, stop));
+    return nb::cast(learn_continuous(*spec, agent, demo, tolerance, seed, max_episodes, record_curve, stop, progress));
   }
   if (tolerance) throw InputError("tolerance: only continuous environments match within a tolerance");
   const ResolvedEnvironment resolved = resolve_environment(environment);
@@ -347,7 +357,7 @@ nb::object learn(const nb::handle& environment, const std::string& agent_spec, c
   if (resolved.python_source && check) check_python_environment(resolved, chosen);
   RunnerOptions options = runner_options(seed, max_episodes, record_curve);
   auto learner = agent.make();
-  LearnResult result = run_without_gil(options, stop, [&](RunnerOptions& with_progress) {
+  LearnResult result = run_without_gil(options, stop, progress, [&](RunnerOptions& with_progress) {
     EpisodeRunner runner(resolved.make, std::move(chosen), with_progress);
     return runner.learn(*learner, agent.name);
   });
@@ -684,8 +694,18 @@ NB_MODULE(_core, m) {
 
   m.def("learn", &learn, "environment"_a, "agent"_a = "", "demo"_a = nb::none(), "seed"_a = 1,
         "max_episodes"_a = 100000, "check"_a = true, "record_curve"_a = false, "tolerance"_a = nb::none(),
-        "stop"_a = nb::none(),
-        "Learns a plan reproducing the demonstration (see plots.learn).");
+        "stop"_a = nb::none(), "progress"_a = nb::none(),
+        "Learns a plan that reproduces the demonstration and returns the run's result.\n\n"
+        "environment: a registered spec ('island', 'chain(horizon=9,actions=3)'), a plots.Environment, a plots "
+        "Gymnasium environment (its spec is used), or an environment written in Python: a class (called for "
+        "each fresh instance) or an instance with num_actions, reset() and step(action) returning a sequence of "
+        "integers, optionally observation_size, action_names and render(). agent: a registered agent spec "
+        "('sketch' by default; 'cobyla-sketch' for a continuous environment). demo: a Demonstration or a file; "
+        "by default the registered environment's. check: run the environment contract's checks on a Python "
+        "environment first (ContractError naming the failed one). tolerance: a continuous demo's, overridden. "
+        "stop: a StopToken another thread may set. progress: called about every 100 ms with a dict of "
+        "episodes, steps, longest_matched, horizon, wall_seconds. Learning runs with the GIL released; Ctrl-C "
+        "stops it and raises KeyboardInterrupt.");
 
   nb::class_<ConformanceCheck>(m, "ConformanceCheck")
       .def_ro("name", &ConformanceCheck::name)

@@ -13,7 +13,15 @@ AGENTS = ["bps", "sketch", "oracle"]
 
 
 def without_wall_time(rows):
-    return [{k: v for k, v in row.items() if k != "wall_seconds"} for row in rows]
+    """Rows without what depends on the machine and the build rather than the
+    job: the wall time, the demo file's path (the package has its own copy of
+    data/, with the same hash) and the commit the build was made from."""
+    def comparable(row):
+        row = {k: v for k, v in row.items() if k not in ("wall_seconds", "git_commit")}
+        if "demo" in row:
+            row["demo"] = {"sha256": row["demo"]["sha256"]}
+        return row
+    return [comparable(row) for row in rows]
 
 
 def test_rows_equal_plots_bench_jsonl(plots_bench, tmp_path):

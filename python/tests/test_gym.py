@@ -37,6 +37,7 @@ def test_spaces_follow_the_environment(env_id):
     observation, info = env.reset(seed=0)
     assert observation.tolist() == native.reset() == env.demonstration.observations[0]
     assert info == {"step": 0, "matched_prefix": 0, "episode": 1}
+    assert env.reset()[1]["episode"] == 2 and env.reset(seed=0)[1]["episode"] == 1 and env.episodes == 3
 
 
 @pytest.mark.parametrize("env_id", DISCRETE_IDS)
@@ -44,8 +45,10 @@ def test_random_episodes_end_at_the_first_mismatch_or_the_end(env_id):
     env = gymnasium.make(env_id).unwrapped
     horizon = env.demonstration.horizon
     env.action_space.seed(11)
+    env.reset(seed=1)
     for episode in range(1, 21):
-        env.reset(seed=episode)
+        if episode > 1:
+            env.reset()
         rewards, infos, done = [], [], False
         while not done:
             _, reward, terminated, truncated, info = env.step(env.action_space.sample())
@@ -96,10 +99,10 @@ def test_truncated_at_max_steps():
 def test_reset_with_a_seed_is_reproducible_and_render_draws_the_state():
     env = gymnasium.make("plots/Island-v0", render_mode="ansi").unwrapped
     first, _ = env.reset(seed=5)
-    samples = [env.action_space.sample() for _ in range(5)]
+    draws = env.np_random.integers(0, 1000, size=5).tolist()
     again, _ = env.reset(seed=5)
     assert np.array_equal(first, again)
-    assert [env.action_space.sample() for _ in range(5)] == samples
+    assert env.np_random.integers(0, 1000, size=5).tolist() == draws
     picture = env.render()
     assert isinstance(picture, str) and picture == plots.Environment("island").render()
     assert picture != "(this environment has no rendering)\n"
@@ -142,5 +145,5 @@ def test_a_plugin_environment_is_registered_when_loaded(good_plugin):
     env.reset()
     assert env.unwrapped.action_names == ["stay", "up"]
     assert env.step(1)[1] == 1.0
-    with pytest.raises(plots.InputError, match="already"):
+    with pytest.raises(plots.InputError, match="registered twice"):
         plots.load_plugin(good_plugin)

@@ -3,7 +3,9 @@ environments written in Python (the trampoline and its contract checks)."""
 
 import json
 import random
+import signal
 import subprocess
+import sys
 import threading
 
 import pytest
@@ -27,7 +29,10 @@ def test_learn_gives_the_episodes_plots_run_gives(plots_run, environment, agent,
     assert result.plan == expected["plan"]
     assert result.plan_names == expected["plan_names"]
     assert result.backtracks == expected["backtracks"]
-    assert result.demo_sha256 == expected["demo"]["sha256"] if "demo" in expected else True
+    assert result.agent_stats == expected["agent_stats"]
+    assert result.demo_sha256 == expected["demo"]["sha256"]
+    assert result.environment_parameters == expected["environment_parameters"]
+    assert result.agent_parameters == expected["agent_parameters"]
 
 
 def test_learn_result_holds_the_plan_with_action_names():
@@ -46,8 +51,8 @@ def test_a_gymnasium_environment_learns_on_its_spec():
     by_env = plots.learn(env.unwrapped, agent="bps", seed=4)
     by_spec = plots.learn("chain(actions=3,horizon=10)", agent="bps", seed=4)
     assert (by_env.episodes, by_env.plan) == (by_spec.episodes, by_spec.plan)
-    assert by_env.environment_parameters == {"actions": 3, "horizon": 10, **{k: v for k, v in
-                                             by_env.environment_parameters.items() if k not in ("actions", "horizon")}}
+    assert by_env.environment_parameters == by_spec.environment_parameters
+    assert (by_env.environment_parameters["horizon"], by_env.environment_parameters["actions"]) == (10, 3)
 
 
 def corridor_demo():
@@ -82,10 +87,11 @@ def test_episodes_on_a_python_environment_are_counted_by_the_runner():
             return super().reset()
 
     result = plots.learn(Counting, agent="bps", demo=corridor_demo(), seed=1, check=False)
-    # The runner resets once per episode plus once for the verification on a
-    # fresh instance; the probe that reads the size needs no reset (there is
-    # observation_size? no: Corridor has none, so one more).
-    assert len(resets) == result.episodes + 2
+    # Besides one reset per episode: the trampoline's probe reads the
+    # observation size from a reset (Corridor declares no observation_size),
+    # the runner checks that the demo fits a probe instance, and it verifies
+    # the plan on a fresh instance.
+    assert len(resets) == result.episodes + 3
     again = plots.learn(Corridor, agent="bps", demo=corridor_demo(), seed=1)
     assert (again.episodes, again.steps) == (result.episodes, result.steps)
 
@@ -178,8 +184,18 @@ def test_bad_input_raises_input_error_which_is_a_value_error():
         plots.learn("island", demo=plots.demonstration("gem"))
     with pytest.raises(plots.InputError, match="horizon"):
         plots.learn("chain(horizon=x)")
-    with pytest.raises(plots.ContractError, match="num_actions"):
+    with pytest.raises(plots.ContractError, match="no reset\\(\\) and step\\(\\)"):
         plots.learn(object, demo=corridor_demo())
+
+    class NoActions:
+        def reset(self):
+            return [0]
+
+        def step(self, action):
+            return [0]
+
+    with pytest.raises(plots.ContractError, match="'NoActions' has no attribute 'num_actions'"):
+        plots.learn(NoActions, demo=corridor_demo())
 
 
 def test_sketch_needs_a_sketch_and_says_so():
@@ -190,26 +206,56 @@ def test_sketch_needs_a_sketch_and_says_so():
 
 def test_learning_releases_the_gil_so_another_thread_can_stop_it():
     # A budget no run reaches: only the stop token ends this run. The main
-    # thread can request the stop only if learn() released the GIL; if it had
-    # not, time.sleep could not return and join() would time out.
+    # thread can request the stop only if learn() released the GIL; had it
+    # not, the main thread could not return from Event.wait() while learn()
+    # ran, and join() would time out. The progress callback says when the
+    # first episodes have run.
     stop = plots.StopToken()
-    started = threading.Event()
+    running = threading.Event()
     results = []
 
+    def on_progress(counts):
+        if counts["episodes"] > 0:
+            running.set()
+
     def run():
-        started.set()
-        results.append(plots.learn("chain(horizon=100000,actions=5)", agent="bps", seed=1,
-                                   max_episodes=10**12, stop=stop))
+        results.append(plots.learn("chain(horizon=20000,actions=5)", agent="bps", seed=1,
+                                   max_episodes=10**12, stop=stop, progress=on_progress))
 
     thread = threading.Thread(target=run)
     thread.start()
-    started.wait()
-    import time
-    time.sleep(0.3)
+    assert running.wait(timeout=120)
     stop.request_stop()
-    thread.join(timeout=60)
+    thread.join(timeout=120)
     assert not thread.is_alive()
-    assert results[0].outcome == "stopped" and results[0].episodes > 0
+    assert results[0].outcome == "stopped" and 0 < results[0].episodes < 10**12
+
+
+def test_an_exception_in_the_progress_callback_stops_the_run_and_is_raised():
+    seen = []
+
+    def on_progress(counts):
+        seen.append(counts)
+        raise OverflowError("enough")
+
+    with pytest.raises(OverflowError, match="enough"):
+        plots.learn("chain(horizon=20000,actions=5)", agent="bps", max_episodes=10**12, progress=on_progress)
+    assert len(seen) == 1 and set(seen[0]) == {"episodes", "steps", "longest_matched", "horizon", "wall_seconds"}
+
+
+def test_ctrl_c_stops_learning_with_keyboard_interrupt():
+    script = ("import sys, plots\n"
+              "def ready(counts):\n"
+              "    if counts['episodes'] > 0: print('running', flush=True)\n"
+              "plots.learn('chain(horizon=20000,actions=5)', agent='bps', max_episodes=10**12, progress=ready)\n")
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline().strip() == "running"
+        child.send_signal(signal.SIGINT)
+        _, stderr = child.communicate(timeout=120)
+    finally:
+        child.kill()
+    assert "KeyboardInterrupt" in stderr and child.returncode != 0
 
 
 def test_learners_on_threads_give_what_they_give_alone():
