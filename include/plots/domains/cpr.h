@@ -1,13 +1,17 @@
-// The CPR domain (paper, section "Environments"): a rescuer kneels beside an
-// unresponsive patient and performs cardiopulmonary resuscitation following
-// the Red Cross steps, three cycles of chest compressions and rescue breaths.
-// The 23 actions are things a first-aider would recognise, right and wrong
-// (push, release, tilt the head, pinch the nose, roll the patient onto the
-// side, ...). The observation is what a camera would see of patient and
-// rescuer, and it is the whole state, so the domain is Markov: once an action
-// reproduces a demonstrated step it never has to be revised. The demonstrated
-// procedure has H = 197 actions and the sketch (compressions, breaths) x 3;
-// docs/cpr.md describes the state, the actions and the arithmetic behind H.
+// The CPR domain (paper, section "CPR Domain"): a rescuer kneels beside an
+// unresponsive adult (a CPR training manikin) and follows the Red Cross
+// steps: tap the shoulders and shout, call 911, then cycles of 30 chest
+// compressions and 2 rescue breaths. The 23 actions are things a first-aider
+// would recognise, right and wrong (compress, lean on the chest, tilt the
+// head, pinch the nose, roll the patient onto the side, ...). The
+// observation is what a camera on rescuer and manikin sees, the manikin's
+// feedback display included (the compressions and the breaths it has
+// counted), and it is the whole state, so the domain is Markov: once an
+// action reproduces a demonstrated step it never has to be revised. The
+// demonstrated procedure has H = 197 actions: the check (2 actions) and five
+// identical cycles of 39, the sketch (check, cycle x 5) with L = 6 over 2
+// subtasks. docs/cpr.md describes the state, the actions and the arithmetic
+// that ties them to the paper's Table 1.
 #pragma once
 
 #include <cstddef>
@@ -31,8 +35,8 @@ enum CprAction : Action {
   kCprCheckBreathing,
   kCprPlaceHandsOnChest,
   kCprPlaceHandsOnAbdomen,
-  kCprPush,
-  kCprRelease,
+  kCprCompress,      // push hard and fast, let the chest recoil: one compression
+  kCprLeanOnChest,   // push and stay leaning: the chest cannot recoil, nothing is counted
   kCprRemoveHands,
   kCprTiltHead,
   kCprLiftChin,
@@ -49,9 +53,9 @@ enum CprAction : Action {
   kCprNumActions
 };
 
-// Positions in the observation vector; each holds one of the value enums
+// Positions in the observation vector. Most hold one of the value enums
 // below, so observation[kCprHands] == CprHands::on_chest means the rescuer's
-// hands are on the centre of the chest.
+// hands are on the centre of the chest; the last two are counts.
 enum CprFeature : std::size_t {
   kCprPosture = 0,   // CprPosture
   kCprHands,         // CprHands
@@ -62,6 +66,8 @@ enum CprFeature : std::size_t {
   kCprFace,          // CprFace: where the rescuer's face is
   kCprPatient,       // CprPatient: how the patient lies
   kCprLegs,          // CprLegs
+  kCprCompressions,  // compressions the manikin has counted since the start
+  kCprBreaths,       // breaths that went in since the start
   kCprNumFeatures
 };
 
@@ -76,7 +82,7 @@ enum class CprHands : std::int32_t {
   holding_phone = 6,
   in_mouth = 7,       // finger sweep of the mouth
 };
-enum class CprChest : std::int32_t { at_rest = 0, compressed = 1, raised = 2 };
+enum class CprChest : std::int32_t { at_rest = 0, compressed = 1 /* held down: leaned on */, raised = 2 };
 enum class CprHead : std::int32_t { neutral = 0, tilted_back = 1 };
 enum class CprChin : std::int32_t { down = 0, lifted = 1 };
 enum class CprNose : std::int32_t { open = 0, pinched = 1 };
@@ -109,11 +115,13 @@ class CprEnvironment final : public Environment {
     CprFace face = CprFace::upright;
     CprPatient patient = CprPatient::on_back;
     CprLegs legs = CprLegs::flat;
+    std::int32_t compressions = 0;
+    std::int32_t breaths = 0;
   };
 
   Observation observe() const;
   // The hands go elsewhere: what they held is let go (a tilted head falls
-  // back, a compressed chest recoils).
+  // back, a chest leaned on recoils).
   void move_hands(CprHands to);
   // The face goes elsewhere: a sealed mouth is unsealed and the breath in the
   // chest comes out.
@@ -128,8 +136,8 @@ class CprEnvironment final : public Environment {
 // check it) use them; agents never see them.
 std::vector<Action> cpr_expert_plan();
 
-// The sketch (compressions, breaths, compressions, breaths, compressions,
-// breaths) and the oracle alignment of the expert plan.
+// The sketch (check, cycle, cycle, cycle, cycle, cycle) and the oracle
+// alignment of the expert plan.
 SketchAnnotation cpr_structure();
 
 // The demonstration of the expert plan, as committed in data/demos/cpr.json.

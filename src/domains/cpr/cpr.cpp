@@ -12,40 +12,31 @@ namespace {
 constexpr std::array<const char*, kCprNumActions> kActionNames = {
     "kneel",          "stand_up",    "tap_shoulders",        "call_911",
     "check_pulse",    "check_breathing", "place_hands_on_chest", "place_hands_on_abdomen",
-    "push",           "release",     "remove_hands",         "tilt_head",
+    "compress",       "lean_on_chest", "remove_hands",       "tilt_head",
     "lift_chin",      "lower_head",  "pinch_nose",           "release_nose",
     "seal_mouth",     "give_breath", "lift_mouth",           "sweep_mouth",
     "roll_onto_side", "roll_onto_back", "raise_legs"};
 
-// The procedure's arithmetic (docs/cpr.md). The Red Cross asks for 30
-// compressions and 2 breaths per cycle, but three such cycles take
-// 3 * (1 + 2*30 + 8) = 207 actions, more than the paper's H = 197. With 28
-// compressions a cycle is 1 + 56 + 8 = 65 actions, three cycles 195, and the
-// closing reassessment (lift the mouth, check for breathing) brings H to 197.
-// No exact sketch of 3 + 3 identical elements can have H = 197 (3 does not
-// divide 197), so those 2 closing actions sit at the end of the last breaths
-// element, where they cost a sketch-following agent least.
-constexpr int kCompressionsPerCycle = 28;
-constexpr int kCycles = 3;
+// The procedure (docs/cpr.md has the arithmetic). The Red Cross steps: tap
+// the shoulders and shout, call 911, then cycles of 30 compressions and 2
+// breaths; five cycles (about two minutes) before the rescuer reassesses.
+// 2 + 5 * (1 + 30 + 8) = 197 = the paper's H, with its L = 6 and 2 subtasks.
+constexpr int kCompressionsPerCycle = 30;
+constexpr int kCycles = 5;
 
-std::vector<Action> compressions_subtask() {
+std::vector<Action> check_subtask() { return {kCprTapShoulders, kCprCall911}; }
+
+std::vector<Action> cycle_subtask() {
   std::vector<Action> actions{kCprPlaceHandsOnChest};
-  for (int i = 0; i < kCompressionsPerCycle; ++i) {
-    actions.push_back(kCprPush);
-    actions.push_back(kCprRelease);
-  }
-  return actions;
-}
-
-std::vector<Action> breaths_subtask() {
+  actions.insert(actions.end(), kCompressionsPerCycle, kCprCompress);
   // Open the airway and hold it open, then two breaths; between them the
   // rescuer lifts the mouth to let the chest fall. After the second breath
   // the next cycle's place_hands_on_chest lifts the mouth.
-  return {kCprTiltHead, kCprLiftChin, kCprPinchNose, kCprSealMouth,
-          kCprGiveBreath, kCprLiftMouth, kCprSealMouth, kCprGiveBreath};
+  const std::vector<Action> breaths = {kCprTiltHead, kCprLiftChin, kCprPinchNose, kCprSealMouth,
+                                       kCprGiveBreath, kCprLiftMouth, kCprSealMouth, kCprGiveBreath};
+  actions.insert(actions.end(), breaths.begin(), breaths.end());
+  return actions;
 }
-
-std::vector<Action> closing_reassessment() { return {kCprLiftMouth, kCprCheckBreathing}; }
 
 std::string describe_hands(CprHands hands) {
   switch (hands) {
@@ -73,7 +64,7 @@ std::string describe_face(CprFace face) {
 std::string describe_chest(CprChest chest) {
   switch (chest) {
     case CprChest::at_rest: return "at rest";
-    case CprChest::compressed: return "compressed";
+    case CprChest::compressed: return "held down (leaned on)";
     case CprChest::raised: return "raised (breath in)";
   }
   return "?";
@@ -89,8 +80,9 @@ std::string CprEnvironment::action_name(Action action) const {
 }
 
 Observation CprEnvironment::reset() {
-  // The scene is checked and help is called: the rescuer kneels beside the
-  // patient, who lies on the back, hands at the sides, ready to start.
+  // The scene is safe: the rescuer kneels beside the patient, who lies on
+  // the back; the rescuer's hands are at the sides and the manikin's display
+  // reads zero.
   state_ = State{};
   last_action_ = -1;
   steps_ = 0;
@@ -108,6 +100,8 @@ Observation CprEnvironment::observe() const {
   observation[kCprFace] = static_cast<std::int32_t>(state_.face);
   observation[kCprPatient] = static_cast<std::int32_t>(state_.patient);
   observation[kCprLegs] = static_cast<std::int32_t>(state_.legs);
+  observation[kCprCompressions] = state_.compressions;
+  observation[kCprBreaths] = state_.breaths;
   return observation;
 }
 
@@ -169,14 +163,17 @@ Observation CprEnvironment::apply(Action action) {
         move_face(CprFace::upright);
       }
       break;
-    case kCprPush:
-      // Pushing on the abdomen moves nothing the camera reads as a compression.
+    case kCprCompress:
+      // Pushing on the abdomen, or on a chest that has not recoiled, is no
+      // compression the manikin counts.
+      if (kneeling && on_back && state_.hands == CprHands::on_chest && state_.chest == CprChest::at_rest) {
+        ++state_.compressions;
+      }
+      break;
+    case kCprLeanOnChest:
       if (kneeling && on_back && state_.hands == CprHands::on_chest && state_.chest == CprChest::at_rest) {
         state_.chest = CprChest::compressed;
       }
-      break;
-    case kCprRelease:
-      if (state_.chest == CprChest::compressed) state_.chest = CprChest::at_rest;
       break;
     case kCprRemoveHands:
       move_hands(CprHands::at_sides);
@@ -215,6 +212,7 @@ Observation CprEnvironment::apply(Action action) {
       if (state_.face == CprFace::sealed_over_mouth && state_.chest == CprChest::at_rest &&
           state_.head == CprHead::tilted_back && state_.chin == CprChin::lifted && state_.nose == CprNose::pinched) {
         state_.chest = CprChest::raised;
+        ++state_.breaths;
       }
       break;
     case kCprLiftMouth:
@@ -267,36 +265,26 @@ std::string CprEnvironment::render() const {
        << ", chin " << (state_.chin == CprChin::lifted ? "lifted" : "down") << ", nose "
        << (state_.nose == CprNose::pinched ? "pinched" : "open") << ", legs "
        << (state_.legs == CprLegs::raised ? "raised" : "flat") << "\n";
+  text << "  manikin display: " << state_.compressions << " compressions, " << state_.breaths << " breaths\n";
   return text.str();
 }
 
 std::vector<Action> cpr_expert_plan() {
-  const std::vector<Action> compressions = compressions_subtask();
-  const std::vector<Action> breaths = breaths_subtask();
-  std::vector<Action> plan;
-  for (int cycle = 0; cycle < kCycles; ++cycle) {
-    plan.insert(plan.end(), compressions.begin(), compressions.end());
-    plan.insert(plan.end(), breaths.begin(), breaths.end());
-  }
-  const std::vector<Action> closing = closing_reassessment();
-  plan.insert(plan.end(), closing.begin(), closing.end());
+  std::vector<Action> plan = check_subtask();
+  const std::vector<Action> cycle = cycle_subtask();
+  for (int i = 0; i < kCycles; ++i) plan.insert(plan.end(), cycle.begin(), cycle.end());
   return plan;
 }
 
 SketchAnnotation cpr_structure() {
-  const std::size_t compressions = compressions_subtask().size();
-  const std::size_t breaths = breaths_subtask().size();
   SketchAnnotation structure;
-  std::vector<std::string> sketch;
-  std::vector<std::size_t> alignment;
-  std::size_t start = 0;
-  for (int cycle = 0; cycle < kCycles; ++cycle) {
-    sketch.push_back("compressions");
+  std::vector<std::string> sketch{"check"};
+  std::vector<std::size_t> alignment{0};
+  std::size_t start = check_subtask().size();
+  for (int i = 0; i < kCycles; ++i) {
+    sketch.push_back("cycle");
     alignment.push_back(start);
-    start += compressions;
-    sketch.push_back("breaths");
-    alignment.push_back(start);
-    start += breaths;
+    start += cycle_subtask().size();
   }
   structure.sketch = sketch;
   structure.alignment = alignment;
@@ -313,7 +301,8 @@ namespace registrars {
 void register_cpr(Registry& registry) {
   registry.add(EnvironmentEntry{
       "cpr",
-      "CPR (Red Cross steps): 23 actions, Markov camera observations, H = 197, sketch (compressions, breaths) x 3",
+      "CPR (Red Cross steps): 23 actions, Markov camera observations, H = 197, sketch check + cycle x 5 (30 "
+      "compressions, 2 breaths)",
       [] { return std::make_unique<CprEnvironment>(); }, "cpr.json", [] { return record_cpr_demonstration(); }});
 }
 

@@ -8,10 +8,12 @@ using namespace plots;
 
 TEST_CASE("CPR: every registered agent learns the demo within its budget and the plan replays") {
   // Each demonstrated step is reproduced by exactly one action and the
-  // observation is the whole state (cpr_test.cpp), so an agent that tries
-  // every action at most once per state needs at most 1 + H(k-1) =
-  // 1 + 197 * 22 = 4335 episodes. Twice that leaves room for agents that
-  // spend extra episodes on their own model; none should need more.
+  // observation is the whole state, never repeated (cpr_test.cpp), so an
+  // agent that tries every action at most once per state needs at most
+  // 1 + H(k-1) = 1 + 197 * 22 = 4335 episodes: the tabular baselines keyed
+  // by observation never meet a contradiction here. Twice that leaves room
+  // for agents that spend extra episodes on their own model; none should
+  // need more.
   const std::uint64_t budget = 2 * (1 + 197 * 22);
   const Demonstration demo = Registry::builtin().default_demo("cpr");
   for (const std::string& agent : Registry::builtin().agent_names()) {
@@ -21,6 +23,7 @@ TEST_CASE("CPR: every registered agent learns the demo within its budget and the
       REQUIRE(result.learned());
       CprEnvironment environment;
       CHECK(rollout(environment, result.plan) == demo.observations);
+      if (result.agent_stats.count("contradictions")) CHECK(result.agent_stats.at("contradictions") == 0);
     }
   }
 }
