@@ -1,34 +1,47 @@
 // The paper's model-based baselines, RMax+ and UCB+ (section "Experiments"),
-// registered as `rmax` and `ucb`. Both are tabular learners that build their
-// tables as new states are seen, with the dense one-step reward of the paper
-// (1 when the next observation matches the demonstration's, else 0 and the
-// episode ends) and every state off the demonstrated trajectory grouped into
-// one terminal state. Both try every action of a state before trusting one:
-// RMax+ because an untried action's optimistic value (the most reward still
-// obtainable, H - t) is never below a tried one's, and ties go to the
-// untried; UCB+ because an unpulled arm's confidence bound is infinite. In a
-// deterministic domain one try fixes an action's outcome, so on a Markov
-// chain of H steps and k actions every wrong action costs one episode: at
-// most 1 + H(k - 1) episodes, k/2 fewer on average because the last episode
-// runs through states it has never seen without trying their other actions.
-// Where they differ: RMax+ plans through its model (it prefers a matching
-// action whose successor can still lead to the end of the demonstration),
-// UCB+ is myopic (among actions that matched it picks at random).
+// registered as `rmax` and `ucb`, and our RMax+ variant `rmax-history`. All
+// are tabular learners that build their tables as new states are seen, with
+// the dense one-step reward of the paper (1 when the next observation
+// matches the demonstration's, else 0 and the episode ends) and every state
+// off the demonstrated trajectory grouped into one terminal state. All try
+// every action of a state before trusting one: RMax+ because an untried
+// action's optimistic value (the most reward still obtainable, H - t) is
+// never below a tried one's, and ties go to the untried; UCB+ because an
+// unpulled arm's confidence bound is infinite. In a deterministic domain one
+// try fixes an action's outcome, so on a Markov chain of H steps and k
+// actions every wrong action costs one episode: at most 1 + H(k - 1)
+// episodes, k/2 fewer on average because the last episode runs through
+// states it has never seen without trying their other actions. Where they
+// differ: RMax+ plans through its model (it prefers a matching action whose
+// successor can still lead to the end of the demonstration), UCB+ is myopic
+// (among actions that matched it picks at random).
 //
-// What "state" means. The tables are keyed by the current observation, the
-// paper's choice and the Markov state of a Markov domain. In a partially
-// observable domain (Piano: the observation is the note, not the hand) the
-// same key can give different outcomes for the same action; the environment
-// is deterministic, so such a contradiction proves the key is not a state.
-// The agent then refines its key, observation -> step (on the demonstrated
-// trajectory the step index stands for the whole observation history) ->
-// action history (the actions since reset, the true state of any
-// deterministic environment, but a table that can grow as |A|^H), and
-// rebuilds its tables from everything it has seen. It also refines when the
-// coarse model claims no plan exists, since that is a proof only under the
-// exact key. Under the action-history key a contradiction means the
-// environment broke determinism (EnvironmentContractError), and an exhausted
-// model means no plan reproduces the demonstration.
+// What "state" means. The paper keys the tables by the current observation,
+// which is the Markov state of a Markov domain (Island, Gem, CPR), and so do
+// `rmax` and `ucb`. As in R-max with m = 1, a state-action pair is known
+// after one try and its entry is never revised. In a partially observable
+// domain (Piano: the observation is the note, not the hand) the same
+// observation and action can later give another outcome; such an outcome is
+// counted ("contradictions") and otherwise ignored, so the agent can keep
+// repeating a failure it believes is a success. That is the paper's finding
+// on Piano (30,000+ episodes): these agents end "not learned within budget".
+// They never report that no plan exists, because a table keyed by something
+// that may not be a state proves nothing. (Keyed by the action history from
+// the start, as some tests build them, the table is exact: there a
+// contradiction is an EnvironmentContractError and an exhausted model means
+// that no plan exists.)
+//
+// `rmax-history` is ours, not the paper's: RMax+ that treats a contradiction
+// as proof that its key is not a state (the environment is deterministic)
+// and refines it, observation -> step (on the demonstrated trajectory the
+// step index stands for the whole observation history) -> action history
+// (the actions since reset, the true state of any deterministic environment,
+// but a table that can grow as |A|^H), rebuilding its tables from everything
+// it has seen. It also refines when the coarse model claims no plan exists.
+// On a Markov domain it never refines and chooses exactly as `rmax` does.
+// Under the action-history key a contradiction means the environment broke
+// determinism (EnvironmentContractError), and an exhausted model means no
+// plan reproduces the demonstration.
 #pragma once
 
 #include <memory>
@@ -53,11 +66,19 @@ enum class TabularRule {
   ucb,   // UCB+: an independent bandit per state, upper confidence bounds
 };
 
+// What the agent does when an outcome contradicts its table.
+enum class KeyRefinement {
+  none,              // the paper's: keep the first outcome, count the contradiction
+  on_contradiction,  // ours: move to the next finer key and rebuild the tables
+};
+
 class TabularAgent final : public Agent {
  public:
-  // `first_key` is where the refinement starts; the registered agents start
-  // at StateKey::observation.
-  explicit TabularAgent(TabularRule rule, StateKey first_key = StateKey::observation);
+  // The tables start keyed by `first_key` (every registered agent starts at
+  // StateKey::observation) and change key only under
+  // KeyRefinement::on_contradiction.
+  explicit TabularAgent(TabularRule rule, StateKey first_key = StateKey::observation,
+                        KeyRefinement refinement = KeyRefinement::none);
   ~TabularAgent() override;
   TabularAgent(const TabularAgent&) = delete;
   TabularAgent& operator=(const TabularAgent&) = delete;
@@ -68,9 +89,9 @@ class TabularAgent final : public Agent {
   void observe(std::size_t step, Action action, const Observation& next, bool matched) override;
 
   // "state_key_level" (0 observation, 1 step, 2 action history),
-  // "state_key_refinements", "contradictions" (outcomes that disproved a
-  // key), "model_states" and "known_state_actions" (table sizes under the
-  // current key).
+  // "state_key_refinements", "contradictions" (outcomes that disagreed with
+  // the table; under refinement each one disproved a key), "model_states"
+  // and "known_state_actions" (table sizes under the current key).
   AgentStats stats() const override;
 
   // The key in use now.

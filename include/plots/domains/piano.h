@@ -1,12 +1,16 @@
-// The Piano domain (paper, section "Environments" and Figure 1): a
-// five-fingered hand plays the right-hand figure of the opening of Bach's
-// Prelude in C major (BWV 846) on the white keys of an 88-key piano. The
-// agent presses fingers and moves the wrist or the thumb; it hears only the
-// note played (or silence), never sees the hand. Different hand positions
-// sound the same, so a learner can match several notes from a wrong position
-// and then find no finger for the next one: the partially observable domain,
-// where plan search must backtrack. docs/piano.md describes the hand
-// geometry, the music and the sketch.
+// The Piano domain (paper, section "Piano Domain" and Figure 1): a
+// five-fingered hand plays the right hand of mm. 1-4 of Bach's Prelude in C
+// major (BWV 846) on the white keys of an 88-key piano, one action per
+// sixteenth note: H = 64. In each half bar the right hand rests for two
+// sixteenths while the left hand plays, then plays its three-note figure
+// twice; the sketch is (rest, figure, figure) per half bar, L = 24 over 5
+// subtasks. The agent presses fingers and moves the wrist or the thumb; it
+// hears only the note played (or silence), never sees the hand. Several hand
+// positions, thumb offsets included, sound the same note, so a learner can
+// rest into a wrong position, play on from it for two figures and only then
+// find no finger for the next note: the partially observable domain, where
+// plan search must backtrack. docs/piano.md describes the hand geometry, the
+// music, the sketch and the arithmetic behind the learning figures.
 #pragma once
 
 #include <cstddef>
@@ -75,7 +79,8 @@ class PianoEnvironment final : public Environment {
   // The hand (hidden from agents, who only hear; tests use it to show
   // aliasing).
   const PianoHand& hand() const { return hand_; }
-  // The start position: thumb on G4, fingers over B4 C5 D5 E5, ready for m. 1.
+  // The start position: fingers over C5 D5 E5 F5, the thumb in the middle of
+  // its range, on A4.
   static PianoHand initial_hand();
 
  protected:
@@ -90,8 +95,8 @@ class PianoEnvironment final : public Environment {
 // check it use them; agents never see them.
 std::vector<Action> piano_expert_plan();
 
-// The sketch (20 figures and the 4 hand moves, L = 24) and its oracle
-// alignment.
+// The sketch (per half bar: the rest and the figure twice, L = 24) and its
+// oracle alignment.
 SketchAnnotation piano_structure();
 
 // The demonstration of the expert plan, as committed in data/demos/piano.json.

@@ -40,6 +40,7 @@ StateKey finer(StateKey key) { return key == StateKey::observation ? StateKey::s
 struct TabularAgent::Model {
   TabularRule rule = TabularRule::rmax;
   StateKey first_key = StateKey::observation;
+  KeyRefinement refinement = KeyRefinement::none;
   StateKey key = StateKey::observation;
   int num_actions = 0;
   std::size_t horizon = 0;
@@ -51,11 +52,11 @@ struct TabularAgent::Model {
   std::int32_t root = -1;     // the state at step 0, once known
   std::int32_t current = -1;  // the state the current episode stands in
 
-  // Everything seen, kept while the key can still be refined so the tables
-  // can be rebuilt under a finer key: the observation at each step of the
-  // trajectory (the same in every episode that got there, since it matched
-  // the demonstration) and every episode's actions, all of which matched
-  // except possibly the last.
+  // Everything seen, kept while the key can still be refined (only under
+  // KeyRefinement::on_contradiction) so the tables can be rebuilt under a
+  // finer key: the observation at each step of the trajectory (the same in
+  // every episode that got there, since it matched the demonstration) and
+  // every episode's actions, all of which matched except possibly the last.
   bool logging = true;
   std::vector<Observation> trajectory;
   std::vector<bool> trajectory_known;
@@ -101,9 +102,10 @@ struct TabularAgent::Model {
     return state_of_step[step];
   }
 
-  std::int32_t make_root() {
+  // `initial` (the reset observation) matters only under the observation key.
+  std::int32_t make_root(const Observation& initial) {
     if (key == StateKey::action_history) return new_state();
-    return trajectory_state(0, trajectory[0]);
+    return trajectory_state(0, initial);
   }
 
   enum class Fit { consistent, contradiction };
@@ -145,7 +147,7 @@ struct TabularAgent::Model {
       value_cache.clear();
       ++model_version;
       known_state_actions = 0;
-      root = make_root();
+      root = make_root(trajectory[0]);
 
       bool contradicted = false;
       std::int32_t state = root;
@@ -175,17 +177,27 @@ struct TabularAgent::Model {
     if (key == StateKey::action_history) stop_logging();
   }
 
+  // Under the action-history key a contradiction cannot be the key's fault.
+  [[noreturn]] static void nondeterministic_environment() {
+    throw EnvironmentContractError(
+        "tabular baseline: the same actions from reset gave different outcomes; the environment is not deterministic");
+  }
+
   void refine_key() {
-    if (key == StateKey::action_history) {
-      throw EnvironmentContractError(
-          "tabular baseline: the same actions from reset gave different outcomes; the environment is not deterministic");
-    }
+    if (key == StateKey::action_history) nondeterministic_environment();
     key = finer(key);
     ++refinements;
   }
 
-  // Under the action-history key no further refinement is possible, so the
-  // log is no longer needed.
+  // Whether the table is exact enough that "no plan reaches the end" is a
+  // proof: under the action history it is; under a coarser key only if the
+  // agent will refine before trusting it.
+  bool may_conclude_no_plan() const {
+    return key == StateKey::action_history || refinement == KeyRefinement::on_contradiction;
+  }
+
+  // Without refinement, or under the action-history key where no further
+  // refinement is possible, the log is not needed.
   void stop_logging() {
     logging = false;
     std::vector<Action>().swap(logged_actions);
@@ -193,8 +205,6 @@ struct TabularAgent::Model {
     std::vector<bool>().swap(episode_last_matched);
     std::vector<Observation>().swap(trajectory);
     std::vector<bool>().swap(trajectory_known);
-    state_of_observation.clear();
-    observation_of_state.clear();
   }
 
   // RMax+'s optimistic value of standing in `state` at `step`: the reward
@@ -264,9 +274,11 @@ struct TabularAgent::Model {
   }
 };
 
-TabularAgent::TabularAgent(TabularRule rule, StateKey first_key) : model_(std::make_unique<Model>()) {
+TabularAgent::TabularAgent(TabularRule rule, StateKey first_key, KeyRefinement refinement)
+    : model_(std::make_unique<Model>()) {
   model_->rule = rule;
   model_->first_key = first_key;
+  model_->refinement = refinement;
 }
 
 TabularAgent::~TabularAgent() = default;
@@ -276,9 +288,11 @@ void TabularAgent::start(const Task& task) {
   Model& m = *model_;
   const TabularRule rule = m.rule;
   const StateKey first_key = m.first_key;
+  const KeyRefinement refinement = m.refinement;
   m = Model{};
   m.rule = rule;
   m.first_key = first_key;
+  m.refinement = refinement;
   m.key = first_key;
   m.num_actions = task.num_actions;
   m.horizon = task.horizon;
@@ -286,16 +300,17 @@ void TabularAgent::start(const Task& task) {
   m.trajectory.assign(m.horizon + 1, Observation{});
   m.trajectory_known.assign(m.horizon + 1, false);
   // Under the observation key the root waits for the first observation.
-  if (m.key != StateKey::observation) m.root = m.make_root();
-  if (m.key == StateKey::action_history) m.stop_logging();
+  if (m.key != StateKey::observation) m.root = m.make_root(Observation{});
+  if (m.key == StateKey::action_history || m.refinement == KeyRefinement::none) m.stop_logging();
 }
 
 bool TabularAgent::begin_episode() {
   Model& m = *model_;
-  if (m.root >= 0) {
+  if (m.root >= 0 && m.may_conclude_no_plan()) {
     // The table says no plan reaches the end. Under a coarse key that may be
     // the key's fault (aliased states), so refine; under the action history
-    // it is a proof.
+    // it is a proof. The paper's agents (no refinement) never look: they
+    // play on by their table until the budget ends the run.
     while (m.value(m.root, 0) < static_cast<long>(m.horizon)) {
       if (m.key == StateKey::action_history) return false;
       m.refine_key();
@@ -317,7 +332,7 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
       m.trajectory[0] = observation;
       m.trajectory_known[0] = true;
     }
-    if (m.root < 0) m.root = m.make_root();
+    if (m.root < 0) m.root = m.make_root(observation);
     m.current = m.root;
   }
   return m.choose(step, rng);
@@ -336,8 +351,15 @@ void TabularAgent::observe(std::size_t step, Action action, const Observation& n
   auto [fit, successor] = m.record(m.current, step, action, matched, next);
   if (fit == Model::Fit::contradiction) {
     ++m.contradictions;
-    m.refine_key();
-    m.rebuild();  // replays this episode too, so `current` is where it now stands
+    if (m.refinement == KeyRefinement::on_contradiction) {
+      m.refine_key();
+      m.rebuild();  // replays this episode too, so `current` is where it now stands
+      return;
+    }
+    if (m.key == StateKey::action_history) Model::nondeterministic_environment();
+    // R-max with m = 1: the entry keeps its first outcome. The episode goes
+    // on (after a match) from the state of the observation actually reached.
+    if (matched) m.current = m.trajectory_state(step + 1, next);
     return;
   }
   if (matched) m.current = successor;
@@ -359,12 +381,18 @@ namespace registrars {
 void register_tabular_baselines(Registry& registry) {
   registry.add(AgentEntry{"rmax",
                           "RMax+ (paper baseline): tabular model-based, optimistic untried actions, plans through its "
-                          "model; states keyed by observation, refined when aliasing shows",
+                          "model; states are observations",
                           [](const AgentConfig&) { return std::make_unique<TabularAgent>(TabularRule::rmax); }});
   registry.add(AgentEntry{"ucb",
-                          "UCB+ (paper baseline): one bandit per state, every arm once, then the best; states keyed "
-                          "as for rmax",
+                          "UCB+ (paper baseline): one bandit per observed state, every arm once, then the best",
                           [](const AgentConfig&) { return std::make_unique<TabularAgent>(TabularRule::ucb); }});
+  registry.add(AgentEntry{"rmax-history",
+                          "RMax+ with a refined state key (ours, not the paper's): observation, then step, then action "
+                          "history whenever an outcome shows the key is not a state",
+                          [](const AgentConfig&) {
+                            return std::make_unique<TabularAgent>(TabularRule::rmax, StateKey::observation,
+                                                                  KeyRefinement::on_contradiction);
+                          }});
 }
 
 }  // namespace registrars

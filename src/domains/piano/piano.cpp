@@ -22,35 +22,52 @@ constexpr int white_key(char letter, int octave) {
   return octave * 7 + letter_index - 5;
 }
 
-// The right-hand figure is pressed thumb, middle, little (1-3-5, the usual
-// fingering of a broken triad). With fingers over consecutive white keys the
-// same three presses play all four measures once the hand is moved:
-//   m. 1  G4 C5 E5   thumb rest A4, thumb stretched 1 down to G4 (start)
-//   m. 2  A4 D5 F5   wrist up
-//   m. 3  G4 D5 F5   thumb down (stretched 2 down, the limit)
-//   m. 4  G4 C5 E5   wrist down, thumb up: back to the start position
-const std::vector<Action> kFigure = {kPianoPressThumb, kPianoPressMiddle, kPianoPressLittle};
+// A subtask of the demonstration: a sketch label and the actions it stands
+// for, the same every time the label recurs.
+struct Subtask {
+  const char* label;
+  std::vector<Action> actions;
+};
 
-// Bar by bar: how the hand moves before the bar, then the figure count. The
-// score has the figure four times a bar (twice in each half). mm. 1-4 give
-// 16 figures and 4 moves; the demonstration then plays m. 1 again, the phrase
-// coming back to its start, so that H = 20 * 3 + 4 = 64 and L = 20 + 4 = 24
-// as in the paper (docs/piano.md). m. 4 and m. 1 sound alike, so no move
-// comes between them.
+// The wrist stays with the fingers over C5 D5 E5 F5 throughout; only the
+// thumb moves, between G4 (stretched two keys down, its limit) and A4 (one
+// key down). In the two sixteenths when the left hand plays, the right hand
+// must act silently: it puts the thumb where the coming figure needs it with
+// a gesture that works from either place. At full stretch thumb_down does
+// nothing, so "down, down" ends on G4 and "down, up" ends on A4 whether the
+// thumb was on G4 or on A4.
+const Subtask kRestThumbToG4 = {"rest_thumb_to_g4", {kPianoThumbDown, kPianoThumbDown}};
+const Subtask kRestThumbToA4 = {"rest_thumb_to_a4", {kPianoThumbDown, kPianoThumbUp}};
+// The figures, named after their bar's harmony. Dm7 and G7 are pressed
+// alike (1-3-5) but sound different because the thumb has moved.
+const Subtask kFigureC = {"figure_c", {kPianoPressThumb, kPianoPressIndex, kPianoPressRing}};       // G4 C5 E5
+const Subtask kFigureDm7 = {"figure_dm7", {kPianoPressThumb, kPianoPressMiddle, kPianoPressLittle}};  // A4 D5 F5
+const Subtask kFigureG7 = {"figure_g7", {kPianoPressThumb, kPianoPressMiddle, kPianoPressLittle}};    // G4 D5 F5
+
+// mm. 1-4 (C, Dm7/C, G7/B, C). A bar is two half bars of eight sixteenths:
+// two for the left hand (the right hand's rest), then the figure twice.
 struct Bar {
-  std::vector<Action> moves_before;
-  int figures;
+  const Subtask* rest;
+  const Subtask* figure;
 };
-const std::vector<Bar> kBars = {
-    {{}, 4},                               // m. 1
-    {{kPianoWristUp}, 4},                  // m. 2
-    {{kPianoThumbDown}, 4},                // m. 3
-    {{kPianoWristDown, kPianoThumbUp}, 4}, // m. 4
-    {{}, 4},                               // m. 1 again
-};
+const std::array<Bar, 4> kBars = {{
+    {&kRestThumbToG4, &kFigureC},    // m. 1
+    {&kRestThumbToA4, &kFigureDm7},  // m. 2
+    {&kRestThumbToG4, &kFigureG7},   // m. 3
+    {&kRestThumbToG4, &kFigureC},    // m. 4
+}};
+constexpr int kHalfBarsPerBar = 2;
+constexpr int kFiguresPerHalfBar = 2;
 
-std::string move_label(Action move) {
-  return kActionNames[static_cast<std::size_t>(move)];
+// Calls visit(subtask) for every sketch element, in order.
+template <typename Visit>
+void for_each_element(Visit visit) {
+  for (const Bar& bar : kBars) {
+    for (int half = 0; half < kHalfBarsPerBar; ++half) {
+      visit(*bar.rest);
+      for (int i = 0; i < kFiguresPerHalfBar; ++i) visit(*bar.figure);
+    }
+  }
 }
 
 }  // namespace
@@ -70,7 +87,7 @@ std::string piano_note_name(std::int32_t midi) {
 
 PianoHand PianoEnvironment::initial_hand() {
   PianoHand hand;
-  hand.thumb_rest = white_key('A', 4);
+  hand.thumb_rest = white_key('B', 4);
   hand.thumb_offset = -1;
   return hand;
 }
@@ -125,12 +142,12 @@ Observation PianoEnvironment::apply(Action action) {
 std::string PianoEnvironment::render() const {
   std::ostringstream text;
   const std::size_t played = heard_.size() - 1;
-  // One line per hand position: a note after a silence (a move) starts a new line.
+  // One line per half bar: a silence (a rest) after a note starts a new line.
   text << "heard after " << played << " actions:" << (played == 0 ? " nothing yet" : "") << "\n";
   for (std::size_t t = 1; t < heard_.size(); ++t) {
-    if (t > 1 && heard_[t] != kPianoSilence && heard_[t - 1] == kPianoSilence) text << "\n";
-    text << (t == 1 || (heard_[t] != kPianoSilence && heard_[t - 1] == kPianoSilence) ? "  " : " ")
-         << piano_note_name(heard_[t]);
+    const bool new_line = t > 1 && heard_[t] == kPianoSilence && heard_[t - 1] != kPianoSilence;
+    if (new_line) text << "\n";
+    text << (t == 1 || new_line ? "  " : " ") << piano_note_name(heard_[t]);
   }
   if (played > 0) text << "\n";
 
@@ -158,10 +175,8 @@ std::string PianoEnvironment::render() const {
 
 std::vector<Action> piano_expert_plan() {
   std::vector<Action> plan;
-  for (const Bar& bar : kBars) {
-    plan.insert(plan.end(), bar.moves_before.begin(), bar.moves_before.end());
-    for (int i = 0; i < bar.figures; ++i) plan.insert(plan.end(), kFigure.begin(), kFigure.end());
-  }
+  for_each_element(
+      [&](const Subtask& subtask) { plan.insert(plan.end(), subtask.actions.begin(), subtask.actions.end()); });
   return plan;
 }
 
@@ -169,18 +184,11 @@ SketchAnnotation piano_structure() {
   std::vector<std::string> sketch;
   std::vector<std::size_t> alignment;
   std::size_t start = 0;
-  for (const Bar& bar : kBars) {
-    for (Action move : bar.moves_before) {
-      sketch.push_back(move_label(move));
-      alignment.push_back(start);
-      start += 1;
-    }
-    for (int i = 0; i < bar.figures; ++i) {
-      sketch.push_back("figure");
-      alignment.push_back(start);
-      start += kFigure.size();
-    }
-  }
+  for_each_element([&](const Subtask& subtask) {
+    sketch.push_back(subtask.label);
+    alignment.push_back(start);
+    start += subtask.actions.size();
+  });
   SketchAnnotation structure;
   structure.sketch = sketch;
   structure.alignment = alignment;
@@ -197,7 +205,8 @@ namespace registrars {
 void register_piano(Registry& registry) {
   registry.add(EnvironmentEntry{
       "piano",
-      "Piano, Bach Prelude in C mm. 1-4: five-fingered hand, 9 actions, hears only the note (aliased), H = 64, L = 24",
+      "Piano, Bach Prelude in C mm. 1-4 in sixteenths: five-fingered hand, 9 actions, hears only the note "
+      "(aliased), H = 64, L = 24",
       [] { return std::make_unique<PianoEnvironment>(); }, "piano.json", [] { return record_piano_demonstration(); }});
 }
 

@@ -17,12 +17,13 @@ using namespace plots;
 namespace {
 
 LearnResult learn_tabular(TabularRule rule, StateKey first_key, const EnvironmentFactory& make_environment,
-                          const Demonstration& demo, std::uint64_t seed, std::uint64_t max_episodes = 100000) {
+                          const Demonstration& demo, std::uint64_t seed, std::uint64_t max_episodes = 100000,
+                          KeyRefinement refinement = KeyRefinement::none) {
   RunnerOptions options;
   options.seed = seed;
   options.max_episodes = max_episodes;
   EpisodeRunner runner(make_environment, demo, options);
-  TabularAgent agent(rule, first_key);
+  TabularAgent agent(rule, first_key, refinement);
   return runner.learn(agent, rule == TabularRule::rmax ? "rmax" : "ucb");
 }
 
@@ -114,23 +115,48 @@ TEST_CASE("On a Markov chain the mean episode count is 1 + H(k-1) - E[S]") {
   CHECK(total / seeds == Approx(238.5).margin(4 * standard_error));
 }
 
-TEST_CASE("The registered rmax and ucb learn the synthetic chain within 1 + H(k-1) episodes") {
-  const Registry& registry = Registry::builtin();
-  for (const char* agent : {"rmax", "ucb"}) {
+TEST_CASE("The registered rmax, ucb and rmax-history learn the synthetic chain within 1 + H(k-1) episodes") {
+  // A Markov chain never contradicts an observation-keyed table, so the
+  // refining rmax-history makes exactly rmax's choices, seed for seed.
+  for (const char* agent : {"rmax", "ucb", "rmax-history"}) {
+    INFO(agent);
     const LearnResult result = testing::learn_registered("chain", agent, 7);
     CHECK(result.learned());
     CHECK(result.episodes <= 1 + 60 * 4);
     CHECK(result.agent_stats.at("state_key_level") == static_cast<long long>(StateKey::observation));
+    CHECK(result.agent_stats.at("contradictions") == 0);
   }
-  CHECK_NOTHROW(registry.agent("rmax"));
-  CHECK_NOTHROW(registry.agent("ucb"));
+  CHECK(testing::learn_registered("chain", "rmax-history", 7).matched_per_episode ==
+        testing::learn_registered("chain", "rmax", 7).matched_per_episode);
 }
 
-TEST_CASE("Where the observation is not a state, the baselines refine their key and still learn") {
+TEST_CASE("Where the observation is not a state, the paper's baselines keep their key and run out of budget") {
   // chain-aliased: at steps 9, 19, 29, 39, 49 a decoy gives the same
-  // observation as the correct action but dooms the run 3 steps later, so
-  // the observation (and the step) alias different hidden states. Only the
-  // action history separates them.
+  // observation as the correct action but dooms the run 3 steps later. An
+  // observation-keyed table that first saw a state from a doomed run holds
+  // that every action fails there and never revises it, so the agent only
+  // gets through by choosing at random among actions it believes fail (and
+  // between decoy and correct action, which look alike): in 300 episodes it
+  // does not learn. It plays the whole budget (no "no plan exists": its
+  // table proves nothing) and counts the outcomes that disagreed.
+  for (TabularRule rule : {TabularRule::rmax, TabularRule::ucb}) {
+    for (std::uint64_t seed : {1, 2, 3}) {
+      INFO(name_of(rule) << " seed " << seed);
+      const Registry& registry = Registry::builtin();
+      const LearnResult result = learn_tabular(rule, StateKey::observation, registry.environment("chain-aliased").make,
+                                               registry.default_demo("chain-aliased"), seed, 300);
+      CHECK(result.outcome == Outcome::budget_exhausted);
+      CHECK(result.episodes == 300);
+      CHECK(result.agent_stats.at("contradictions") > 0);
+      CHECK(result.agent_stats.at("state_key_level") == static_cast<long long>(StateKey::observation));
+      CHECK(result.agent_stats.at("state_key_refinements") == 0);
+    }
+  }
+}
+
+TEST_CASE("Where the observation is not a state, the refining baselines change key and still learn") {
+  // chain-aliased, as above: the observation (and the step) alias different
+  // hidden states. Only the action history separates them.
   //
   // Under the action history the tables form a tree (one state per matched
   // prefix), and RMax+ never repeats a failure: it enters a state only if
@@ -144,8 +170,9 @@ TEST_CASE("Where the observation is not a state, the baselines refine their key 
   // so at most 1 + 235 + 65 = 301 episodes. UCB+ may repeat failures (it
   // picks at random among actions that matched, doomed or not), so for it
   // we ask only that it learns.
+  const Registry& registry = Registry::builtin();
   for (std::uint64_t seed : {1, 2, 3, 4, 5}) {
-    const LearnResult rmax = testing::learn_registered("chain-aliased", "rmax", seed);
+    const LearnResult rmax = testing::learn_registered("chain-aliased", "rmax-history", seed);
     INFO("seed " << seed);
     CHECK(rmax.learned());
     CHECK(rmax.episodes <= 301);
@@ -154,18 +181,21 @@ TEST_CASE("Where the observation is not a state, the baselines refine their key 
     CHECK(rmax.agent_stats.at("state_key_level") == static_cast<long long>(StateKey::action_history));
     CHECK(rmax.agent_stats.at("state_key_refinements") == 2);
 
-    const LearnResult ucb = testing::learn_registered("chain-aliased", "ucb", seed);
+    const LearnResult ucb =
+        learn_tabular(TabularRule::ucb, StateKey::observation, registry.environment("chain-aliased").make,
+                      registry.default_demo("chain-aliased"), seed, 100000, KeyRefinement::on_contradiction);
     CHECK(ucb.learned());
     CHECK(ucb.agent_stats.at("state_key_level") == static_cast<long long>(StateKey::action_history));
   }
 }
 
-TEST_CASE("Both baselines report that no plan exists, after refining to the exact key") {
+TEST_CASE("Only an exact key proves that no plan exists") {
   // The chain never shows observation 1 twice in a row: at step 0 one of
   // the 5 actions matches (4 failing episodes), at step 1 all 5 fail (5
   // more). Under the observation key that only shows the key might be
-  // wrong; under the action history it is a proof, so after 9 episodes the
-  // agent gives up.
+  // wrong; under the action history it is a proof, so after 9 episodes a
+  // refining agent gives up. The paper's agents never refine, so they play
+  // on by their table until the budget is spent.
   ChainSpec spec;
   const EnvironmentFactory make = [spec] { return std::make_unique<SyntheticChain>(spec); };
   Demonstration impossible;
@@ -173,32 +203,47 @@ TEST_CASE("Both baselines report that no plan exists, after refining to the exac
   impossible.observations = {{0}, {1}, {1}};
   for (TabularRule rule : {TabularRule::rmax, TabularRule::ucb}) {
     INFO(name_of(rule));
-    const LearnResult result = learn_tabular(rule, StateKey::observation, make, impossible, 3);
-    CHECK(result.outcome == Outcome::no_plan_exists);
-    CHECK(result.episodes == 9);
-    CHECK(result.agent_stats.at("state_key_level") == static_cast<long long>(StateKey::action_history));
+    const LearnResult refining =
+        learn_tabular(rule, StateKey::observation, make, impossible, 3, 100000, KeyRefinement::on_contradiction);
+    CHECK(refining.outcome == Outcome::no_plan_exists);
+    CHECK(refining.episodes == 9);
+    CHECK(refining.agent_stats.at("state_key_level") == static_cast<long long>(StateKey::action_history));
+
+    const LearnResult exact = learn_tabular(rule, StateKey::action_history, make, impossible, 3);
+    CHECK(exact.outcome == Outcome::no_plan_exists);
+    CHECK(exact.episodes == 9);
+
+    const LearnResult paper = learn_tabular(rule, StateKey::observation, make, impossible, 3, 50);
+    CHECK(paper.outcome == Outcome::budget_exhausted);
+    CHECK(paper.episodes == 50);
   }
 }
 
-TEST_CASE("A non-deterministic environment is caught, not learned around") {
+TEST_CASE("A non-deterministic environment is caught where the key is exact, not learned around") {
   // Episode 1 matches at step 0 and fails at step 1; episode 2 tries the
   // other action at step 0 and fails; episode 3 trusts the action that
   // matched, which now fails: under the action history that can only be the
-  // environment's fault.
+  // environment's fault, and a refining agent gets there. The paper's
+  // observation-keyed agent cannot tell non-determinism from aliasing: it
+  // counts the contradiction and plays on until the budget ends the run.
   Demonstration demo;
   demo.environment = "flaky";
   demo.observations = {{0}, {0}, {0}};
   const EnvironmentFactory make = [] { return std::make_unique<FlakyEnvironment>(); };
   for (TabularRule rule : {TabularRule::rmax, TabularRule::ucb}) {
-    for (StateKey key : {StateKey::observation, StateKey::action_history}) {
-      INFO(name_of(rule) << " key " << describe(key));
-      CHECK_THROWS_AS(learn_tabular(rule, key, make, demo, 1), EnvironmentContractError);
-    }
+    INFO(name_of(rule));
+    CHECK_THROWS_AS(learn_tabular(rule, StateKey::action_history, make, demo, 1), EnvironmentContractError);
+    CHECK_THROWS_AS(
+        learn_tabular(rule, StateKey::observation, make, demo, 1, 100000, KeyRefinement::on_contradiction),
+        EnvironmentContractError);
+    const LearnResult paper = learn_tabular(rule, StateKey::observation, make, demo, 1, 20);
+    CHECK(paper.outcome == Outcome::budget_exhausted);
+    CHECK(paper.agent_stats.at("contradictions") > 0);
   }
 }
 
 TEST_CASE("The baselines' results depend only on the seed") {
-  for (const char* agent : {"rmax", "ucb"}) {
+  for (const char* agent : {"rmax", "ucb", "rmax-history"}) {
     const LearnResult first = testing::learn_registered("chain-aliased", agent, 42);
     const LearnResult again = testing::learn_registered("chain-aliased", agent, 42);
     CHECK(first.episodes == again.episodes);
@@ -209,19 +254,19 @@ TEST_CASE("The baselines' results depend only on the seed") {
 }
 
 TEST_CASE("In every registered Markov environment no failure is repeated") {
-  // The chain's argument on the real domains. Under a key that is a state
-  // (the observation, or the step when observations repeat with different
-  // successors, as in CPR), each failing episode tries a new (state, action)
-  // pair that leaves the trajectory: so episodes <= 1 + F, F = the number of
-  // such pairs over the trajectory's distinct states; and the tables hold
-  // those episodes - 1 failures plus, for each of the D distinct states, at
-  // least one and at most all M of its matching actions. Experience gathered
-  // under the observation key before a refinement to the step key keeps
-  // this: a failure of (observation, action) at step t is one of (t, action).
-  // We count F, M and D by probing the environment along the learned plan
-  // (tests may step environments; agents may not). Where the agent needed
-  // the action history (Piano, chain-aliased: not Markov) or did not learn
-  // within the budget, the argument does not apply; that is reported.
+  // The chain's argument on the real domains, for the paper's agents. Where
+  // the observation is a state and the demonstration never asks for two
+  // different things after the same observation (Island, Gem, CPR), the
+  // table never meets a contradiction and each failing episode tries a new
+  // (state, action) pair that leaves the trajectory: so episodes <= 1 + F,
+  // F = the number of such pairs over the trajectory's distinct states; and
+  // the tables hold those episodes - 1 failures plus, for each of the D
+  // distinct states, at least one and at most all M of its matching
+  // actions. We count F, M and D by probing the environment along the
+  // learned plan (tests may step environments; agents may not). Where the
+  // observation is not a state (Piano, chain-aliased) the agent does not
+  // learn within the budget and the argument does not apply; that is
+  // reported.
   const Registry& registry = Registry::builtin();
   for (const std::string& name : registry.environment_names()) {
     const Demonstration demo = registry.default_demo(name);
@@ -229,15 +274,17 @@ TEST_CASE("In every registered Markov environment no failure is repeated") {
     for (TabularRule rule : {TabularRule::rmax, TabularRule::ucb}) {
       const LearnResult result = learn_tabular(rule, StateKey::observation, make, demo, 1, 10000);
       const auto key = static_cast<StateKey>(result.agent_stats.at("state_key_level"));
-      if (!result.learned() || key == StateKey::action_history) {
+      REQUIRE(key == StateKey::observation);
+      if (!result.learned()) {
         WARN(name << " " << name_of(rule) << ": " << describe(result.outcome) << " after " << result.episodes
-                  << " episodes with the " << describe(key) << " key; not asserted");
+                  << " episodes; not asserted");
         continue;
       }
+      CHECK(result.agent_stats.at("contradictions") == 0);
       std::set<Observation> seen;
       long long failing = 0, matching = 0, distinct = 0;
       for (std::size_t t = 0; t < demo.horizon(); ++t) {
-        if (key == StateKey::observation && !seen.insert(demo.observations[t]).second) continue;
+        if (!seen.insert(demo.observations[t]).second) continue;
         ++distinct;
         auto environment = make();
         for (Action a = 0; a < environment->num_actions(); ++a) {

@@ -1,5 +1,6 @@
-// Every registered agent but UCB+ learns the Piano demo, and its plan
-// replays.
+// Every plan-search agent learns the Piano demo and its plan replays; the
+// tabular baselines, whose tables are keyed by what they hear or by the
+// action history, do not learn it and end cleanly.
 #include <catch2/catch.hpp>
 
 #include "plots/domains/piano.h"
@@ -7,24 +8,56 @@
 
 using namespace plots;
 
-TEST_CASE("Piano: every registered agent learns the demo within its budget and the plan replays") {
-  // BPS needed 312 +- 37 episodes over 100 seeds (at most 385, docs/piano.md);
-  // the structure-exploiting agents only reorder its choices. A budget of
-  // 2000 is over 40 standard deviations above BPS's mean.
-  const std::uint64_t budget = 2000;
+namespace {
+
+bool is_tabular(const std::string& agent) { return agent == "rmax" || agent == "ucb" || agent == "rmax-history"; }
+
+}  // namespace
+
+TEST_CASE("Piano: every plan-search agent learns the demo within its budget and the plan replays") {
+  // BPS needs 531 episodes on average, sd 157 (piano_test.cpp derives
+  // both from the hand's tree); the structure-exploiting agents only reorder
+  // its choices. A budget of 5000 is over 25 standard deviations above
+  // BPS's mean.
+  const std::uint64_t budget = 5000;
   const Demonstration demo = Registry::builtin().default_demo("piano");
   for (const std::string& agent : Registry::builtin().agent_names()) {
-    // UCB+ is myopic: in this aliased domain it does not learn within 30,000
-    // episodes (0 of 100 seeds, docs/results.md; the paper reports 30,000+
-    // too). RMax+ plans through its model once its state key is the action
-    // history and learns in 1244 +- 36 episodes, well inside the budget.
-    if (agent == "ucb") continue;
+    if (is_tabular(agent)) continue;
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
       REQUIRE(result.learned());
       PianoEnvironment environment;
       CHECK(rollout(environment, result.plan) == demo.observations);
+    }
+  }
+}
+
+TEST_CASE("Piano: the tabular baselines do not learn it, and end 'not learned within budget'") {
+  // The paper's RMax+ and UCB+ (30,000+ in its Table 1) key their tables by
+  // the note heard. Silence comes before the first note and after every
+  // rest move, so their table holds that a move after silence is rewarded
+  // and they keep choosing one where the demonstration wants a note: the
+  // first outcome of a state and action is never revised, contradictions
+  // are only counted, and the key never changes. Our rmax-history refines
+  // its key to the action history, where the table is exact, but then has
+  // to explore the tree of reproducing prefixes (16,128 whole plans, far
+  // more prefixes) with every action of every state tried before it trusts
+  // one. None of them may claim that no plan exists.
+  const std::uint64_t budget = 2000;
+  for (const char* agent : {"rmax", "ucb", "rmax-history"}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      INFO("agent " << agent << ", seed " << seed);
+      const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
+      CHECK(result.outcome == Outcome::budget_exhausted);
+      CHECK(result.episodes == budget);
+      if (std::string(agent) == "rmax-history") {
+        CHECK(result.agent_stats.at("state_key_level") == 2);
+      } else {
+        CHECK(result.agent_stats.at("contradictions") > 0);
+        CHECK(result.agent_stats.at("state_key_level") == 0);
+        CHECK(result.agent_stats.at("state_key_refinements") == 0);
+      }
     }
   }
 }
