@@ -94,8 +94,9 @@ class TabularAgent final : public Agent {
   // and "known_state_actions" (table sizes under the current key).
   AgentStats stats() const override;
 
-  // The key in use now.
+  // The key in use now, and what happens to it on a contradiction.
   StateKey state_key() const;
+  KeyRefinement refinement() const;
 
  private:
   struct Model;

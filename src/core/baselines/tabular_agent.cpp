@@ -376,6 +376,8 @@ AgentStats TabularAgent::stats() const {
 
 StateKey TabularAgent::state_key() const { return model_->key; }
 
+KeyRefinement TabularAgent::refinement() const { return model_->refinement; }
+
 namespace registrars {
 
 void register_tabular_baselines(Registry& registry) {

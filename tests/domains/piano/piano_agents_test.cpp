@@ -3,6 +3,9 @@
 // action history, do not learn it and end cleanly.
 #include <catch2/catch.hpp>
 
+#include <optional>
+
+#include "plots/agents/baselines.h"
 #include "plots/domains/piano.h"
 #include "support/test_support.h"
 
@@ -10,7 +13,13 @@ using namespace plots;
 
 namespace {
 
-bool is_tabular(const std::string& agent) { return agent == "rmax" || agent == "ucb" || agent == "rmax-history"; }
+// A registered agent's refinement policy if it is one of the tabular
+// baselines, nothing if it is not.
+std::optional<KeyRefinement> tabular_refinement(const std::string& agent) {
+  const auto made = Registry::builtin().agent(agent).make({});
+  if (const auto* tabular = dynamic_cast<const TabularAgent*>(made.get())) return tabular->refinement();
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -22,7 +31,7 @@ TEST_CASE("Piano: every plan-search agent learns the demo within its budget and 
   const std::uint64_t budget = 5000;
   const Demonstration demo = Registry::builtin().default_demo("piano");
   for (const std::string& agent : Registry::builtin().agent_names()) {
-    if (is_tabular(agent)) continue;
+    if (tabular_refinement(agent)) continue;  // the next test
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
@@ -45,13 +54,17 @@ TEST_CASE("Piano: the tabular baselines do not learn it, and end 'not learned wi
   // more prefixes) with every action of every state tried before it trusts
   // one. None of them may claim that no plan exists.
   const std::uint64_t budget = 2000;
-  for (const char* agent : {"rmax", "ucb", "rmax-history"}) {
+  int tabular_agents = 0;
+  for (const std::string& agent : Registry::builtin().agent_names()) {
+    const std::optional<KeyRefinement> refinement = tabular_refinement(agent);
+    if (!refinement) continue;
+    ++tabular_agents;
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
       CHECK(result.outcome == Outcome::budget_exhausted);
       CHECK(result.episodes == budget);
-      if (std::string(agent) == "rmax-history") {
+      if (*refinement == KeyRefinement::on_contradiction) {
         CHECK(result.agent_stats.at("state_key_level") == 2);
       } else {
         CHECK(result.agent_stats.at("contradictions") > 0);
@@ -60,4 +73,5 @@ TEST_CASE("Piano: the tabular baselines do not learn it, and end 'not learned wi
       }
     }
   }
+  CHECK(tabular_agents == 3);  // rmax, ucb, rmax-history
 }

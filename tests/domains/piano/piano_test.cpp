@@ -379,10 +379,10 @@ TEST_CASE("Piano: BPS needs the episodes the hand tree implies, backtracking out
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     backtracking_runs += testing::learn_registered("piano", "bps", seed).backtracks > 0;
   }
-  // A run without backtracking must pick, at the very first rest, the one
-  // gesture of 16 that works before any other: P(no backtrack) <= 1/4 at
-  // its first move alone, so all ten seeds backtracking is the likely case
-  // (we saw it); nine is the weakest claim worth making.
+  // A run without backtracking must, at the very first rest, take
+  // thumb_down as its first silent action at both steps (each 1 in 4):
+  // P(no backtrack) <= 1/16, so ten of ten seeds backtracking is the likely
+  // case (we saw it); we ask for nine.
   CHECK(backtracking_runs >= 9);
 }
 
