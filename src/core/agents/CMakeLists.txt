@@ -2,7 +2,16 @@ target_sources(plots PRIVATE bps.cpp)
 plots_add_registrar(register_bps_agent)
 
 # The structure-exploiting agents (issue 3): PLOTS-Sketch, PLOTS-NoSketch, BPSOSA.
-target_sources(plots PRIVATE plan_repeats.cpp sketch_hypotheses.cpp nosketch.cpp oracle.cpp)
+# PLOTS-Sketch is four pieces: alignment fitting, the evidence rules, the
+# hypothesis set (the tracker) and the agent.
+target_sources(plots PRIVATE
+  plan_repeats.cpp
+  sketch_alignment.cpp
+  sketch_evidence.cpp
+  sketch_hypotheses.cpp
+  plots_sketch.cpp
+  nosketch.cpp
+  oracle.cpp)
 plots_add_registrar(register_sketch_agent)
 plots_add_registrar(register_nosketch_agent)
 plots_add_registrar(register_oracle_agent)

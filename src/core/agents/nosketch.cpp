@@ -5,6 +5,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "hash_mix.h"
 #include "plots/agents/plan_repeats.h"
 #include "plots/errors.h"
 #include "plots/registry.h"
@@ -13,12 +14,7 @@ namespace plots {
 
 namespace {
 
-std::uint64_t mix(std::uint64_t hash, std::uint64_t value) {
-  std::uint64_t z = hash ^ (value + 0x9e3779b97f4a7c15ull + (hash << 6) + (hash >> 2));
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
+using detail::mix_hash;
 
 // A hypothesised subtask: the plan stretch where it was first seen
 // repeating stands for its action sequence (that stretch outlives the entry,
@@ -103,8 +99,8 @@ void RepeatedSubsequences::extend(Action action) {
   log.entries_before = st.entries.size();
   std::uint64_t hash = 0x4e53;
   for (std::size_t length = 1; length <= longest; ++length) {
-    hash = mix(hash, static_cast<std::uint64_t>(st.plan[n - length]));
-    const std::uint64_t key = mix(hash, length);
+    hash = mix_hash(hash, static_cast<std::uint64_t>(st.plan[n - length]));
+    const std::uint64_t key = mix_hash(hash, length);
     bool known = false;
     auto range = st.by_content.equal_range(key);
     for (auto it = range.first; it != range.second; ++it) {

@@ -1,0 +1,84 @@
+// The `sketch` agent: PLOTS-Sketch as the exploration strategy of the plan
+// search, following the hypothesis tracker's suggestion, and its
+// registration.
+#include <algorithm>
+#include <cassert>
+#include <string>
+
+#include "plots/agents/sketch_hypotheses.h"
+#include "plots/errors.h"
+#include "plots/registry.h"
+
+namespace plots {
+
+PlotsSketch::PlotsSketch(std::size_t active_hypotheses) : active_hypotheses_(active_hypotheses) {}
+
+void PlotsSketch::start(const Task& task) {
+  if (!task.structure.sketch || task.structure.sketch->empty()) {
+    throw InputError("agent 'sketch' (PLOTS-Sketch) needs the demonstration's sketch, but " + task.demo_source +
+                     " has no field 'sketch'; use 'nosketch' or 'bps' for a demo without one");
+  }
+  tracker_.emplace(*task.structure.sketch, task.horizon, active_hypotheses_);
+  last_suggestion_.reset();
+  std::fill(std::begin(tried_), std::end(tried_), 0);
+  std::fill(std::begin(matched_), std::end(matched_), 0);
+}
+
+std::optional<Action> PlotsSketch::suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng&) {
+  assert(tracker_ && tracker_->plan().size() == plan.size());
+  last_suggestion_ = tracker_->best_suggestion(failed);
+  last_suggestion_step_ = plan.size();
+  if (!last_suggestion_) return std::nullopt;
+  ++tried_[last_suggestion_->kind == SuggestionKind::from_assignment ? 0 : 1];
+  return last_suggestion_->action;
+}
+
+void PlotsSketch::on_extend(const std::vector<Action>& plan) {
+  if (last_suggestion_ && last_suggestion_step_ + 1 == plan.size() && last_suggestion_->action == plan.back()) {
+    ++matched_[last_suggestion_->kind == SuggestionKind::from_assignment ? 0 : 1];
+  }
+  last_suggestion_.reset();
+  tracker_->extend(plan.back());
+}
+
+void PlotsSketch::on_backtrack(const std::vector<Action>& plan) {
+  tracker_->backtrack();
+  assert(tracker_->plan() == plan);
+  (void)plan;
+}
+
+void PlotsSketch::add_stats(AgentStats& stats) const {
+  if (!tracker_) return;
+  const SketchTrackerStats& counts = tracker_->stats();
+  stats["hypotheses_created"] = counts.created;
+  stats["hypotheses_frozen"] = counts.frozen;
+  stats["hypotheses_unfrozen"] = counts.unfrozen;
+  stats["hypotheses_dropped"] = counts.dropped;
+  stats["hypotheses_merged"] = counts.merged;
+  stats["hypotheses_peak_live"] = static_cast<long long>(counts.peak_live);
+  stats["suggestions_from_assignment"] = tried_[0];
+  stats["suggestions_from_assignment_matched"] = matched_[0];
+  stats["suggestions_optimistic"] = tried_[1];
+  stats["suggestions_optimistic_matched"] = matched_[1];
+}
+
+const SketchHypothesisTracker& PlotsSketch::tracker() const {
+  if (!tracker_) throw Error("PlotsSketch::tracker() before start()");
+  return *tracker_;
+}
+
+namespace registrars {
+
+void register_sketch_agent(Registry& registry) {
+  registry.add(AgentEntry{
+      "sketch",
+      "PLOTS-Sketch: BPS guided by hypotheses about the demo's sketch (needs a sketch; --hypotheses N1, default " +
+          std::to_string(SketchHypothesisTracker::kDefaultActiveHypotheses) + ")",
+      [](const AgentConfig& config) {
+        const std::size_t active = config.hypotheses > 0 ? static_cast<std::size_t>(config.hypotheses) : 0;
+        return std::make_unique<PlanSearchAgent>(std::make_unique<PlotsSketch>(active));
+      }});
+}
+
+}  // namespace registrars
+}  // namespace plots

@@ -1,0 +1,274 @@
+#include "sketch_evidence.h"
+
+#include <algorithm>
+
+namespace plots::detail {
+
+SketchEvidence::SketchEvidence(const SketchLabels& sketch, const PlanRepeatIndex& plan, const AlignmentFitter& fitter)
+    : sketch_(sketch), plan_(plan), fitter_(fitter) {}
+
+// The main subtask of a hypothesis anchored at element j: the first element
+// at or after j whose label is unassigned and recurs later in the sketch.
+// Its earlier instances, if any, lie in gaps, against which an assignment is
+// checked.
+std::uint32_t SketchEvidence::main_subtask(const HypothesisRecord& record, std::uint32_t j) const {
+  for (std::uint32_t i = j; i < sketch_.length(); ++i) {
+    if (!span_of(record, i).assigned() && sketch_.next_occurrence[i] < sketch_.length()) return i;
+  }
+  return kNone;
+}
+
+std::uint32_t SketchEvidence::first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const {
+  for (std::uint32_t i = j + 1; i < sketch_.length(); ++i) {
+    if (span_of(record, i).assigned()) return i;
+  }
+  return kNone;
+}
+
+bool SketchEvidence::has_unassigned(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const {
+  for (std::uint32_t i = from; i < to; ++i) {
+    if (!assignment[sketch_.of_element[i]].assigned()) return true;
+  }
+  return false;
+}
+
+// Gives `label` the sequence `span` in `assignment`; false if it already has
+// a different one.
+bool SketchEvidence::assign(std::vector<Span>& assignment, std::uint32_t label, Span span) const {
+  Span& current = assignment[label];
+  if (current.assigned()) return current.length == span.length && plan_.same(current.start, span.start, span.length);
+  current = span;
+  return true;
+}
+
+// A child's assignment with newly assigned labels: every gap holding one of
+// them must still be coverable; gaps left with no unassigned element are
+// resolved (their positions are forced and have just been checked).
+bool SketchEvidence::check_gaps(const std::vector<Span>& assignment, const std::vector<Span>& before,
+                                std::vector<Gap>& gaps) const {
+  std::vector<Gap> kept;
+  kept.reserve(gaps.size());
+  for (const Gap& gap : gaps) {
+    bool touched = false;
+    for (std::uint32_t i = gap.first; i < gap.end && !touched; ++i) {
+      const std::uint32_t label = sketch_.of_element[i];
+      touched = assignment[label].assigned() && !before[label].assigned();
+    }
+    if (touched && !fitter_.tile(assignment, gap.first, gap.end, gap.start, gap.stop).feasible) return false;
+    if (has_unassigned(assignment, gap.first, gap.end)) kept.push_back(gap);
+  }
+  gaps.swap(kept);
+  return true;
+}
+
+// The hypotheses for which the plan's end is consistent evidence:
+//  * main subtask b (an instance f in the open stretch, the next one g): for
+//    every length l, the earliest instance p[q, q+l) equal to the one ending
+//    the plan, p[n-l, n), such that the elements before f and between f and
+//    g can cover the stretches around them; the label of a stretch holding
+//    exactly one unassigned element is assigned too (implied); b and implied
+//    labels must fit every earlier gap holding them;
+//  * an assigned subtask that is the next known element: its sequence
+//    repeating at the plan's end anchors the alignment after it.
+void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRecord& parent, std::size_t n,
+                                 const std::function<bool(HypothesisRecord)>& offer) const {
+  const std::uint32_t j = parent.element;
+  const std::size_t s = parent.start;
+  if (j >= sketch_.length() || span_of(parent, j).assigned() || n < s + 2) return;
+  // Copied: offering children may reallocate the record's storage.
+  const std::vector<Span> base = parent.assignment;
+  const std::vector<Gap> base_gaps = parent.gaps;
+  const std::uint32_t assigned = first_assigned_after(parent, j);
+  const std::uint32_t f = main_subtask(parent, j);
+  const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
+
+  // Builds and offers the child anchored after element `last`, whose new
+  // stretches (elements, plan range) were covered as `pieces` found.
+  struct Piece {
+    std::uint32_t first, end;
+    std::size_t start, stop;
+    Tiling tiling;
+  };
+  auto try_child = [&](std::uint32_t last, std::vector<Span> assignment, const std::vector<Piece>& pieces) {
+    for (const Piece& piece : pieces) {
+      const Tiling& tiling = piece.tiling;
+      if (tiling.free_element != kNone &&
+          !assign(assignment, sketch_.of_element[tiling.free_element], tiling.free_span)) {
+        return false;
+      }
+    }
+    HypothesisRecord child;
+    child.gaps = base_gaps;
+    if (!check_gaps(assignment, base, child.gaps)) return false;
+    for (const Piece& piece : pieces) {
+      // An implied label may recur in the other piece: check both again
+      // with the final assignment.
+      if (!fitter_.tile(assignment, piece.first, piece.end, piece.start, piece.stop).feasible) return false;
+      if (has_unassigned(assignment, piece.first, piece.end)) {
+        child.gaps.push_back(Gap{piece.first, piece.end, static_cast<std::uint32_t>(piece.start),
+                                 static_cast<std::uint32_t>(piece.stop)});
+      }
+    }
+    child.assignment = std::move(assignment);
+    child.element = last + 1;
+    child.start = static_cast<std::uint32_t>(n);
+    child.created_at = static_cast<std::uint32_t>(n);
+    child.parent = parent_index;
+    child.status = HypothesisStatus::active;
+    return offer(std::move(child));
+  };
+
+  if (f != kNone) {
+    const std::size_t min_prefix = fitter_.min_length(base, j, f);
+    const std::size_t min_gap = fitter_.min_length(base, f + 1, g);
+    const std::size_t q_low = s + min_prefix;
+    if (n >= q_low + min_gap + 2) {
+      const std::size_t max_length = (n - q_low - min_gap) / 2;
+      std::vector<char> found(max_length + 1, 0);
+      // x: where the earlier instance ends. Scanning x upwards finds, for
+      // each length, the earliest consistent instance.
+      for (std::size_t x = q_low + 1; x + min_gap < n; ++x) {
+        const std::size_t repeat = plan_.common_suffix(x, n);
+        // When b is the current element its instance starts at the anchor,
+        // so x fixes the length.
+        const std::size_t shortest = f == j ? x - s : 1;
+        for (std::size_t l = shortest; l <= repeat && l <= max_length; ++l) {
+          const std::size_t q = x - l;
+          if (q < q_low) break;
+          if (x + min_gap + l > n) break;
+          if (f == j && q != s) break;
+          if (found[l]) continue;
+          const Tiling before = fitter_.tile(base, j, f, s, q);
+          if (!before.feasible) continue;
+          const Tiling between = fitter_.tile(base, f + 1, g, x, n - l);
+          if (!between.feasible) continue;
+          std::vector<Span> assignment = base;
+          assignment[sketch_.of_element[f]] = Span{static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(l)};
+          if (try_child(g, std::move(assignment), {Piece{j, f, s, q, before}, Piece{f + 1, g, x, n - l, between}})) {
+            found[l] = 1;
+          }
+        }
+      }
+    }
+  }
+
+  if (assigned != kNone && (f == kNone || assigned < g)) {
+    const Span target = base[sketch_.of_element[assigned]];
+    const std::size_t unassigned_before = assigned - j;  // elements j..assigned-1, all unassigned
+    if (n >= s + unassigned_before + target.length && plan_.same(target.start, n - target.length, target.length)) {
+      const std::size_t stop = n - target.length;
+      try_child(assigned, base, {Piece{j, assigned, s, stop, fitter_.tile(base, j, assigned, s, stop)}});
+    }
+  }
+}
+
+// The suggestion of a hypothesis whose current element is unassigned: the
+// next element whose actions it knows (an assigned one, or the main
+// subtask's second instance, which repeats the first) is assumed to start as
+// soon as possible and the main subtask to be as long as possible; the
+// plan's end is matched against that element's beginning. "Possible"
+// includes the horizon: the elements after the target need their minimum
+// length before it, and if they are all assigned (none can stretch), the
+// target must end exactly that far before the horizon. Without this the last
+// repeating subtask (Island's get_gold, get_gold) is guessed to start at
+// every step from the moment it could first fit.
+void SketchEvidence::optimistic_suggestion(const HypothesisRecord& record, std::size_t n) const {
+  const std::uint32_t j = record.element;
+  const std::size_t s = record.start;
+  const std::size_t horizon = fitter_.horizon();
+  const std::uint32_t assigned = first_assigned_after(record, j);
+  const std::uint32_t f = main_subtask(record, j);
+  const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
+  const bool to_assigned = assigned != kNone && (f == kNone || assigned < g);
+  if (!to_assigned && f == kNone) return;
+  const std::uint32_t target = to_assigned ? assigned : g;
+  bool rest_stretches = false;
+  std::size_t min_rest = 0;
+  for (std::uint32_t i = target + 1; i < sketch_.length(); ++i) {
+    const Span& span = span_of(record, i);
+    min_rest += span.assigned() ? span.length : 1;
+    rest_stretches = rest_stretches || !span.assigned();
+  }
+  if (min_rest > horizon) return;
+  const std::size_t end_limit = horizon - min_rest;  // the target ends at or (exactly, if fixed) here
+  auto suggest = [&](Action action) {
+    record.suggestion = action;
+    record.kind = SuggestionKind::optimistic;
+  };
+
+  if (to_assigned) {
+    const Span span = record.assignment[sketch_.of_element[assigned]];
+    const std::size_t unassigned_before = assigned - j;
+    if (n < s + unassigned_before) return;
+    // m actions of the target already done: the longest proper prefix of
+    // its sequence that ends the plan, leaving every element before it at
+    // least one action.
+    const std::size_t m_max = std::min<std::size_t>(span.length - 1, n - s - unassigned_before);
+    for (std::size_t m = m_max + 1; m-- > 0;) {
+      const std::size_t end = n - m + span.length;
+      if (end > end_limit || (!rest_stretches && end != end_limit)) continue;
+      if (m == 0 || plan_.same(span.start, n - m, m)) {
+        suggest(plan_[span.start + m]);
+        return;
+      }
+    }
+    return;
+  }
+
+  const std::size_t before = f - j;   // unassigned elements before the first instance
+  const std::size_t gap = g - f - 1;  // unassigned elements between the instances
+  const std::size_t q_low = s + before;
+  if (n < q_low + gap + 1) return;
+  // The second instance starts at r = n - m, m = how much of it is done;
+  // the first starts at q and is as long as possible, l = r - gap - q (less
+  // if the horizon says so), and l must exceed m. Smallest r first, then
+  // smallest q.
+  std::size_t m_high = (n - q_low - gap - 1) / 2;
+  std::size_t longest_repeat = 0;
+  for (std::size_t y = q_low + 1; y < n; ++y) longest_repeat = std::max(longest_repeat, plan_.common_suffix(y, n));
+  m_high = std::min(m_high, longest_repeat);
+  for (std::size_t m = m_high + 1; m-- > 0;) {
+    const std::size_t r = n - m;
+    if (r < q_low + gap + m + 1 || r >= end_limit) continue;
+    const std::size_t horizon_length = end_limit - r;  // the longest l the horizon allows
+    std::size_t q_high = r - gap - (m + 1);
+    if (!rest_stretches) {
+      if (horizon_length < m + 1 || r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
+      q_high = r - gap - horizon_length;  // l is exactly horizon_length
+    }
+    if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
+    for (std::size_t q = q_low; q <= q_high; ++q) {
+      const std::size_t l = rest_stretches ? std::min(r - gap - q, horizon_length) : horizon_length;
+      if (l < m + 1) continue;
+      if (m == 0 || plan_.same(q, n - m, m)) {
+        suggest(plan_[q + m]);
+        return;
+      }
+    }
+  }
+}
+
+void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
+  record.suggestion.reset();
+  record.kind = SuggestionKind::none;
+  record.score = 0;
+  const std::uint32_t j = record.element;
+  if (j >= sketch_.length()) return;
+  for (std::uint32_t i = j + 1; i < sketch_.length(); ++i) record.score += span_of(record, i).length;
+  const Span& current = span_of(record, j);
+  if (current.assigned()) {
+    // Inside an assigned subtask: the rest of it counts too, since that is
+    // how many actions the hypothesis still predicts there.
+    const std::size_t done = n - record.start;
+    // A frozen hypothesis is not updated, so its alignment can lag behind
+    // the plan; it then has nothing to say here.
+    if (done >= current.length) return;
+    record.score += static_cast<long long>(current.length - done);
+    record.suggestion = plan_[current.start + done];
+    record.kind = SuggestionKind::from_assignment;
+    return;
+  }
+  optimistic_suggestion(record, n);
+}
+
+}  // namespace plots::detail

@@ -1,0 +1,53 @@
+// Private to PLOTS-Sketch (src/core/agents/): the paper's rules applied to
+// one hypothesis. Which new hypotheses the plan's end is consistent evidence
+// for (a subtask's sequence seen repeating, "Hypothesis Creation and
+// Updating"), and what a hypothesis suggests and scores at the current step
+// ("Action Selection Using Partial Action Sketch Hypotheses"). The rules only
+// read the plan and the record; the hypothesis set decides what to keep.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "plots/agents/plan_repeats.h"
+#include "sketch_alignment.h"
+#include "sketch_record.h"
+
+namespace plots::detail {
+
+class SketchEvidence {
+ public:
+  // All three are held by reference and must outlive the rules.
+  SketchEvidence(const SketchLabels& sketch, const PlanRepeatIndex& plan, const AlignmentFitter& fitter);
+
+  // Offers, in a fixed order, every child of `parent` (a hypothesis whose
+  // current element is unassigned) for which the plan's end is consistent
+  // evidence. `offer` keeps or discards a child and returns whether it was
+  // consistent (kept, or a duplicate of one kept); a consistent child of a
+  // main-subtask length stops the search for later instances of that length.
+  // `parent` is copied first, so `offer` may invalidate it.
+  void instantiate(std::uint32_t parent_index, const HypothesisRecord& parent, std::size_t n,
+                   const std::function<bool(HypothesisRecord)>& offer) const;
+
+  // Fills the record's score C(M, t) and suggestion for plan length n.
+  void evaluate(const HypothesisRecord& record, std::size_t n) const;
+
+ private:
+  const Span& span_of(const HypothesisRecord& record, std::uint32_t element) const {
+    return record.assignment[sketch_.of_element[element]];
+  }
+  std::uint32_t main_subtask(const HypothesisRecord& record, std::uint32_t j) const;
+  std::uint32_t first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const;
+  bool has_unassigned(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
+  bool assign(std::vector<Span>& assignment, std::uint32_t label, Span span) const;
+  bool check_gaps(const std::vector<Span>& assignment, const std::vector<Span>& before, std::vector<Gap>& gaps) const;
+  void optimistic_suggestion(const HypothesisRecord& record, std::size_t n) const;
+
+  const SketchLabels& sketch_;
+  const PlanRepeatIndex& plan_;
+  const AlignmentFitter& fitter_;
+};
+
+}  // namespace plots::detail

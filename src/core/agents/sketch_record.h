@@ -1,0 +1,38 @@
+// Private to PLOTS-Sketch (src/core/agents/): one hypothesis as the tracker
+// stores it. The evidence rules (sketch_evidence.cpp) read and make records;
+// the hypothesis set (sketch_hypotheses.cpp) owns them, ranks them and undoes
+// their changes on backtracks.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "plots/agents/sketch_hypotheses.h"
+#include "sketch_alignment.h"
+
+namespace plots::detail {
+
+enum class HypothesisStatus : std::uint8_t { active, frozen, dropped };
+
+struct HypothesisRecord {
+  std::vector<Span> assignment;  // M, indexed by label id
+  std::vector<Gap> gaps;         // the open stretches before `start`
+  std::uint64_t content_hash = 0;
+  // The alignment: elements [0, element) exactly cover plan positions
+  // [0, start), and element `element` starts at `start`.
+  std::uint32_t element = 0;
+  std::uint32_t start = 0;
+  HypothesisStatus status = HypothesisStatus::active;
+  std::uint32_t created_at = 0;
+  std::uint32_t parent = kNone;
+  mutable HorizonWitness witness;
+  // Score and suggestion, valid while cache_epoch equals the tracker's epoch.
+  mutable std::uint64_t cache_epoch = std::numeric_limits<std::uint64_t>::max();
+  mutable long long score = 0;
+  mutable std::optional<Action> suggestion;
+  mutable SuggestionKind kind = SuggestionKind::none;
+};
+
+}  // namespace plots::detail
