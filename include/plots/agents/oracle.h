@@ -26,8 +26,11 @@ class OracleAlignment final : public ExplorationStrategy {
  private:
   std::vector<std::size_t> element_start_;    // alignment; element i covers [start_i, start_{i+1})
   std::vector<std::size_t> element_length_;
-  // earlier_instances_[i]: the elements before i with the same label, first first.
-  std::vector<std::vector<std::size_t>> earlier_instances_;
+  // The earlier instances of element i are instances_[label_of_[i]][0 ..
+  // ordinal_[i]), first first: O(L) memory rather than a list per element.
+  std::vector<std::size_t> label_of_;
+  std::vector<std::size_t> ordinal_;
+  std::vector<std::vector<std::size_t>> instances_;  // by label: its elements, ascending
 };
 
 }  // namespace plots

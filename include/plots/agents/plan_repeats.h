@@ -1,14 +1,25 @@
 // The matched plan together with an index of where it repeats itself, shared
 // by the agents that look for repeated subtasks (PLOTS-Sketch and
-// PLOTS-NoSketch). Both ask the same question many times per step: "does the
-// action sequence p[x..x+l) equal p[y..y+l)?". The index answers it in O(1)
-// from a table of common-suffix lengths that grows by one row, in O(size), per
-// plan extension and shrinks by one row per backtrack, so it follows the plan
-// search exactly. Memory is O(H^2) entries for a plan of H actions.
+// PLOTS-NoSketch). They ask two kinds of questions many times per step:
+// "does the action sequence p[x..x+l) equal p[y..y+l)?", and "where else does
+// the plan's end, p[n-l..n), occur?" (the earlier instances of a subtask that
+// has just repeated). The index follows the plan search exactly, one push per
+// extension and one pop per backtrack, and holds O(H) memory for a plan of H
+// actions:
+//
+//  * prefix hashes (polynomial, modulo 2^61 - 1) filter comparisons in O(1);
+//    equal hashes are confirmed action by action, so every answer is exact;
+//  * for every length q <= kGramLength, the end positions of each q-action
+//    sequence, in order, to find the occurrences of a short suffix;
+//  * the occurrences of the plan's last kGramLength actions together with
+//    how far back each one agrees with the plan's end (the common-suffix
+//    lengths of the current end), updated from the previous end in time
+//    proportional to their number, for the longer suffixes.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "plots/environment.h"
@@ -17,6 +28,11 @@ namespace plots {
 
 class PlanRepeatIndex {
  public:
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  // Suffixes up to this length are found through the per-length position
+  // lists; longer ones through the occurrences of the last kGramLength actions.
+  static constexpr std::size_t kGramLength = 4;
+
   // The plan grew by `action`.
   void push(Action action);
   // The plan lost its last action. Requires size() > 0.
@@ -28,21 +44,68 @@ class PlanRepeatIndex {
   Action operator[](std::size_t position) const { return plan_[position]; }
   const std::vector<Action>& plan() const { return plan_; }
 
-  // Length of the longest common suffix of the prefixes p[0..x) and
-  // p[0..y); x, y <= size(). common_suffix(x, x) == x.
-  std::size_t common_suffix(std::size_t x, std::size_t y) const {
-    return x <= y ? rows_[y][x] : rows_[x][y];
-  }
-
   // Whether p[x..x+length) == p[y..y+length); both ranges lie in the plan.
-  bool same(std::size_t x, std::size_t y, std::size_t length) const {
-    return common_suffix(x + length, y + length) >= length;
-  }
+  // O(1) when they differ, O(length) when they are equal.
+  bool same(std::size_t x, std::size_t y, std::size_t length) const;
+
+  // In what follows n = size() and "the l-suffix" is p[n-l..n).
+
+  // Length of the longest common suffix of p[0..x) and the whole plan;
+  // x <= n, and suffix_match(n) == n.
+  std::size_t suffix_match(std::size_t x) const;
+
+  // The smallest x in [from, to) at which an occurrence of the l-suffix
+  // ends (suffix_match(x) >= length), or npos. Requires length >= 1 and
+  // to <= n: the suffix itself, ending at n, is never reported.
+  std::size_t next_suffix_occurrence(std::size_t length, std::size_t from, std::size_t to) const;
+
+  // The shortest l in [min_length, max_length] such that the l-suffix also
+  // occurs starting at `start` (p[start..start+l) == p[n-l..n)) and ending
+  // before n, or npos. Requires start < n and min_length >= 1.
+  std::size_t next_suffix_starting_at(std::size_t start, std::size_t min_length, std::size_t max_length) const;
+
+  // The largest suffix_match(x) over x in [from, to), to <= n; 0 if none.
+  std::size_t longest_suffix_ending_in(std::size_t from, std::size_t to) const;
+
+  // The longest l such that the l-suffix also occurs ending at some
+  // x <= n - l, that is without overlapping itself; 0 if none.
+  std::size_t longest_nonoverlapping_repeat() const;
+
+  // The smallest y >= from with y + length <= n and
+  // p[y..y+length) == p[start..start+length), or npos. Requires length >= 1
+  // and start + length <= n.
+  std::size_t next_occurrence(std::size_t start, std::size_t length, std::size_t from) const;
 
  private:
+  // An occurrence of the plan's last kGramLength actions ending at `end`
+  // (< n), and suffix_match(end).
+  struct LongMatch {
+    std::uint32_t end;
+    std::uint32_t length;
+  };
+
+  std::uint64_t hash(std::size_t x, std::size_t length) const;  // of p[x..x+length)
+  const std::vector<std::uint32_t>* ends_of(std::size_t length, std::size_t start) const;
+  // The current end's LongMatch list, brought up to date lazily.
+  const std::vector<LongMatch>& long_matches() const;
+  // Longest common suffix of p[0..x) and p[0..y), counted up to `limit`.
+  std::size_t common_suffix_up_to(std::size_t x, std::size_t y, std::size_t limit) const;
+
   std::vector<Action> plan_;
-  // rows_[y][x] = common_suffix(x, y) for x <= y; rows_[0] = {0}.
-  std::vector<std::vector<std::uint32_t>> rows_{{0}};
+  std::vector<std::uint64_t> prefix_hash_{0};  // prefix_hash_[i]: hash of p[0..i)
+  std::vector<std::uint64_t> power_{1};        // power_[i]: base^i
+  // gram_ends_[q - 1][hash of a q-action sequence]: the positions where such
+  // a sequence ends, ascending (distinct sequences may share a list; every
+  // use re-checks the actions).
+  std::vector<std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>> gram_ends_ =
+      std::vector<std::unordered_map<std::uint64_t, std::vector<std::uint32_t>>>(kGramLength);
+  // push_stamp_[i]: a number unique to the push that wrote p[i], so a list
+  // computed for one plan is never taken for another of the same length.
+  std::vector<std::uint64_t> push_stamp_;
+  std::uint64_t pushes_ = 0;
+  mutable std::vector<LongMatch> long_matches_;
+  mutable std::uint64_t long_matches_stamp_ = 0;  // push_stamp_ of the end it was computed for; 0: none
+  mutable std::vector<LongMatch> scratch_;
 };
 
 }  // namespace plots

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <limits>
+#include <set>
 #include <unordered_map>
 
 #include "hash_mix.h"
@@ -32,51 +33,65 @@ struct StepLog {
   std::vector<std::uint32_t> repeated;  // entries whose count this step raised
 };
 
+// The consultation order: more repeats first, then longer, then found
+// earlier (a lower index).
+struct Rank {
+  std::uint32_t repeats;
+  std::uint32_t length;
+  std::uint32_t index;
+  bool operator<(const Rank& other) const {
+    if (repeats != other.repeats) return repeats > other.repeats;
+    if (length != other.length) return length > other.length;
+    return index < other.index;
+  }
+};
+
 }  // namespace
 
 struct RepeatedSubsequences::State {
   PlanRepeatIndex plan;
   std::vector<Entry> entries;
   std::unordered_multimap<std::uint64_t, std::uint32_t> by_content;
+  std::set<Rank> order;  // every entry, in consultation order, kept up to date as counts change
   std::vector<StepLog> logs;
-  // Consultation order and predictions, recomputed once per plan change.
-  mutable bool order_valid = false;
-  mutable std::vector<std::uint32_t> order;
-  mutable std::vector<std::optional<Action>> predictions;  // by entry
-  mutable std::vector<Action> distinct_actions; // predictions in order, first occurrence only
+  // The predictions met so far in consultation order at the current plan,
+  // first occurrence of each action only, and where that walk stopped.
+  // suggest() resumes the walk only as far as it needs an action that has
+  // not failed.
+  mutable std::uint64_t walk_epoch = 0;
+  mutable std::vector<Action> distinct_actions;
+  mutable std::set<Rank>::const_iterator walked;
+  mutable std::size_t longest_match = 0;  // no prediction can align more actions than this
+  std::uint64_t epoch = 1;
 
-  void refresh() const {
-    if (order_valid) return;
-    order.resize(entries.size());
-    for (std::uint32_t i = 0; i < entries.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [this](std::uint32_t a, std::uint32_t b) {
-      const Entry& x = entries[a];
-      const Entry& y = entries[b];
-      if (x.repeats != y.repeats) return x.repeats > y.repeats;
-      if (x.length != y.length) return x.length > y.length;
-      return a < b;
-    });
+  Rank rank_of(std::uint32_t index) const { return Rank{entries[index].repeats, entries[index].length, index}; }
+
+  void set_repeats(std::uint32_t index, std::uint32_t repeats) {
+    order.erase(rank_of(index));
+    entries[index].repeats = repeats;
+    order.insert(rank_of(index));
+  }
+
+  // The action the entry predicts for step n: the one after the longest
+  // non-empty proper beginning of it that the plan ends with. Without one
+  // the subtask is not aligned with the plan's end and predicts nothing:
+  // "it might start now" would hold for every subtask at every step, and
+  // following it lets the most frequent single actions, which rank first by
+  // count, dictate the order; that guesses worse than uniform (Island 115
+  // episodes instead of 80).
+  std::optional<Action> prediction(const Entry& entry, std::size_t longest) const {
     const std::size_t n = plan.size();
-    predictions.assign(entries.size(), std::nullopt);
-    distinct_actions.clear();
-    for (std::uint32_t index : order) {
-      const Entry& entry = entries[index];
-      // The longest proper beginning of the subtask that the plan ends with.
-      // Without one the subtask is not aligned with the plan's end and
-      // predicts nothing: "it might start now" would hold for every subtask
-      // at every step, and following it lets the most frequent single
-      // actions, which rank first by count, dictate the order; that guesses
-      // worse than uniform (Island 115 episodes instead of 80).
-      std::size_t done = std::min<std::size_t>(entry.length - 1, n);
-      while (done > 0 && !plan.same(entry.start, n - done, done)) --done;
-      if (done == 0) continue;
-      const Action action = plan[entry.start + done];
-      predictions[index] = action;
-      if (std::find(distinct_actions.begin(), distinct_actions.end(), action) == distinct_actions.end()) {
-        distinct_actions.push_back(action);
-      }
+    for (std::size_t done = std::min<std::size_t>({entry.length - 1, n, longest}); done > 0; --done) {
+      if (plan.same(entry.start, n - done, done)) return plan[entry.start + done];
     }
-    order_valid = true;
+    return std::nullopt;
+  }
+
+  // A beginning of an entry that the plan ends with also occurs earlier (at
+  // the entry's own span, which ends before n), so it is no longer than the
+  // longest suffix that occurs earlier.
+  std::size_t longest_alignable() const {
+    return plan.size() < 2 ? 0 : plan.longest_suffix_ending_in(1, plan.size());
   }
 };
 
@@ -88,12 +103,11 @@ RepeatedSubsequences& RepeatedSubsequences::operator=(RepeatedSubsequences&&) no
 void RepeatedSubsequences::extend(Action action) {
   State& st = *state_;
   st.plan.push(action);
-  st.order_valid = false;
+  ++st.epoch;
   const std::size_t n = st.plan.size();
-  // The longest suffix that also occurs earlier, ending at x <= n - length
-  // so the two occurrences do not overlap; every shorter suffix repeats too.
-  std::size_t longest = 0;
-  for (std::size_t x = 1; x < n; ++x) longest = std::max(longest, std::min(st.plan.common_suffix(x, n), n - x));
+  // The longest suffix that also occurs earlier without overlapping it;
+  // every shorter suffix repeats too.
+  const std::size_t longest = st.plan.longest_nonoverlapping_repeat();
 
   StepLog log;
   log.entries_before = st.entries.size();
@@ -104,9 +118,9 @@ void RepeatedSubsequences::extend(Action action) {
     bool known = false;
     auto range = st.by_content.equal_range(key);
     for (auto it = range.first; it != range.second; ++it) {
-      Entry& entry = st.entries[it->second];
+      const Entry& entry = st.entries[it->second];
       if (entry.length == length && st.plan.same(entry.start, n - length, length)) {
-        ++entry.repeats;
+        st.set_repeats(it->second, entry.repeats + 1);
         log.repeated.push_back(it->second);
         known = true;
         break;
@@ -118,6 +132,7 @@ void RepeatedSubsequences::extend(Action action) {
       st.entries.push_back(Entry{static_cast<std::uint32_t>(n - length), static_cast<std::uint32_t>(length), 2,
                                  static_cast<std::uint32_t>(n), key});
       st.by_content.emplace(key, index);
+      st.order.insert(st.rank_of(index));
     }
   }
   st.logs.push_back(std::move(log));
@@ -127,8 +142,9 @@ void RepeatedSubsequences::backtrack() {
   State& st = *state_;
   if (st.plan.empty()) throw Error("repeated subsequences: backtrack past the empty plan");
   const StepLog& log = st.logs.back();
-  for (std::uint32_t index : log.repeated) --st.entries[index].repeats;
+  for (std::uint32_t index : log.repeated) st.set_repeats(index, st.entries[index].repeats - 1);
   for (std::size_t index = st.entries.size(); index-- > log.entries_before;) {
+    st.order.erase(st.rank_of(static_cast<std::uint32_t>(index)));
     auto range = st.by_content.equal_range(st.entries[index].key);
     for (auto it = range.first; it != range.second; ++it) {
       if (it->second == index) {
@@ -140,7 +156,7 @@ void RepeatedSubsequences::backtrack() {
   st.entries.resize(log.entries_before);
   st.logs.pop_back();
   st.plan.pop();
-  st.order_valid = false;
+  ++st.epoch;
 }
 
 const std::vector<Action>& RepeatedSubsequences::plan() const { return state_->plan.plan(); }
@@ -149,16 +165,16 @@ std::size_t RepeatedSubsequences::size() const { return state_->entries.size(); 
 
 std::vector<RepeatedSubsequences::Subtask> RepeatedSubsequences::subtasks() const {
   const State& st = *state_;
-  st.refresh();
+  const std::size_t longest = st.longest_alignable();
   std::vector<Subtask> result;
   result.reserve(st.order.size());
-  for (std::uint32_t index : st.order) {
-    const Entry& entry = st.entries[index];
+  for (const Rank& rank : st.order) {
+    const Entry& entry = st.entries[rank.index];
     Subtask subtask;
     for (std::uint32_t k = 0; k < entry.length; ++k) subtask.actions.push_back(st.plan[entry.start + k]);
     subtask.repeats = entry.repeats;
     subtask.found_at = entry.found_at;
-    subtask.prediction = st.predictions[index];
+    subtask.prediction = st.prediction(entry, longest);
     result.push_back(std::move(subtask));
   }
   return result;
@@ -166,11 +182,33 @@ std::vector<RepeatedSubsequences::Subtask> RepeatedSubsequences::subtasks() cons
 
 std::optional<Action> RepeatedSubsequences::suggest(const std::vector<bool>& failed) const {
   const State& st = *state_;
-  st.refresh();
-  for (Action action : st.distinct_actions) {
+  auto usable = [&](Action action) {
     const auto a = static_cast<std::size_t>(action);
-    if (a < failed.size() && failed[a]) continue;
-    return action;
+    return a >= failed.size() || !failed[a];
+  };
+  if (st.walk_epoch != st.epoch) {
+    st.walk_epoch = st.epoch;
+    st.distinct_actions.clear();
+    st.walked = st.order.begin();
+    st.longest_match = st.longest_alignable();
+    if (st.longest_match == 0) st.walked = st.order.end();  // nothing is aligned with the plan's end
+  }
+  for (Action action : st.distinct_actions) {
+    if (usable(action)) return action;
+  }
+  for (; st.walked != st.order.end(); ++st.walked) {
+    const Entry& entry = st.entries[st.walked->index];
+    if (entry.length < 2) continue;  // no proper beginning to continue
+    const std::optional<Action> action = st.prediction(entry, st.longest_match);
+    if (!action || std::find(st.distinct_actions.begin(), st.distinct_actions.end(), *action) !=
+                       st.distinct_actions.end()) {
+      continue;
+    }
+    st.distinct_actions.push_back(*action);
+    if (usable(*action)) {
+      ++st.walked;
+      return action;
+    }
   }
   return std::nullopt;
 }

@@ -23,14 +23,18 @@ void OracleAlignment::start(const Task& task) {
   }
   element_start_ = alignment;
   element_length_.assign(sketch.size(), 0);
-  earlier_instances_.assign(sketch.size(), {});
-  std::map<std::string, std::vector<std::size_t>> instances;
+  label_of_.assign(sketch.size(), 0);
+  ordinal_.assign(sketch.size(), 0);
+  instances_.clear();
+  std::map<std::string, std::size_t> label_ids;
   for (std::size_t i = 0; i < sketch.size(); ++i) {
     const std::size_t end = i + 1 < sketch.size() ? alignment[i + 1] : task.horizon;
     element_length_[i] = end > alignment[i] ? end - alignment[i] : 0;
-    std::vector<std::size_t>& seen = instances[sketch[i]];
-    earlier_instances_[i] = seen;
-    seen.push_back(i);
+    const auto [it, fresh] = label_ids.try_emplace(sketch[i], instances_.size());
+    if (fresh) instances_.emplace_back();
+    label_of_[i] = it->second;
+    ordinal_[i] = instances_[it->second].size();
+    instances_[it->second].push_back(i);
   }
 }
 
@@ -43,7 +47,9 @@ std::optional<Action> OracleAlignment::suggest(const std::vector<Action>& plan, 
   const std::size_t offset = step - element_start_[element];
   // Earlier instances end at or before this element's start <= step, so
   // their actions are all in the plan.
-  for (std::size_t earlier : earlier_instances_[element]) {
+  const std::vector<std::size_t>& instances = instances_[label_of_[element]];
+  for (std::size_t k = 0; k < ordinal_[element]; ++k) {
+    const std::size_t earlier = instances[k];
     if (offset >= element_length_[earlier]) continue;
     const Action action = plan[element_start_[earlier] + offset];
     if (static_cast<std::size_t>(action) < failed.size() && failed[static_cast<std::size_t>(action)]) continue;

@@ -1,32 +1,226 @@
 #include "plots/agents/plan_repeats.h"
 
+#include <algorithm>
 #include <cassert>
 
 namespace plots {
 
+namespace {
+
+constexpr std::uint64_t kModulus = (1ull << 61) - 1;
+constexpr std::uint64_t kBase = 0x1f2e3d4c5b6a7988ull % kModulus;
+
+__extension__ typedef unsigned __int128 Wide;  // GCC and Clang; -Wpedantic knows it only as an extension
+
+std::uint64_t multiply(std::uint64_t a, std::uint64_t b) {
+  const Wide product = static_cast<Wide>(a) * b;
+  std::uint64_t result = static_cast<std::uint64_t>(product & kModulus) + static_cast<std::uint64_t>(product >> 61);
+  if (result >= kModulus) result -= kModulus;
+  return result;
+}
+
+std::uint64_t add(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t result = a + b;
+  if (result >= kModulus) result -= kModulus;
+  return result;
+}
+
+std::uint64_t symbol(Action action) {
+  // Actions are small non-negative integers; + 1 keeps 0 from hashing like
+  // an empty position.
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(action)) + 1) % kModulus;
+}
+
+}  // namespace
+
+std::uint64_t PlanRepeatIndex::hash(std::size_t x, std::size_t length) const {
+  return add(prefix_hash_[x + length], kModulus - multiply(prefix_hash_[x], power_[length]));
+}
+
+bool PlanRepeatIndex::same(std::size_t x, std::size_t y, std::size_t length) const {
+  assert(x + length <= plan_.size() && y + length <= plan_.size());
+  if (x == y || length == 0) return true;
+  // The end actions first: most comparisons of unequal sequences stop there
+  // without hashing.
+  if (plan_[x] != plan_[y] || plan_[x + length - 1] != plan_[y + length - 1]) return false;
+  if (hash(x, length) != hash(y, length)) return false;
+  return std::equal(plan_.begin() + static_cast<std::ptrdiff_t>(x),
+                    plan_.begin() + static_cast<std::ptrdiff_t>(x + length),
+                    plan_.begin() + static_cast<std::ptrdiff_t>(y));
+}
+
 void PlanRepeatIndex::push(Action action) {
   plan_.push_back(action);
-  const std::size_t y = plan_.size();
-  const std::vector<std::uint32_t>& previous = rows_[y - 1];
-  std::vector<std::uint32_t> row(y + 1, 0);
-  // The common suffix of p[0..x) and p[0..y) extends the one of p[0..x-1)
-  // and p[0..y-1) exactly when their last actions agree.
-  for (std::size_t x = 1; x < y; ++x) {
-    if (plan_[x - 1] == action) row[x] = previous[x - 1] + 1;
-  }
-  row[y] = static_cast<std::uint32_t>(y);
-  rows_.push_back(std::move(row));
+  const std::size_t n = plan_.size();
+  prefix_hash_.push_back(add(multiply(prefix_hash_.back(), kBase), symbol(action)));
+  if (power_.size() <= n) power_.push_back(multiply(power_.back(), kBase));
+  for (std::size_t q = 1; q <= kGramLength && q <= n; ++q) gram_ends_[q - 1][hash(n - q, q)].push_back(static_cast<std::uint32_t>(n));
+  push_stamp_.push_back(++pushes_);
 }
 
 void PlanRepeatIndex::pop() {
   assert(!plan_.empty());
+  const std::size_t n = plan_.size();
+  for (std::size_t q = 1; q <= kGramLength && q <= n; ++q) {
+    auto it = gram_ends_[q - 1].find(hash(n - q, q));
+    it->second.pop_back();
+    if (it->second.empty()) gram_ends_[q - 1].erase(it);
+  }
   plan_.pop_back();
-  rows_.pop_back();
+  prefix_hash_.pop_back();
+  push_stamp_.pop_back();
 }
 
 void PlanRepeatIndex::clear() {
   plan_.clear();
-  rows_.assign(1, std::vector<std::uint32_t>{0});
+  prefix_hash_.assign(1, 0);
+  for (auto& ends : gram_ends_) ends.clear();
+  push_stamp_.clear();
+  long_matches_.clear();
+  long_matches_stamp_ = 0;
+}
+
+const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of(std::size_t length, std::size_t start) const {
+  assert(length >= 1 && length <= kGramLength);
+  const auto& lists = gram_ends_[length - 1];
+  auto it = lists.find(hash(start, length));
+  return it == lists.end() ? nullptr : &it->second;
+}
+
+std::size_t PlanRepeatIndex::common_suffix_up_to(std::size_t x, std::size_t y, std::size_t limit) const {
+  std::size_t length = 0;
+  while (length < limit && length < x && length < y && plan_[x - 1 - length] == plan_[y - 1 - length]) ++length;
+  return length;
+}
+
+const std::vector<PlanRepeatIndex::LongMatch>& PlanRepeatIndex::long_matches() const {
+  const std::size_t n = plan_.size();
+  if (n < kGramLength) {
+    long_matches_.clear();
+    long_matches_stamp_ = 0;
+    return long_matches_;
+  }
+  if (long_matches_stamp_ == push_stamp_[n - 1]) return long_matches_;
+  // The occurrences of the last kGramLength actions, found through their
+  // position list. An occurrence ending at x agrees with the plan's end
+  // one action further than the occurrence ending at x - 1 agreed with the
+  // previous end, so when the list of the previous end is at hand every
+  // length is one lookup in it (both lists ascend); otherwise (first use,
+  // or after a backtrack) the lengths are counted directly.
+  const bool previous_at_hand = n > kGramLength && long_matches_stamp_ != 0 && long_matches_stamp_ == push_stamp_[n - 2];
+  scratch_.clear();
+  const std::vector<std::uint32_t>* ends = ends_of(kGramLength, n - kGramLength);
+  std::size_t previous = 0;
+  for (std::uint32_t end : *ends) {
+    if (end >= n) break;
+    if (!std::equal(plan_.begin() + (end - kGramLength), plan_.begin() + end, plan_.end() - kGramLength)) {
+      continue;  // another sequence with the same hash
+    }
+    std::size_t length = 0;
+    if (previous_at_hand) {
+      while (previous < long_matches_.size() && long_matches_[previous].end < end - 1) ++previous;
+      const bool extends = previous < long_matches_.size() && long_matches_[previous].end == end - 1;
+      length = extends ? long_matches_[previous].length + 1 : kGramLength;
+    } else {
+      length = kGramLength + common_suffix_up_to(end - kGramLength, n - kGramLength, n);
+    }
+    scratch_.push_back(LongMatch{end, static_cast<std::uint32_t>(length)});
+  }
+  long_matches_.swap(scratch_);
+  long_matches_stamp_ = push_stamp_[n - 1];
+  return long_matches_;
+}
+
+std::size_t PlanRepeatIndex::suffix_match(std::size_t x) const {
+  const std::size_t n = plan_.size();
+  assert(x <= n);
+  if (x == n) return n;
+  const std::size_t direct = common_suffix_up_to(x, n, kGramLength);
+  if (direct < kGramLength) return direct;
+  const std::vector<LongMatch>& matches = long_matches();
+  auto it = std::lower_bound(matches.begin(), matches.end(), x,
+                             [](const LongMatch& match, std::size_t end) { return match.end < end; });
+  assert(it != matches.end() && it->end == x);
+  return it->length;
+}
+
+std::size_t PlanRepeatIndex::next_suffix_occurrence(std::size_t length, std::size_t from, std::size_t to) const {
+  const std::size_t n = plan_.size();
+  assert(length >= 1 && to <= n);
+  if (length > n) return npos;
+  from = std::max(from, length);
+  if (from >= to) return npos;
+  if (length <= kGramLength) {
+    const std::vector<std::uint32_t>* ends = ends_of(length, n - length);
+    for (auto it = std::lower_bound(ends->begin(), ends->end(), from); it != ends->end() && *it < to; ++it) {
+      if (same(*it - length, n - length, length)) return *it;
+    }
+    return npos;
+  }
+  const std::vector<LongMatch>& matches = long_matches();
+  auto it = std::lower_bound(matches.begin(), matches.end(), from,
+                             [](const LongMatch& match, std::size_t end) { return match.end < end; });
+  for (; it != matches.end() && it->end < to; ++it) {
+    if (it->length >= length) return it->end;
+  }
+  return npos;
+}
+
+std::size_t PlanRepeatIndex::next_suffix_starting_at(std::size_t start, std::size_t min_length,
+                                                     std::size_t max_length) const {
+  const std::size_t n = plan_.size();
+  assert(start < n && min_length >= 1);
+  max_length = std::min(max_length, n - start - 1);  // an occurrence ending before n, not the suffix itself
+  std::size_t length = min_length;
+  for (; length <= max_length && length <= kGramLength; ++length) {
+    if (same(start, n - length, length)) return length;
+  }
+  if (length > max_length) return npos;
+  // Longer: the occurrence must end at start + length and agree with the
+  // plan's end for at least `length` actions.
+  const std::vector<LongMatch>& matches = long_matches();
+  auto it = std::lower_bound(matches.begin(), matches.end(), start + length,
+                             [](const LongMatch& match, std::size_t end) { return match.end < end; });
+  for (; it != matches.end() && it->end <= start + max_length; ++it) {
+    if (it->length >= it->end - start) return it->end - start;
+  }
+  return npos;
+}
+
+std::size_t PlanRepeatIndex::longest_suffix_ending_in(std::size_t from, std::size_t to) const {
+  assert(to <= plan_.size());
+  std::size_t longest = 0;
+  for (const LongMatch& match : long_matches()) {
+    if (match.end >= from && match.end < to) longest = std::max<std::size_t>(longest, match.length);
+  }
+  if (longest > 0) return longest;
+  for (std::size_t length = kGramLength; length > 0; --length) {
+    if (next_suffix_occurrence(length, from, to) != npos) return length;
+  }
+  return 0;
+}
+
+std::size_t PlanRepeatIndex::longest_nonoverlapping_repeat() const {
+  const std::size_t n = plan_.size();
+  std::size_t longest = 0;
+  for (const LongMatch& match : long_matches()) longest = std::max<std::size_t>(longest, std::min<std::size_t>(match.length, n - match.end));
+  for (std::size_t length = std::min(kGramLength, n / 2); length > longest; --length) {
+    if (next_suffix_occurrence(length, length, n - length + 1) != npos) return length;
+  }
+  return longest;
+}
+
+std::size_t PlanRepeatIndex::next_occurrence(std::size_t start, std::size_t length, std::size_t from) const {
+  const std::size_t n = plan_.size();
+  assert(length >= 1 && start + length <= n);
+  const std::size_t gram = std::min(length, kGramLength);
+  const std::vector<std::uint32_t>* ends = ends_of(gram, start);
+  for (auto it = std::lower_bound(ends->begin(), ends->end(), from + gram); it != ends->end(); ++it) {
+    const std::size_t y = *it - gram;
+    if (y + length > n) break;
+    if (same(start, y, length)) return y;
+  }
+  return npos;
 }
 
 }  // namespace plots

@@ -1,6 +1,7 @@
 #include "sketch_alignment.h"
 
 #include <algorithm>
+#include <cassert>
 #include <map>
 
 namespace plots::detail {
@@ -12,6 +13,8 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
     if (fresh) names.push_back(label);
     of_element.push_back(it->second);
   }
+  occurrences.assign(names.size(), {});
+  for (std::uint32_t i = 0; i < length(); ++i) occurrences[of_element[i]].push_back(i);
   next_occurrence.assign(of_element.size(), length());
   std::vector<std::uint32_t> last_seen(names.size(), kNone);
   for (std::uint32_t i = length(); i-- > 0;) {
@@ -20,18 +23,85 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
   }
 }
 
+std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const {
+  if (from >= to) return 0;
+  const std::vector<std::uint32_t>& elements = occurrences[label];
+  return static_cast<std::size_t>(std::lower_bound(elements.begin(), elements.end(), to) -
+                                  std::lower_bound(elements.begin(), elements.end(), from));
+}
+
+std::uint32_t SketchLabels::next_of(std::uint32_t label, std::uint32_t from) const {
+  const std::vector<std::uint32_t>& elements = occurrences[label];
+  auto it = std::lower_bound(elements.begin(), elements.end(), from);
+  return it == elements.end() ? length() : *it;
+}
+
+namespace {
+// Stretches of elements up to this long are summed or searched directly;
+// longer ones through the label occurrence lists.
+constexpr std::uint32_t kDirectElements = 16;
+}  // namespace
+
 AlignmentFitter::AlignmentFitter(const SketchLabels& sketch, const PlanRepeatIndex& plan,
                                  const std::vector<std::uint64_t>& position_stamp, std::size_t horizon)
     : sketch_(sketch), plan_(plan), position_stamp_(position_stamp), horizon_(horizon) {}
 
 std::size_t AlignmentFitter::min_length(const std::vector<Span>& assignment, std::uint32_t from,
                                         std::uint32_t to) const {
-  std::size_t total = 0;
-  for (std::uint32_t i = from; i < to; ++i) {
-    const Span& span = assignment[sketch_.of_element[i]];
-    total += span.assigned() ? span.length : 1;
+  if (from >= to) return 0;
+  if (to - from <= kDirectElements) {
+    std::size_t total = 0;
+    for (std::uint32_t i = from; i < to; ++i) {
+      const Span& span = span_of(assignment, i);
+      total += span.assigned() ? span.length : 1;
+    }
+    return total;
+  }
+  std::size_t total = to - from;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) total += (assignment[label].length - 1) * sketch_.count(label, from, to);
   }
   return total;
+}
+
+std::size_t AlignmentFitter::assigned_length(const std::vector<Span>& assignment, std::uint32_t from,
+                                             std::uint32_t to) const {
+  if (from >= to) return 0;
+  std::size_t total = 0;
+  if (to - from <= kDirectElements) {
+    for (std::uint32_t i = from; i < to; ++i) total += span_of(assignment, i).length;
+    return total;
+  }
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) total += assignment[label].length * sketch_.count(label, from, to);
+  }
+  return total;
+}
+
+std::uint32_t AlignmentFitter::next_assigned(const std::vector<Span>& assignment, std::uint32_t from) const {
+  const std::uint32_t length = sketch_.length();
+  for (std::uint32_t i = from; i < length && i < from + kDirectElements; ++i) {
+    if (span_of(assignment, i).assigned()) return i;
+  }
+  if (from + kDirectElements >= length) return length;
+  std::uint32_t first = length;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) first = std::min(first, sketch_.next_of(label, from));
+  }
+  return first;
+}
+
+std::uint32_t AlignmentFitter::next_unassigned(const std::vector<Span>& assignment, std::uint32_t from) const {
+  const std::uint32_t length = sketch_.length();
+  for (std::uint32_t i = from; i < length && i < from + kDirectElements; ++i) {
+    if (!span_of(assignment, i).assigned()) return i;
+  }
+  if (from + kDirectElements >= length) return length;
+  std::uint32_t first = length;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (!assignment[label].assigned()) first = std::min(first, sketch_.next_of(label, from));
+  }
+  return first;
 }
 
 Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
@@ -87,31 +157,42 @@ Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t 
     result.feasible = length >= unassigned;
     return result;
   }
-  // Several unassigned elements between assigned ones: reachability over
-  // positions, O((to - from) * length).
-  std::vector<char> reach(length + 1, 0);
-  reach[0] = 1;
-  for (std::uint32_t i = from; i < to; ++i) {
-    const Span& span = assignment[sketch_.of_element[i]];
-    std::vector<char> next(length + 1, 0);
-    if (span.assigned()) {
-      for (std::size_t x = 0; x + span.length <= length; ++x) {
-        if (reach[x] && plan_.same(span.start, x0 + x, span.length)) next[x + span.length] = 1;
-      }
-    } else {
-      std::size_t first = length + 1;
-      for (std::size_t x = 0; x <= length; ++x) {
-        if (reach[x]) {
-          first = x;
-          break;
-        }
-      }
-      for (std::size_t x = first + 1; x <= length; ++x) next[x] = 1;
-    }
-    reach.swap(next);
+  // Several unassigned elements between assigned ones. An unassigned
+  // element takes any non-empty stretch, so after one the reachable ends are
+  // every position past the earliest, and only the earliest end of each run
+  // of assigned elements in between matters: its first occurrence after the
+  // previous unassigned element's earliest end. The assigned elements before
+  // the first unassigned one are pinned to x0, those after the last one to
+  // x1.
+  std::uint32_t i = from;
+  std::size_t low = x0;  // the earliest start of the current unassigned element
+  for (; span_of(assignment, i).assigned(); ++i) {
+    const Span& span = span_of(assignment, i);
+    if (low + span.length > x1 || !plan_.same(span.start, low, span.length)) return result;
+    low += span.length;
   }
-  result.feasible = reach[length] != 0;
-  return result;
+  while (true) {
+    const std::uint32_t run = i + 1;  // element i is unassigned and can start at `low`
+    if (run == to) {
+      result.feasible = low + 1 <= x1;
+      return result;
+    }
+    if (!span_of(assignment, run).assigned()) {
+      ++low;
+      ++i;
+      continue;
+    }
+    const std::uint32_t run_end = next_unassigned(assignment, run);
+    const std::size_t run_length = min_length(assignment, run, std::min(run_end, to));
+    if (run_end >= to) {
+      result.feasible = x1 >= low + 1 + run_length && run_matches_at(assignment, run, to, x1 - run_length);
+      return result;
+    }
+    const std::size_t y = first_run_occurrence(assignment, run, run_end, low + 1, x1);
+    if (y == PlanRepeatIndex::npos) return result;
+    low = y + run_length;
+    i = run_end;
+  }
 }
 
 bool AlignmentFitter::walk_assigned(const std::vector<Span>& assignment, std::uint32_t& element, std::size_t& start,
@@ -137,105 +218,146 @@ bool AlignmentFitter::walk_assigned(const std::vector<Span>& assignment, std::ui
   return true;
 }
 
+bool AlignmentFitter::run_matches_at(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                                     std::size_t y) const {
+  for (std::uint32_t i = from; i < to; ++i) {
+    const Span& span = span_of(assignment, i);
+    if (!plan_.same(span.start, y, span.length)) return false;
+    y += span.length;
+  }
+  return true;
+}
+
+bool AlignmentFitter::run_prefix_ends_plan(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                                           std::size_t m) const {
+  std::size_t position = plan_.size() - m;
+  for (std::uint32_t i = from; i < to && m > 0; ++i) {
+    const Span& span = span_of(assignment, i);
+    const std::size_t part = std::min<std::size_t>(span.length, m);
+    if (!plan_.same(span.start, position, part)) return false;
+    position += part;
+    m -= part;
+  }
+  return true;
+}
+
+std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assignment, std::uint32_t from,
+                                                  std::uint32_t to, std::size_t y, std::size_t limit) const {
+  const std::size_t run_length = min_length(assignment, from, to);
+  const Span& first = span_of(assignment, from);
+  while (y + run_length <= limit) {
+    y = plan_.next_occurrence(first.start, first.length, y);
+    if (y == PlanRepeatIndex::npos || y + run_length > limit) return PlanRepeatIndex::npos;
+    if (run_matches_at(assignment, from + 1, to, y + first.length)) return y;
+    ++y;
+  }
+  return PlanRepeatIndex::npos;
+}
+
+// The search behind fits_horizon. Call E(i) the positions x <= n such that
+// elements [j, i) can exactly cover the plan's [s, x); the rest of the sketch
+// fits if some element i can be in progress at n from some x in E(i) with
+// the elements after it at their minimum length, or E(L) holds n. Since
+// unassigned elements take any non-empty stretch, after an unassigned
+// element u E is every position past low(u) = min E(u), and after a run of
+// assigned elements it is where that run's sequence occurs from there on.
+// The earliest completion T(i) = low(i) + min_length([i, L)) never
+// decreases along the sketch, so the unassigned elements that can be
+// reached with T <= H come first, and of those the last one, u*, is the one
+// best placed to be in progress at n (the fewest actions after it). An
+// element of an assigned run before u* being in progress at n would put u*
+// in progress too, so only three cases remain, all about u* and the run R
+// right after it: u* is in progress; an element of R is (the plan's last m
+// actions begin R, the largest m is the best); or R is the sketch's tail
+// and ends exactly at n.
 bool AlignmentFitter::fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
-                                   std::size_t n, HorizonWitness& witness) const {
+                                   std::size_t n, HorizonWalk& walk) const {
+  assert(n == plan_.size());
   const std::uint32_t j = element;
   const std::size_t s = start;
   const std::uint32_t length = sketch_.length();
   if (j == length) return s == n;
-  auto span_of = [&](std::uint32_t i) -> const Span& { return assignment[sketch_.of_element[i]]; };
-  // min_after[i]: fewest actions elements [i, L) need.
-  std::vector<std::size_t> min_after(length + 1 - j, 0);
-  for (std::uint32_t i = length; i-- > j;) {
-    const Span& span = span_of(i);
-    min_after[i - j] = min_after[i + 1 - j] + (span.assigned() ? span.length : 1);
+  const Span& current = span_of(assignment, j);
+  const std::size_t after_current = min_length(assignment, j + 1, length);
+  if (current.assigned()) {
+    // Its alignment is pinned: it must run past the plan's end.
+    if (s + current.length <= n) return false;
+    if (s < n && !plan_.same(current.start, s, n - s)) return false;
+    return s + current.length + after_current <= horizon_;
   }
-  // Can element i, starting at x, run past the plan's end and the rest
-  // still fit?
-  auto ends_in_future = [&](std::uint32_t i, std::size_t x) {
-    const Span& span = span_of(i);
-    const std::size_t rest = min_after[i + 1 - j];
-    if (!span.assigned()) return std::max(n, x + 1) + rest <= horizon_;
-    if (x + span.length <= n) return false;  // it ends inside the plan: not this case
-    if (x < n && !plan_.same(span.start, x, n - x)) return false;
-    return x + span.length + rest <= horizon_;
-  };
-  if (ends_in_future(j, s)) return true;  // the common case, O(L)
-  if (span_of(j).assigned()) return false;  // its alignment is pinned
-  auto stamp_before = [&](std::size_t x) { return x > s ? position_stamp_[x - 1] : 0; };
-  if (witness.anchor == j && witness.start <= n && witness.stamp == stamp_before(witness.start) &&
-      ends_in_future(witness.element, witness.start)) {
-    return true;
-  }
-  auto found = [&](std::uint32_t i, std::size_t x) {
-    witness.anchor = j;
-    witness.element = i;
-    witness.start = static_cast<std::uint32_t>(x);
-    witness.stamp = stamp_before(x);
-    return true;
-  };
-  // The open stretch may already hold several elements: reachability of
-  // "elements [j, i) cover [s, x)" over x in [s, n], as bitsets over the
-  // offset x - s. An unassigned element extends reach to everything past
-  // its lowest point; an assigned one shifts reach by its length where its
-  // sequence matches (the match positions are computed once per label).
-  // O(|B| (n - s) + (L - j)(n - s) / 64).
-  const std::size_t width = n - s + 1;
-  const std::size_t words = (width + 63) / 64;
-  std::vector<std::uint64_t> reach(words, 0);
-  std::vector<std::uint64_t> next(words, 0);
-  reach[0] = 1;
-  std::vector<std::vector<std::uint64_t>> matches(sketch_.names.size());
-  auto bit = [](const std::vector<std::uint64_t>& bits, std::size_t x) { return (bits[x / 64] >> (x % 64)) & 1u; };
-  auto lowest = [&](const std::vector<std::uint64_t>& bits) {
-    for (std::size_t w = 0; w < words; ++w) {
-      if (bits[w]) return w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits[w]));
+  if (std::max(n, s + 1) + after_current <= horizon_) return true;  // the common case: j is still in progress
+  if (s + 1 + after_current > horizon_) return false;              // T(j) > H: nothing after j fits either
+
+  advance(assignment, j, s, n, walk);
+  const std::uint32_t u = walk.element;
+  const std::size_t low = walk.low;
+  if (n + min_length(assignment, u + 1, length) <= horizon_) return true;  // u* in progress at n
+  const std::uint32_t run_end = next_unassigned(assignment, u + 1);
+  const std::size_t run_length = min_length(assignment, u + 1, run_end);  // all assigned: their exact length
+  const std::size_t after_run = min_length(assignment, run_end, length);
+  if (run_length > 0 && n > low) {
+    // An element of R in progress: R starts at n - m, after u*'s earliest
+    // end, and ends by the horizon less what follows it.
+    const std::size_t m_max = std::min(run_length - 1, n - low - 1);
+    const std::size_t m_min = n + run_length + after_run > horizon_ ? n + run_length + after_run - horizon_ : 0;
+    for (std::size_t m = m_max + 1; m-- > m_min;) {
+      if (m == 0 || run_prefix_ends_plan(assignment, u + 1, run_end, m)) return true;
     }
-    return width;
-  };
-  for (std::uint32_t i = j; i < length; ++i) {
-    const Span& span = span_of(i);
-    const std::size_t first = lowest(reach);
-    if (first >= width) return false;
-    std::fill(next.begin(), next.end(), 0);
-    if (!span.assigned()) {
-      // Its cheapest completion starts it as early as possible.
-      if (ends_in_future(i, s + first)) return found(i, s + first);
-      for (std::size_t x = first + 1; x < width; ++x) {
-        if (x % 64 == 0 && x + 64 <= width) {
-          std::fill(next.begin() + static_cast<std::ptrdiff_t>(x / 64), next.end(), ~0ull);
-          break;
-        }
-        next[x / 64] |= 1ull << (x % 64);
-      }
-      if (width % 64 != 0) next[words - 1] &= (1ull << (width % 64)) - 1;
-    } else {
-      const std::size_t len = span.length;
-      // Started within the last `len` positions, it runs past the plan's end.
-      for (std::size_t x = width > len ? width - len : 0; x < width; ++x) {
-        if (bit(reach, x) && ends_in_future(i, s + x)) return found(i, s + x);
-      }
-      std::vector<std::uint64_t>& match = matches[sketch_.of_element[i]];
-      if (match.empty()) {
-        match.assign(words, 0);
-        for (std::size_t x = 0; x + len < width; ++x) {
-          if (plan_.same(span.start, s + x, len)) match[x / 64] |= 1ull << (x % 64);
-        }
-      }
-      // next = (reach & match) << len, dropping bits past the plan's end.
-      const std::size_t word_shift = len / 64;
-      const std::size_t bit_shift = len % 64;
-      for (std::size_t w = words; w-- > word_shift;) {
-        const std::size_t from = w - word_shift;
-        std::uint64_t value = (reach[from] & match[from]) << bit_shift;
-        if (bit_shift != 0 && from > 0) value |= (reach[from - 1] & match[from - 1]) >> (64 - bit_shift);
-        next[w] = value;
-      }
-      if (width % 64 != 0) next[words - 1] &= (1ull << (width % 64)) - 1;
-    }
-    reach.swap(next);
   }
-  return bit(reach, n - s) != 0;  // the whole sketch done exactly at the plan's end
+  // R is the tail and ends exactly at n.
+  return run_end == length && n >= low + 1 + run_length && run_matches_at(assignment, u + 1, run_end, n - run_length);
+}
+
+void AlignmentFitter::advance(const std::vector<Span>& assignment, std::uint32_t anchor, std::size_t start,
+                              std::size_t n, HorizonWalk& walk) const {
+  const std::uint32_t length = sketch_.length();
+  const bool resumable = walk.anchor_element == anchor && walk.anchor_start == start && walk.computed_at <= n &&
+                         (walk.computed_at == 0 || position_stamp_[walk.computed_at - 1] == walk.stamp);
+  if (!resumable) {
+    walk = HorizonWalk{};
+    walk.anchor_element = anchor;
+    walk.anchor_start = static_cast<std::uint32_t>(start);
+    walk.element = anchor;
+    walk.low = static_cast<std::uint32_t>(start);
+    walk.scan = walk.low + 1;
+  }
+  while (!walk.blocked) {
+    const std::uint32_t u = walk.element;
+    const std::uint32_t run = next_assigned(assignment, u + 1);
+    if (run > u + 1) {
+      // Unassigned elements u+1 .. run-1: each can start one action after
+      // the previous one, as long as that is within the plan. T stays the
+      // same along them.
+      const std::size_t reach = std::min<std::size_t>(run - 1 - u, n - walk.low);
+      walk.element += static_cast<std::uint32_t>(reach);
+      walk.low += static_cast<std::uint32_t>(reach);
+      if (walk.element < run - 1) break;
+      walk.scan = walk.low + 1;
+    }
+    if (run >= length) break;  // walk.element is the last unassigned element
+    const std::uint32_t run_end = next_unassigned(assignment, run);
+    if (run_end >= length) break;  // the run is the tail: fits_horizon checks it against n itself
+    // The earliest occurrence of the run starting after walk.low.
+    const std::size_t run_length = min_length(assignment, run, run_end);
+    const std::size_t y = first_run_occurrence(assignment, run, run_end, walk.scan, n);
+    if (y == PlanRepeatIndex::npos) {
+      // None ends within the plan: it can only start where it would end
+      // past n.
+      if (n + 1 > run_length) walk.scan = std::max<std::uint32_t>(walk.scan, static_cast<std::uint32_t>(n + 1 - run_length));
+      break;
+    }
+    walk.scan = static_cast<std::uint32_t>(y);
+    const std::size_t low = y + run_length;
+    if (low + min_length(assignment, run_end, length) > horizon_) {
+      walk.blocked = true;  // T of the next unassigned element exceeds H, and T never decreases
+      break;
+    }
+    walk.element = run_end;
+    walk.low = static_cast<std::uint32_t>(low);
+    walk.scan = walk.low + 1;
+  }
+  walk.computed_at = static_cast<std::uint32_t>(n);
+  walk.stamp = n > 0 ? position_stamp_[n - 1] : 0;
 }
 
 }  // namespace plots::detail

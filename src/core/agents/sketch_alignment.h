@@ -49,28 +49,52 @@ struct Tiling {
   Span free_span;
 };
 
-// The demo's sketch with its labels numbered in order of first occurrence.
+// The demo's sketch with its labels numbered in order of first occurrence,
+// and where each label occurs, so that sums and searches over a stretch of
+// elements cost O(|B| log L) instead of O(L).
 struct SketchLabels {
   explicit SketchLabels(const std::vector<std::string>& sketch);
 
   std::uint32_t length() const { return static_cast<std::uint32_t>(of_element.size()); }
+  // How many elements of [from, to) carry `label`.
+  std::size_t count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const;
+  // The first element at or after `from` that carries `label`, or length().
+  std::uint32_t next_of(std::uint32_t label, std::uint32_t from) const;
 
-  std::vector<std::string> names;               // by label id
-  std::vector<std::uint32_t> of_element;        // of_element[i]: label id of sketch element i
-  std::vector<std::uint32_t> next_occurrence;   // by element: next element with the same label, or length()
+  std::vector<std::string> names;                       // by label id
+  std::vector<std::uint32_t> of_element;                // of_element[i]: label id of sketch element i
+  std::vector<std::uint32_t> next_occurrence;           // by element: next element with the same label, or length()
+  std::vector<std::vector<std::uint32_t>> occurrences;  // by label: its elements, ascending
 };
 
-// A completion fits_horizon last found from the anchor (anchor, start):
-// element `element` can start at `start` and run past the plan's end.
-// Whether that state is reachable depends only on the plan in
-// [anchor's start, start), so while that stretch is unchanged (the stamp of
-// its last position) the witness is re-checked cheaply and the full search
-// reruns only when it expires. A hint only: the answer never depends on it.
-struct HorizonWitness {
-  std::uint32_t anchor = kNone;
-  std::uint32_t element = kNone;
-  std::uint32_t start = 0;
+// Where the horizon check's walk (AlignmentFitter::fits_horizon) stands for
+// one hypothesis: sketch element `element` is unassigned and can start at
+// `low` at the earliest, with the plan as it was at length `computed_at`
+// (whose last position had stamp `stamp`). The walk only moves forward as
+// the plan grows, so keeping it makes the check cost, over a hypothesis's
+// life, about one pass over its open stretch. A cache only: a walk that
+// does not match the hypothesis's anchor or the plan is started afresh, and
+// the answer never depends on it.
+struct HorizonWalk {
+  std::uint32_t anchor_element = kNone;  // the alignment the walk started from
+  std::uint32_t anchor_start = 0;
+  std::uint32_t element = 0;
+  std::uint32_t low = 0;
+  // The assigned run after `element` starts at no position in
+  // [low + 1, scan) (of those it could, by the plan then).
+  std::uint32_t scan = 0;
+  // The run was found, but the sketch after it cannot fit the horizon
+  // from there: `element` is the last that can be in progress.
+  bool blocked = false;
+  std::uint32_t computed_at = 0;
   std::uint64_t stamp = 0;
+
+  bool operator==(const HorizonWalk& other) const {
+    return anchor_element == other.anchor_element && anchor_start == other.anchor_start && element == other.element &&
+           low == other.low && scan == other.scan && blocked == other.blocked && computed_at == other.computed_at &&
+           stamp == other.stamp;
+  }
+  bool operator!=(const HorizonWalk& other) const { return !(*this == other); }
 };
 
 class AlignmentFitter {
@@ -86,6 +110,12 @@ class AlignmentFitter {
   // Minimum number of actions elements [from, to) need: their assigned
   // length, or 1 for an unassigned one (every element is non-empty).
   std::size_t min_length(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
+  // The assigned actions of elements [from, to) (0 for an unassigned one).
+  std::size_t assigned_length(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
+  // The first element at or after `from` whose label is (un)assigned, or
+  // the sketch's length.
+  std::uint32_t next_assigned(const std::vector<Span>& assignment, std::uint32_t from) const;
+  std::uint32_t next_unassigned(const std::vector<Span>& assignment, std::uint32_t from) const;
 
   // How elements [from, to) can exactly cover plan positions [x0, x1):
   // assigned elements must equal their sequence where they fall, unassigned
@@ -112,10 +142,30 @@ class AlignmentFitter {
   // hypothesis: demos' sketches can be loose (CPR's last "breaths" has two
   // more actions than the others), and a hypothesis only steers
   // exploration; once its sketch is used up, the next plan element drops it.
+  // `walk` is the hypothesis's cache (see HorizonWalk). n is the plan's
+  // length.
   bool fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start, std::size_t n,
-                    HorizonWitness& witness) const;
+                    HorizonWalk& walk) const;
 
  private:
+  const Span& span_of(const std::vector<Span>& assignment, std::uint32_t element) const {
+    return assignment[sketch_.of_element[element]];
+  }
+  // Brings `walk` up to plan length n (see fits_horizon).
+  void advance(const std::vector<Span>& assignment, std::uint32_t anchor, std::size_t start, std::size_t n,
+               HorizonWalk& walk) const;
+  // Whether the assigned elements [from, to) follow each other from plan
+  // position y on (y + their length <= n).
+  bool run_matches_at(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to, std::size_t y) const;
+  // The smallest y' >= y at which the assigned elements [from, to) follow
+  // each other, ending by `limit` (y' + their length <= limit), or npos.
+  std::size_t first_run_occurrence(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                                   std::size_t y, std::size_t limit) const;
+  // Whether the plan's last m actions are the first m actions of the
+  // assigned elements [from, to) (m <= their length).
+  bool run_prefix_ends_plan(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                            std::size_t m) const;
+
   const SketchLabels& sketch_;
   const PlanRepeatIndex& plan_;
   const std::vector<std::uint64_t>& position_stamp_;

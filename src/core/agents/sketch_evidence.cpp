@@ -11,25 +11,29 @@ SketchEvidence::SketchEvidence(const SketchLabels& sketch, const PlanRepeatIndex
 // at or after j whose label is unassigned and recurs later in the sketch.
 // Its earlier instances, if any, lie in gaps, against which an assignment is
 // checked.
+// The main subtask of a hypothesis anchored at element j: the first element
+// at or after j whose label is unassigned and recurs later in the sketch.
+// Its earlier instances, if any, lie in gaps, against which an assignment is
+// checked.
 std::uint32_t SketchEvidence::main_subtask(const HypothesisRecord& record, std::uint32_t j) const {
-  for (std::uint32_t i = j; i < sketch_.length(); ++i) {
-    if (!span_of(record, i).assigned() && sketch_.next_occurrence[i] < sketch_.length()) return i;
+  // The first occurrence at or after j of each unassigned label; only one
+  // that is not the label's last occurrence can repeat.
+  std::uint32_t first = kNone;
+  for (std::uint32_t label = 0; label < record.assignment.size(); ++label) {
+    if (record.assignment[label].assigned()) continue;
+    const std::uint32_t i = sketch_.next_of(label, j);
+    if (i < sketch_.length() && sketch_.next_occurrence[i] < sketch_.length()) first = std::min(first, i);
   }
-  return kNone;
+  return first;
 }
 
 std::uint32_t SketchEvidence::first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const {
-  for (std::uint32_t i = j + 1; i < sketch_.length(); ++i) {
-    if (span_of(record, i).assigned()) return i;
-  }
-  return kNone;
+  const std::uint32_t i = fitter_.next_assigned(record.assignment, j + 1);
+  return i < sketch_.length() ? i : kNone;
 }
 
 bool SketchEvidence::has_unassigned(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const {
-  for (std::uint32_t i = from; i < to; ++i) {
-    if (!assignment[sketch_.of_element[i]].assigned()) return true;
-  }
-  return false;
+  return from < to && fitter_.next_unassigned(assignment, from) < to;
 }
 
 // Gives `label` the sequence `span` in `assignment`; false if it already has
@@ -50,9 +54,8 @@ bool SketchEvidence::check_gaps(const std::vector<Span>& assignment, const std::
   kept.reserve(gaps.size());
   for (const Gap& gap : gaps) {
     bool touched = false;
-    for (std::uint32_t i = gap.first; i < gap.end && !touched; ++i) {
-      const std::uint32_t label = sketch_.of_element[i];
-      touched = assignment[label].assigned() && !before[label].assigned();
+    for (std::uint32_t label = 0; label < assignment.size() && !touched; ++label) {
+      touched = assignment[label].assigned() && !before[label].assigned() && sketch_.count(label, gap.first, gap.end) > 0;
     }
     if (touched && !fitter_.tile(assignment, gap.first, gap.end, gap.start, gap.stop).feasible) return false;
     if (has_unassigned(assignment, gap.first, gap.end)) kept.push_back(gap);
@@ -124,29 +127,44 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     const std::size_t q_low = s + min_prefix;
     if (n >= q_low + min_gap + 2) {
       const std::size_t max_length = (n - q_low - min_gap) / 2;
-      std::vector<char> found(max_length + 1, 0);
-      // x: where the earlier instance ends. Scanning x upwards finds, for
-      // each length, the earliest consistent instance.
-      for (std::size_t x = q_low + 1; x + min_gap < n; ++x) {
-        const std::size_t repeat = plan_.common_suffix(x, n);
-        // When b is the current element its instance starts at the anchor,
-        // so x fixes the length.
-        const std::size_t shortest = f == j ? x - s : 1;
-        for (std::size_t l = shortest; l <= repeat && l <= max_length; ++l) {
-          const std::size_t q = x - l;
-          if (q < q_low) break;
-          if (x + min_gap + l > n) break;
-          if (f == j && q != s) break;
-          if (found[l]) continue;
-          const Tiling before = fitter_.tile(base, j, f, s, q);
-          if (!before.feasible) continue;
-          const Tiling between = fitter_.tile(base, f + 1, g, x, n - l);
-          if (!between.feasible) continue;
-          std::vector<Span> assignment = base;
-          assignment[sketch_.of_element[f]] = Span{static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(l)};
-          if (try_child(g, std::move(assignment), {Piece{j, f, s, q, before}, Piece{f + 1, g, x, n - l, between}})) {
-            found[l] = 1;
+      // One candidate: b = p[q, q+l), its later instance p[n-l, n).
+      auto try_instance = [&](std::size_t q, std::size_t l) {
+        const std::size_t x = q + l;
+        const Tiling before = fitter_.tile(base, j, f, s, q);
+        if (!before.feasible) return false;
+        const Tiling between = fitter_.tile(base, f + 1, g, x, n - l);
+        if (!between.feasible) return false;
+        std::vector<Span> assignment = base;
+        assignment[sketch_.of_element[f]] = Span{static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(l)};
+        return try_child(g, std::move(assignment), {Piece{j, f, s, q, before}, Piece{f + 1, g, x, n - l, between}});
+      };
+      if (f == j) {
+        // b is the current element, so its first instance starts at the
+        // anchor: the candidates are the lengths l for which the plan's
+        // last l actions repeat p[s, s+l), shortest first.
+        for (std::size_t l = plan_.next_suffix_starting_at(s, 1, max_length); l != PlanRepeatIndex::npos;
+             l = l < max_length ? plan_.next_suffix_starting_at(s, l + 1, max_length) : PlanRepeatIndex::npos) {
+          try_instance(s, l);
+        }
+      } else {
+        // The earliest consistent instance for each length l: candidates in
+        // order of where the earlier instance ends (x), then of length. Only
+        // ends where the shortest length not yet instantiated repeats can
+        // give a new child, so the scan jumps from one such end to the next.
+        std::vector<char> found(max_length + 1, 0);
+        std::size_t shortest_open = 1;  // no child yet for this length
+        std::size_t x = q_low + 1;
+        while (shortest_open <= max_length) {
+          x = plan_.next_suffix_occurrence(shortest_open, std::max(x, q_low + shortest_open),
+                                           n - min_gap - shortest_open + 1);
+          if (x == PlanRepeatIndex::npos) break;
+          const std::size_t repeat = plan_.suffix_match(x);
+          for (std::size_t l = shortest_open; l <= repeat && l <= max_length; ++l) {
+            if (x < q_low + l || x + min_gap + l > n) break;
+            if (!found[l] && try_instance(x - l, l)) found[l] = 1;
           }
+          while (shortest_open <= max_length && found[shortest_open]) ++shortest_open;
+          ++x;
         }
       }
     }
@@ -182,13 +200,8 @@ void SketchEvidence::optimistic_suggestion(const HypothesisRecord& record, std::
   const bool to_assigned = assigned != kNone && (f == kNone || assigned < g);
   if (!to_assigned && f == kNone) return;
   const std::uint32_t target = to_assigned ? assigned : g;
-  bool rest_stretches = false;
-  std::size_t min_rest = 0;
-  for (std::uint32_t i = target + 1; i < sketch_.length(); ++i) {
-    const Span& span = span_of(record, i);
-    min_rest += span.assigned() ? span.length : 1;
-    rest_stretches = rest_stretches || !span.assigned();
-  }
+  const bool rest_stretches = fitter_.next_unassigned(record.assignment, target + 1) < sketch_.length();
+  const std::size_t min_rest = fitter_.min_length(record.assignment, target + 1, sketch_.length());
   if (min_rest > horizon) return;
   const std::size_t end_limit = horizon - min_rest;  // the target ends at or (exactly, if fixed) here
   auto suggest = [&](Action action) {
@@ -223,28 +236,29 @@ void SketchEvidence::optimistic_suggestion(const HypothesisRecord& record, std::
   // the first starts at q and is as long as possible, l = r - gap - q (less
   // if the horizon says so), and l must exceed m. Smallest r first, then
   // smallest q.
-  std::size_t m_high = (n - q_low - gap - 1) / 2;
-  std::size_t longest_repeat = 0;
-  for (std::size_t y = q_low + 1; y < n; ++y) longest_repeat = std::max(longest_repeat, plan_.common_suffix(y, n));
-  m_high = std::min(m_high, longest_repeat);
+  const std::size_t m_high =
+      std::min((n - q_low - gap - 1) / 2, plan_.longest_suffix_ending_in(q_low + 1, n));
   for (std::size_t m = m_high + 1; m-- > 0;) {
     const std::size_t r = n - m;
     if (r < q_low + gap + m + 1 || r >= end_limit) continue;
     const std::size_t horizon_length = end_limit - r;  // the longest l the horizon allows
+    if (horizon_length < m + 1) continue;                // l must exceed m
     std::size_t q_high = r - gap - (m + 1);
     if (!rest_stretches) {
-      if (horizon_length < m + 1 || r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
+      if (r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
       q_high = r - gap - horizon_length;  // l is exactly horizon_length
     }
     if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
-    for (std::size_t q = q_low; q <= q_high; ++q) {
-      const std::size_t l = rest_stretches ? std::min(r - gap - q, horizon_length) : horizon_length;
-      if (l < m + 1) continue;
-      if (m == 0 || plan_.same(q, n - m, m)) {
-        suggest(plan_[q + m]);
-        return;
-      }
+    if (q_high < q_low) continue;
+    // The first q whose m actions are the ones the plan ends with.
+    std::size_t q = q_low;
+    if (m > 0) {
+      const std::size_t x = plan_.next_suffix_occurrence(m, q_low + m, q_high + m + 1);
+      if (x == PlanRepeatIndex::npos) continue;
+      q = x - m;
     }
+    suggest(plan_[q + m]);
+    return;
   }
 }
 
@@ -254,7 +268,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
   record.score = 0;
   const std::uint32_t j = record.element;
   if (j >= sketch_.length()) return;
-  for (std::uint32_t i = j + 1; i < sketch_.length(); ++i) record.score += span_of(record, i).length;
+  record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));
   const Span& current = span_of(record, j);
   if (current.assigned()) {
     // Inside an assigned subtask: the rest of it counts too, since that is

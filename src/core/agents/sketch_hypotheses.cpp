@@ -34,9 +34,17 @@ struct Change {
   std::uint32_t start;
 };
 
+// A horizon walk before one step moved it, so that after a backtrack the
+// walk resumes instead of starting over.
+struct WalkChange {
+  std::uint32_t record;
+  detail::HorizonWalk walk;
+};
+
 struct StepLog {
   std::size_t records_before = 0;
   std::vector<Change> changes;
+  std::vector<WalkChange> walks;
   std::vector<std::uint32_t> active;  // the beam after the step, in rank order
 };
 
@@ -83,7 +91,7 @@ struct SketchHypothesisTracker::State {
   }
 
   bool fits_horizon(const HypothesisRecord& record, std::size_t n) const {
-    return fitter.fits_horizon(record.assignment, record.element, record.start, n, record.witness);
+    return fitter.fits_horizon(record.assignment, record.element, record.start, n, record.walk);
   }
 
   // Brings a record's alignment up to plan length n. Returns false if the
@@ -99,7 +107,10 @@ struct SketchHypothesisTracker::State {
       record.start = static_cast<std::uint32_t>(s);
       record.cache_epoch = std::numeric_limits<std::uint64_t>::max();
     }
-    return fits_horizon(record, n);
+    const detail::HorizonWalk walk = record.walk;
+    const bool fits = fits_horizon(record, n);
+    if (index < log.records_before && record.walk != walk) log.walks.push_back({index, walk});
+    return fits;
   }
 
   void set_status(std::uint32_t index, Status status, StepLog& log) {
@@ -321,6 +332,7 @@ void SketchHypothesisTracker::backtrack() {
   State& st = *state_;
   if (st.plan.empty()) throw Error("sketch hypotheses: backtrack past the empty plan");
   StepLog& log = st.logs.back();
+  for (auto it = log.walks.rbegin(); it != log.walks.rend(); ++it) st.records[it->record].walk = it->walk;
   for (auto it = log.changes.rbegin(); it != log.changes.rend(); ++it) {
     HypothesisRecord& record = st.records[it->record];
     if (record.status == Status::dropped && it->status != Status::dropped) ++st.live;

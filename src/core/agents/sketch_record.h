@@ -27,7 +27,7 @@ struct HypothesisRecord {
   HypothesisStatus status = HypothesisStatus::active;
   std::uint32_t created_at = 0;
   std::uint32_t parent = kNone;
-  mutable HorizonWitness witness;
+  mutable HorizonWalk walk;  // the horizon check's cache
   // Score and suggestion, valid while cache_epoch equals the tracker's epoch.
   mutable std::uint64_t cache_epoch = std::numeric_limits<std::uint64_t>::max();
   mutable long long score = 0;
