@@ -5,3 +5,9 @@ find_package(benchmark REQUIRED)
 add_executable(plots-microbench microbench.cpp)
 plots_warnings(plots-microbench)
 target_link_libraries(plots-microbench PRIVATE plots::plots benchmark::benchmark)
+
+# One learning run on a long sketched chain, for CPU time and peak RSS
+# (/usr/bin/time -v): the scale figures of docs/benchmarks.md.
+add_executable(plots-scale plots_scale.cpp)
+plots_warnings(plots-scale)
+target_link_libraries(plots-scale PRIVATE plots::plots CLI11::CLI11)

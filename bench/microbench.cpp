@@ -8,6 +8,13 @@
 //                           30000 episodes), seeds 1..10 in turn
 //   chain_scaling/AGENT/H/k one learning run on a synthetic chain of H
 //                           steps and k actions
+//   sketch_tracker/H        PLOTS-Sketch's hypothesis tracker fed the expert
+//                           plan of a sketched chain of about H actions (one
+//                           extension and one suggestion per step): the
+//                           tracker's own cost, without any environment
+//   nosketch_table/H        the same for PLOTS-NoSketch's table of repeats
+//   sketch_chain/AGENT/H    one learning run of sketch, nosketch or oracle on
+//                           that chain (the runner's replay included)
 //
 // Counters: steps and episodes per run, and the rate of environment steps.
 #include <benchmark/benchmark.h>
@@ -18,6 +25,7 @@
 
 #include "plots/domains/synthetic_chain.h"
 #include "plots/plots.h"
+#include "sketch_chains.h"
 
 namespace {
 
@@ -115,6 +123,58 @@ void register_chain_scaling(const plots::Registry& registry) {
   }
 }
 
+// The long sketched chains of bench/sketch_chains.h (8 labels, subtasks of
+// 2 to 6 actions, k = 5).
+constexpr std::int64_t kSketchHorizons[] = {1000, 10000, 100000};
+
+void register_sketch_scaling(const plots::Registry& registry) {
+  benchmark::RegisterBenchmark("sketch_tracker", [](benchmark::State& state) {
+    const plots::ChainSpec spec = plots::bench::sketch_chain(static_cast<std::size_t>(state.range(0)));
+    const std::vector<plots::Action> plan = plots::SyntheticChain(spec).expert_plan();
+    std::size_t peak = 0;
+    for (auto _ : state) {
+      plots::SketchHypothesisTracker tracker(spec.sketch, plan.size());
+      for (plots::Action action : plan) {
+        benchmark::DoNotOptimize(tracker.best_suggestion({}));
+        tracker.extend(action);
+      }
+      peak = tracker.stats().peak_live;
+    }
+    state.counters["H"] = static_cast<double>(plan.size());
+    state.counters["peak_live"] = static_cast<double>(peak);
+  })->ArgName("H")->Arg(kSketchHorizons[0])->Arg(kSketchHorizons[1])->Arg(kSketchHorizons[2])->Unit(benchmark::kMillisecond);
+
+  benchmark::RegisterBenchmark("nosketch_table", [](benchmark::State& state) {
+    const plots::ChainSpec spec = plots::bench::sketch_chain(static_cast<std::size_t>(state.range(0)));
+    const std::vector<plots::Action> plan = plots::SyntheticChain(spec).expert_plan();
+    std::size_t subtasks = 0;
+    for (auto _ : state) {
+      plots::RepeatedSubsequences table;
+      for (plots::Action action : plan) {
+        benchmark::DoNotOptimize(table.suggest({}));
+        table.extend(action);
+      }
+      subtasks = table.size();
+    }
+    state.counters["H"] = static_cast<double>(plan.size());
+    state.counters["subtasks"] = static_cast<double>(subtasks);
+  })->ArgName("H")->Arg(kSketchHorizons[0])->Arg(kSketchHorizons[1])->Arg(kSketchHorizons[2])->Unit(benchmark::kMillisecond);
+
+  for (const std::string agent : {"sketch", "nosketch", "oracle"}) {
+    const plots::AgentEntry& agent_entry = registry.agent(agent);
+    auto* family = benchmark::RegisterBenchmark(("sketch_chain/" + agent).c_str(), [&agent_entry](benchmark::State& state) {
+      const plots::ChainSpec spec = plots::bench::sketch_chain(static_cast<std::size_t>(state.range(0)));
+      const plots::Demonstration demo = plots::SyntheticChain(spec).record("chain-sketch");
+      time_learning(state, [spec] { return std::make_unique<plots::SyntheticChain>(spec); }, demo, agent_entry);
+    });
+    family->ArgName("H")->Arg(kSketchHorizons[0])->Arg(kSketchHorizons[1])->Unit(benchmark::kMillisecond);
+    // nosketch at H = 10^5 learns in about 10^5 episodes whose replay of the
+    // matched prefix alone is 6 * 10^9 simulator steps: the runner's cost,
+    // not the agent's, so it waits for the runner's snapshots.
+    if (agent != "nosketch") family->Arg(kSketchHorizons[2]);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,6 +183,7 @@ int main(int argc, char** argv) {
     register_environment_steps(registry);
     register_learning(registry);
     register_chain_scaling(registry);
+    register_sketch_scaling(registry);
   } catch (const std::exception& e) {
     std::cerr << "plots-microbench: " << e.what() << "\n";
     return 3;
