@@ -118,9 +118,10 @@ class SketchHypothesisTracker {
   // An upper bound on live hypotheses for a procedure of `horizon` actions
   // with `active_limit` active ones: at plan length n each of the <= N1 + 1
   // active hypotheses (the empty one is never frozen) instantiates at most
-  // floor(n/2) + 1 children (one per length of the main subtask, plus one
-  // for a repeated assigned subtask), so
-  // 1 + (N1 + 1) * sum_{n=1..H} (floor(n/2) + 1) = O(N1 H^2).
+  // 2 floor(n/2) + 1 children (one per length of the main subtask, one per
+  // length of a subtask repeating its instance in a gap, both at most n/2,
+  // plus one for a repeated assigned subtask), so
+  // 1 + (N1 + 1) * sum_{n=1..H} (2 floor(n/2) + 1) = O(N1 H^2).
   static std::size_t hypothesis_bound(std::size_t horizon, std::size_t active_limit);
 
  private:

@@ -16,9 +16,13 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
   occurrences.assign(names.size(), {});
   for (std::uint32_t i = 0; i < length(); ++i) occurrences[of_element[i]].push_back(i);
   next_occurrence.assign(of_element.size(), length());
+  previous_occurrence.assign(of_element.size(), kNone);
   std::vector<std::uint32_t> last_seen(names.size(), kNone);
   for (std::uint32_t i = length(); i-- > 0;) {
-    if (last_seen[of_element[i]] != kNone) next_occurrence[i] = last_seen[of_element[i]];
+    if (last_seen[of_element[i]] != kNone) {
+      next_occurrence[i] = last_seen[of_element[i]];
+      previous_occurrence[last_seen[of_element[i]]] = i;
+    }
     last_seen[of_element[i]] = i;
   }
 }

@@ -64,6 +64,7 @@ struct SketchLabels {
   std::vector<std::string> names;                       // by label id
   std::vector<std::uint32_t> of_element;                // of_element[i]: label id of sketch element i
   std::vector<std::uint32_t> next_occurrence;           // by element: next element with the same label, or length()
+  std::vector<std::uint32_t> previous_occurrence;       // by element: previous element with the same label, or kNone
   std::vector<std::vector<std::uint32_t>> occurrences;  // by label: its elements, ascending
 };
 

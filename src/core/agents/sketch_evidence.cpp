@@ -46,22 +46,67 @@ bool SketchEvidence::assign(std::vector<Span>& assignment, std::uint32_t label, 
 }
 
 // A child's assignment with newly assigned labels: every gap holding one of
-// them must still be coverable; gaps left with no unassigned element are
-// resolved (their positions are forced and have just been checked).
-bool SketchEvidence::check_gaps(const std::vector<Span>& assignment, const std::vector<Span>& before,
-                                std::vector<Gap>& gaps) const {
+// them must still be coverable. A gap left with a single unassigned element
+// forces that element's span, so its label is assigned too (implied), which
+// can settle further gaps; gaps left with no unassigned element are resolved
+// (their positions are forced and have just been checked).
+bool SketchEvidence::settle_gaps(std::vector<Span>& assignment, const std::vector<Span>& before,
+                                 std::vector<Gap>& gaps) const {
+  auto touched = [&](const Gap& gap) {
+    for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+      if (assignment[label].assigned() && !before[label].assigned() && sketch_.count(label, gap.first, gap.end) > 0) {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (bool implied = true; implied;) {
+    implied = false;
+    for (const Gap& gap : gaps) {
+      if (!touched(gap)) continue;
+      const Tiling tiling = fitter_.tile(assignment, gap.first, gap.end, gap.start, gap.stop);
+      if (!tiling.feasible) return false;
+      if (tiling.free_element != kNone) {
+        assignment[sketch_.of_element[tiling.free_element]] = tiling.free_span;
+        implied = true;
+      }
+    }
+  }
   std::vector<Gap> kept;
   kept.reserve(gaps.size());
   for (const Gap& gap : gaps) {
-    bool touched = false;
-    for (std::uint32_t label = 0; label < assignment.size() && !touched; ++label) {
-      touched = assignment[label].assigned() && !before[label].assigned() && sketch_.count(label, gap.first, gap.end) > 0;
-    }
-    if (touched && !fitter_.tile(assignment, gap.first, gap.end, gap.start, gap.stop).feasible) return false;
     if (has_unassigned(assignment, gap.first, gap.end)) kept.push_back(gap);
   }
   gaps.swap(kept);
   return true;
+}
+
+bool SketchEvidence::locate_in_gap(const std::vector<Span>& assignment, const std::vector<Gap>& gaps,
+                                   std::uint32_t element, GapInstance& instance) const {
+  for (const Gap& gap : gaps) {
+    if (element < gap.first || element >= gap.end) continue;
+    instance.earliest_start = gap.start + fitter_.min_length(assignment, gap.first, element);
+    instance.latest_stop = gap.stop - fitter_.min_length(assignment, element + 1, gap.end);
+    instance.start_fixed = fitter_.next_unassigned(assignment, gap.first) == element;
+    instance.end_fixed = fitter_.next_unassigned(assignment, element + 1) >= gap.end;
+    return true;
+  }
+  return false;
+}
+
+// The first unassigned element at or after j whose label also occurs before
+// the anchor, in a gap (an unassigned label's occurrences before the anchor
+// all lie in gaps).
+std::uint32_t SketchEvidence::gap_repeat_subtask(const std::vector<Span>& assignment, std::uint32_t j) const {
+  std::uint32_t first = kNone;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) continue;
+    const std::uint32_t i = sketch_.next_of(label, j);
+    if (i < sketch_.length() && sketch_.previous_occurrence[i] != kNone && sketch_.previous_occurrence[i] < j) {
+      first = std::min(first, i);
+    }
+  }
+  return first;
 }
 
 // The hypotheses for which the plan's end is consistent evidence:
@@ -71,19 +116,29 @@ bool SketchEvidence::check_gaps(const std::vector<Span>& assignment, const std::
 //    g can cover the stretches around them; the label of a stretch holding
 //    exactly one unassigned element is assigned too (implied); b and implied
 //    labels must fit every earlier gap holding them;
+//  * gap repeat: the first unassigned element after the anchor whose label
+//    also occurs in a gap, when that earlier instance's start or end is
+//    fixed: for every length l with p[n-l, n) equal to it there, that label
+//    gets p[n-l, n) (see GapInstance);
 //  * an assigned subtask that is the next known element: its sequence
 //    repeating at the plan's end anchors the alignment after it.
+// A gap left with one unassigned element implies that element's label.
 void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRecord& parent, std::size_t n,
                                  const std::function<bool(HypothesisRecord)>& offer) const {
   const std::uint32_t j = parent.element;
   const std::size_t s = parent.start;
-  if (j >= sketch_.length() || span_of(parent, j).assigned() || n < s + 2) return;
+  if (j >= sketch_.length() || span_of(parent, j).assigned() || n <= s) return;
   // Copied: offering children may reallocate the record's storage.
   const std::vector<Span> base = parent.assignment;
   const std::vector<Gap> base_gaps = parent.gaps;
   const std::uint32_t assigned = first_assigned_after(parent, j);
   const std::uint32_t f = main_subtask(parent, j);
   const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
+  const std::uint32_t later = gap_repeat_subtask(base, j);
+  GapInstance gap_instance;
+  const GapInstance* earlier =
+      later != kNone && locate_in_gap(base, base_gaps, sketch_.previous_occurrence[later], gap_instance) ? &gap_instance
+                                                                                                           : nullptr;
 
   // Builds and offers the child anchored after element `last`, whose new
   // stretches (elements, plan range) were covered as `pieces` found.
@@ -102,7 +157,7 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     }
     HypothesisRecord child;
     child.gaps = base_gaps;
-    if (!check_gaps(assignment, base, child.gaps)) return false;
+    if (!settle_gaps(assignment, base, child.gaps)) return false;
     for (const Piece& piece : pieces) {
       // An implied label may recur in the other piece: check both again
       // with the final assignment.
@@ -170,6 +225,45 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     }
   }
 
+  // Gap repeat: the label of an element e in a gap recurs at element
+  // `later` after the anchor, and that instance ends the plan. Only an
+  // earlier instance whose start or end the hypothesis fixes counts (see
+  // GapInstance and docs/agents.md, "The gap rule").
+  if (earlier && (earlier->start_fixed || earlier->end_fixed)) {
+    const std::size_t min_before = fitter_.min_length(base, j, later);  // elements j..later-1 precede it
+    const std::size_t longest = std::min(n - s >= min_before ? n - s - min_before : 0,
+                                         earlier->latest_stop - earlier->earliest_start);
+    // Candidate lengths l, shortest first: the plan's last l actions equal
+    // the earlier instance's l actions from its fixed start, or up to its
+    // fixed end. The later instance starts at the anchor if it is the
+    // current element, which fixes l.
+    std::vector<std::size_t> lengths;
+    auto from_start = [&](std::size_t l) { return earlier->start_fixed && plan_.same(earlier->earliest_start, n - l, l); };
+    auto from_end = [&](std::size_t l) { return earlier->end_fixed && plan_.same(earlier->latest_stop - l, n - l, l); };
+    if (later == j) {
+      if (n - s <= longest && (from_start(n - s) || from_end(n - s))) lengths.push_back(n - s);
+    } else if (longest >= 1) {
+      const std::size_t up_to_end = earlier->end_fixed ? std::min(longest, plan_.suffix_match(earlier->latest_stop)) : 0;
+      std::size_t next_from_start = earlier->start_fixed && earlier->earliest_start < n
+                                        ? plan_.next_suffix_starting_at(earlier->earliest_start, 1, longest)
+                                        : PlanRepeatIndex::npos;
+      for (std::size_t l = 1; l <= up_to_end; ++l) lengths.push_back(l);
+      while (next_from_start != PlanRepeatIndex::npos) {
+        if (next_from_start > up_to_end) lengths.push_back(next_from_start);
+        next_from_start = next_from_start < longest
+                              ? plan_.next_suffix_starting_at(earlier->earliest_start, next_from_start + 1, longest)
+                              : PlanRepeatIndex::npos;
+      }
+    }
+    for (std::size_t l : lengths) {
+      const Tiling before = fitter_.tile(base, j, later, s, n - l);
+      if (!before.feasible) continue;
+      std::vector<Span> assignment = base;
+      assignment[sketch_.of_element[later]] = Span{static_cast<std::uint32_t>(n - l), static_cast<std::uint32_t>(l)};
+      try_child(later, std::move(assignment), {Piece{j, later, s, n - l, before}});
+    }
+  }
+
   if (assigned != kNone && (f == kNone || assigned < g)) {
     const Span target = base[sketch_.of_element[assigned]];
     const std::size_t unassigned_before = assigned - j;  // elements j..assigned-1, all unassigned
@@ -180,58 +274,77 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
   }
 }
 
-// The suggestion of a hypothesis whose current element is unassigned: the
-// next element whose actions it knows (an assigned one, or the main
-// subtask's second instance, which repeats the first) is assumed to start as
-// soon as possible and the main subtask to be as long as possible; the
-// plan's end is matched against that element's beginning. "Possible"
-// includes the horizon: the elements after the target need their minimum
-// length before it, and if they are all assigned (none can stretch), the
-// target must end exactly that far before the horizon. Without this the last
-// repeating subtask (Island's get_gold, get_gold) is guessed to start at
-// every step from the moment it could first fit.
-void SketchEvidence::optimistic_suggestion(const HypothesisRecord& record, std::size_t n) const {
+// The current element j repeats a label seen in a gap: assume this instance
+// is the earlier one again, and as long as possible (it starts as early as
+// the gap allows if only its end is fixed; later starts come next).
+bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const {
+  const std::uint32_t j = record.element;
+  const std::size_t s = record.start;
+  const std::uint32_t e = sketch_.previous_occurrence[j];
+  if (e == kNone) return false;
+  GapInstance earlier;
+  if (!locate_in_gap(record.assignment, record.gaps, e, earlier)) return false;
+  if (!(earlier.start_fixed || earlier.end_fixed)) return false;
+  const std::size_t done = n - s;
+  if (s + done + 1 + fitter_.min_length(record.assignment, j + 1, sketch_.length()) > fitter_.horizon()) return false;
+  // Starts q of an earlier instance that repeats what this one has done so
+  // far and goes on past it, earliest first.
+  for (std::size_t q = earlier.earliest_start; q + done + 1 <= earlier.latest_stop;) {
+    if (done == 0 || plan_.same(q, s, done)) {
+      if (take(plan_[q + done])) return true;
+    }
+    if (earlier.start_fixed) return false;
+    q = done == 0 ? q + 1 : plan_.next_occurrence(s, done, q + 1);
+    if (q == PlanRepeatIndex::npos) return false;
+  }
+  return false;
+}
+
+// Without a gap repeat: the next element whose actions the hypothesis knows
+// (an assigned one, or the main subtask's second instance, which repeats the
+// first) is assumed to start as soon as possible and the main subtask to be
+// as long as possible; the plan's end is matched against that element's
+// beginning. "Possible" includes the horizon: the elements after the target
+// need their minimum length before it, and if they are all assigned (none
+// can stretch), the target must end exactly that far before the horizon.
+// Without this the last repeating subtask (Island's get_gold, get_gold) is
+// guessed to start at every step from the moment it could first fit.
+bool SketchEvidence::optimistic_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const {
   const std::uint32_t j = record.element;
   const std::size_t s = record.start;
   const std::size_t horizon = fitter_.horizon();
+  if (gap_repeat_guesses(record, n, take)) return true;
   const std::uint32_t assigned = first_assigned_after(record, j);
   const std::uint32_t f = main_subtask(record, j);
   const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
   const bool to_assigned = assigned != kNone && (f == kNone || assigned < g);
-  if (!to_assigned && f == kNone) return;
+  if (!to_assigned && f == kNone) return false;
   const std::uint32_t target = to_assigned ? assigned : g;
   const bool rest_stretches = fitter_.next_unassigned(record.assignment, target + 1) < sketch_.length();
   const std::size_t min_rest = fitter_.min_length(record.assignment, target + 1, sketch_.length());
-  if (min_rest > horizon) return;
+  if (min_rest > horizon) return false;
   const std::size_t end_limit = horizon - min_rest;  // the target ends at or (exactly, if fixed) here
-  auto suggest = [&](Action action) {
-    record.suggestion = action;
-    record.kind = SuggestionKind::optimistic;
-  };
 
   if (to_assigned) {
     const Span span = record.assignment[sketch_.of_element[assigned]];
     const std::size_t unassigned_before = assigned - j;
-    if (n < s + unassigned_before) return;
+    if (n < s + unassigned_before) return false;
     // m actions of the target already done: the longest proper prefix of
-    // its sequence that ends the plan, leaving every element before it at
-    // least one action.
+    // its sequence that ends the plan first, leaving every element before
+    // it at least one action.
     const std::size_t m_max = std::min<std::size_t>(span.length - 1, n - s - unassigned_before);
     for (std::size_t m = m_max + 1; m-- > 0;) {
       const std::size_t end = n - m + span.length;
       if (end > end_limit || (!rest_stretches && end != end_limit)) continue;
-      if (m == 0 || plan_.same(span.start, n - m, m)) {
-        suggest(plan_[span.start + m]);
-        return;
-      }
+      if ((m == 0 || plan_.same(span.start, n - m, m)) && take(plan_[span.start + m])) return true;
     }
-    return;
+    return false;
   }
 
   const std::size_t before = f - j;   // unassigned elements before the first instance
   const std::size_t gap = g - f - 1;  // unassigned elements between the instances
   const std::size_t q_low = s + before;
-  if (n < q_low + gap + 1) return;
+  if (n < q_low + gap + 1) return false;
   // The second instance starts at r = n - m, m = how much of it is done;
   // the first starts at q and is as long as possible, l = r - gap - q (less
   // if the horizon says so), and l must exceed m. Smallest r first, then
@@ -249,17 +362,30 @@ void SketchEvidence::optimistic_suggestion(const HypothesisRecord& record, std::
       q_high = r - gap - horizon_length;  // l is exactly horizon_length
     }
     if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
-    if (q_high < q_low) continue;
-    // The first q whose m actions are the ones the plan ends with.
-    std::size_t q = q_low;
-    if (m > 0) {
-      const std::size_t x = plan_.next_suffix_occurrence(m, q_low + m, q_high + m + 1);
-      if (x == PlanRepeatIndex::npos) continue;
-      q = x - m;
+    // The q whose m actions are the ones the plan ends with, first first.
+    for (std::size_t q = q_low; q <= q_high; ++q) {
+      if (m > 0) {
+        const std::size_t x = plan_.next_suffix_occurrence(m, q + m, q_high + m + 1);
+        if (x == PlanRepeatIndex::npos) break;
+        q = x - m;
+      }
+      if (take(plan_[q + m])) return true;
     }
-    suggest(plan_[q + m]);
-    return;
   }
+  return false;
+}
+
+std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record, std::size_t n,
+                                                  const std::vector<bool>& failed) const {
+  if (record.kind != SuggestionKind::optimistic) return std::nullopt;
+  std::optional<Action> found;
+  optimistic_guesses(record, n, [&](Action action) {
+    const auto a = static_cast<std::size_t>(action);
+    if (a < failed.size() && failed[a]) return false;
+    found = action;
+    return true;
+  });
+  return found;
 }
 
 void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
@@ -282,7 +408,11 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     record.kind = SuggestionKind::from_assignment;
     return;
   }
-  optimistic_suggestion(record, n);
+  optimistic_guesses(record, n, [&](Action action) {
+    record.suggestion = action;
+    record.kind = SuggestionKind::optimistic;
+    return true;
+  });
 }
 
 }  // namespace plots::detail

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "plots/agents/plan_repeats.h"
@@ -16,6 +17,18 @@
 #include "sketch_record.h"
 
 namespace plots::detail {
+
+// Where an unassigned element that lies in one of a hypothesis's gaps can
+// be: it starts at earliest_start at the soonest and ends by latest_stop.
+// Its start is fixed when every element before it in the gap is assigned
+// (it then starts exactly at earliest_start), its end when every element
+// after it is (it then ends exactly at latest_stop).
+struct GapInstance {
+  std::size_t earliest_start = 0;
+  std::size_t latest_stop = 0;
+  bool start_fixed = false;
+  bool end_fixed = false;
+};
 
 class SketchEvidence {
  public:
@@ -34,6 +47,12 @@ class SketchEvidence {
   // Fills the record's score C(M, t) and suggestion for plan length n.
   void evaluate(const HypothesisRecord& record, std::size_t n) const;
 
+  // When the record's optimistic suggestion already failed at this step:
+  // its next most optimistic guess whose action is not marked in `failed`
+  // (the guesses come in the order the suggestion was chosen from), or
+  // nullopt. Requires evaluate() at plan length n.
+  std::optional<Action> alternative(const HypothesisRecord& record, std::size_t n, const std::vector<bool>& failed) const;
+
  private:
   const Span& span_of(const HypothesisRecord& record, std::uint32_t element) const {
     return record.assignment[sketch_.of_element[element]];
@@ -42,8 +61,16 @@ class SketchEvidence {
   std::uint32_t first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const;
   bool has_unassigned(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
   bool assign(std::vector<Span>& assignment, std::uint32_t label, Span span) const;
-  bool check_gaps(const std::vector<Span>& assignment, const std::vector<Span>& before, std::vector<Gap>& gaps) const;
-  void optimistic_suggestion(const HypothesisRecord& record, std::size_t n) const;
+  bool settle_gaps(std::vector<Span>& assignment, const std::vector<Span>& before, std::vector<Gap>& gaps) const;
+  // Where `element` can lie, if it is in one of `gaps` (false if not).
+  bool locate_in_gap(const std::vector<Span>& assignment, const std::vector<Gap>& gaps, std::uint32_t element,
+                     GapInstance& instance) const;
+  std::uint32_t gap_repeat_subtask(const std::vector<Span>& assignment, std::uint32_t j) const;
+  // Optimistic guesses for step n, most optimistic first, offered to
+  // `take` until it accepts one; whether one was accepted.
+  using Take = std::function<bool(Action)>;
+  bool gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const;
+  bool optimistic_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const;
 
   const SketchLabels& sketch_;
   const PlanRepeatIndex& plan_;

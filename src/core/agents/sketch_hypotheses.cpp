@@ -363,6 +363,12 @@ std::optional<SketchSuggestion> SketchHypothesisTracker::best_suggestion(const s
     if (action < failed.size() && failed[action]) continue;
     return SketchSuggestion{*record.suggestion, record.kind, index};
   }
+  // Every hypothesis's suggestion has failed here: the optimistic ones'
+  // next guesses, in the same order, before guessing uniformly.
+  for (std::uint32_t index : st.active) {
+    const std::optional<Action> action = st.evidence.alternative(st.evaluate(index), st.plan.size(), failed);
+    if (action) return SketchSuggestion{*action, SuggestionKind::optimistic, index};
+  }
   return std::nullopt;
 }
 
@@ -412,7 +418,7 @@ const SketchTrackerStats& SketchHypothesisTracker::stats() const { return state_
 std::size_t SketchHypothesisTracker::hypothesis_bound(std::size_t horizon, std::size_t active_limit) {
   const std::size_t limit = active_limit == 0 ? kDefaultActiveHypotheses : active_limit;
   std::size_t per_length = 0;
-  for (std::size_t n = 1; n <= horizon; ++n) per_length += n / 2 + 1;
+  for (std::size_t n = 1; n <= horizon; ++n) per_length += 2 * (n / 2) + 1;
   return 1 + (limit + 1) * per_length;  // the empty hypothesis creates besides the N1
 }
 

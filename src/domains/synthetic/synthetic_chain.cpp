@@ -106,6 +106,17 @@ void register_synthetic_chains(Registry& registry) {
   sketched.sketch = {"b1", "b2", "b1", "b3", "b1", "b2", "b1", "b3", "b1", "b2"};
   add_chain(registry, "chain-sketch", "synthetic chain generated from a sketch of 10 elements over 3 repeating subtasks",
             sketched);
+  // Issue 16's shapes: three distinct subtasks between two instances of the
+  // first one, so their first instances lie in a gap of every hypothesis
+  // that assigns it; and the same after a unique element of unknown length.
+  ChainSpec gapped;
+  gapped.sketch = {"b1", "b2", "b3", "b4", "b1", "b2", "b3", "b4", "b1", "b2", "b3", "b4"};
+  add_chain(registry, "chain-sketch-gap",
+            "synthetic chain from the sketch (b1 b2 b3 b4) x 3: three subtasks between repeats of the first", gapped);
+  ChainSpec unique = gapped;
+  unique.sketch.insert(unique.sketch.begin(), "b0");
+  add_chain(registry, "chain-sketch-unique",
+            "synthetic chain from the sketch b0 (b1 b2 b3 b4) x 3: a unique subtask before the first repeat", unique);
 }
 
 }  // namespace registrars

@@ -245,6 +245,99 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   CHECK(std::count_if(hypotheses.begin(), hypotheses.end(), [](const SketchHypothesis& x) { return x.active; }) == 2);
 }
 
+TEST_CASE("A subtask whose first instance lies in a gap is assigned when it repeats (issue 16's reproducer)") {
+  // Sketch (a b c a b c), plan (01 23 45) x 2. Once a = 0 1 has repeated,
+  // b and c lie in a gap over [2, 6) that starts with b, so b's first
+  // instance starts at 2. When b's second instance (2 3 at positions 8..9)
+  // repeats it, b is assigned, and c, the gap's one element left, is
+  // implied: c = 4 5. Before the gap rule only a was ever assigned and no
+  // hypothesis said anything at the last two steps.
+  const std::vector<std::string> sketch = {"a", "b", "c", "a", "b", "c"};
+  const std::vector<Action> plan = {0, 1, 2, 3, 4, 5, 0, 1, 2, 3, 4, 5};
+  SketchHypothesisTracker tracker(sketch, plan.size(), 64);
+  for (std::size_t t = 0; t < 10; ++t) tracker.extend(plan[t]);
+  const std::optional<SketchHypothesis> truth = find(tracker.hypotheses(), {{"a", {0, 1}}, {"b", {2, 3}}, {"c", {4, 5}}});
+  REQUIRE(truth.has_value());
+  CHECK(truth->complete_elements == 5);  // a b c a b done; the second c starts at 10
+  CHECK(truth->in_progress_start == 10);
+  for (std::size_t t = 10; t < plan.size(); ++t) {
+    const std::optional<SketchSuggestion> best = tracker.best_suggestion({});
+    REQUIRE(best.has_value());
+    CHECK(best->action == plan[t]);
+    CHECK(best->kind == SuggestionKind::from_assignment);
+    tracker.extend(plan[t]);
+  }
+}
+
+TEST_CASE("A hypothesis expects its current subtask to repeat the instance in its gap") {
+  // At plan length 7 of the reproducer, [a = 0] has just seen a repeat: b
+  // is the current element, and its first instance starts at 1, right after
+  // the first a. The hypothesis assumes b repeats it: 1.
+  const SketchHypothesisTracker tracker = tracker_after({"a", "b", "c", "a", "b", "c"}, 12, {0, 1, 2, 3, 4, 5, 0});
+  const std::optional<SketchHypothesis> a_only = find(tracker.hypotheses(), {{"a", {0}}});
+  REQUIRE(a_only.has_value());
+  CHECK(a_only->suggestion == Action{1});
+  CHECK(a_only->suggestion_kind == SuggestionKind::optimistic);
+}
+
+TEST_CASE("The gap rule takes an earlier instance only where the hypothesis fixes its start or its end") {
+  constexpr Action x = 0, p = 1, q = 2, r = 3, t = 4;
+  SECTION("first in its gap: its start is fixed") {
+    // Sketch (a b v a b v), plan (x r t x r): [a = x] leaves b v in a gap
+    // over [1, 3), b first, so b starts at 1 and b = r repeats; v is
+    // implied.
+    const SketchHypothesisTracker tracker = tracker_after({"a", "b", "v", "a", "b", "v"}, 6, {x, r, t, x, r});
+    const std::optional<SketchHypothesis> child = find(tracker.hypotheses(), {{"a", {x}}, {"b", {r}}, {"v", {t}}});
+    REQUIRE(child.has_value());
+    CHECK(child->suggestion == t);
+    CHECK(child->suggestion_kind == SuggestionKind::from_assignment);
+  }
+  SECTION("last in its gap: its end is fixed") {
+    // Sketch (a u b a b), plan (x p q r x r): the gap u b over [1, 4) ends
+    // with b, so b ends at 4; b = r repeats, and u = p q is implied.
+    const SketchHypothesisTracker tracker = tracker_after({"a", "u", "b", "a", "b"}, 6, {x, p, q, r, x, r});
+    CHECK(find(tracker.hypotheses(), {{"a", {x}}, {"b", {r}}, {"u", {p, q}}}).has_value());
+  }
+  SECTION("between two open elements: anywhere, so no evidence") {
+    // Sketch (a u b v a b v), plan (x p q r t x r): b's first instance lies
+    // in the gap u b v over [1, 5) with u and v open on both sides. r does
+    // occur in that gap, but b could be put on any stretch there, so its
+    // match proves nothing and no hypothesis assigns b.
+    const SketchHypothesisTracker tracker = tracker_after({"a", "u", "b", "v", "a", "b", "v"}, 9, {x, p, q, r, t, x, r});
+    for (const SketchHypothesis& hypothesis : tracker.hypotheses()) CHECK(hypothesis.assignment.count("b") == 0);
+    CHECK(find(tracker.hypotheses(), {{"a", {x}}}).has_value());
+  }
+}
+
+TEST_CASE("With the gap rule the sketch agent comes within 5% of the oracle on (b1 b2 b3 b4) x 3 procedures") {
+  // Three subtasks lie between the first two instances of b1, so their
+  // first instances are in a gap of every hypothesis that assigns b1; before
+  // the gap rule they could be assigned only from their third instances
+  // (sketch needed 71% more episodes than the oracle here). Averaged over
+  // 100 procedures (their subtasks drawn by the chain's seed) x 10 learning
+  // seeds: a run's standard deviation is about 7 episodes, so each mean's
+  // standard error is about 0.22 and their difference's (paired by
+  // procedure, positively correlated) below 0.3, while 5% of the oracle's
+  // ~29.5 is 1.5, and the measured gap (about 0.7) leaves 2.5 standard
+  // errors on either side.
+  double sketch = 0, oracle = 0;
+  for (std::uint64_t procedure = 1; procedure <= 100; ++procedure) {
+    ChainSpec spec;
+    spec.seed = procedure;
+    for (int block = 0; block < 3; ++block) spec.sketch.insert(spec.sketch.end(), {"b1", "b2", "b3", "b4"});
+    const Demonstration demo = SyntheticChain(spec).record("chain-sketch-gap");
+    const EnvironmentFactory factory = [spec] { return std::make_unique<SyntheticChain>(spec); };
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      sketch += static_cast<double>(plots::testing::learn_with(factory, demo, "sketch", seed).episodes);
+      oracle += static_cast<double>(plots::testing::learn_with(factory, demo, "oracle", seed).episodes);
+    }
+  }
+  sketch /= 1000;
+  oracle /= 1000;
+  INFO("sketch " << sketch << ", oracle " << oracle);
+  CHECK(sketch <= 1.05 * oracle);
+}
+
 namespace {
 
 // Independent check that a hypothesis reproduces the plan: some split of
