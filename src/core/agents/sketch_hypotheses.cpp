@@ -7,7 +7,7 @@
 #include "plots/agents/sketch_hypotheses.h"
 
 #include <algorithm>
-#include <map>
+#include <limits>
 #include <unordered_map>
 
 #include "hash_mix.h"
