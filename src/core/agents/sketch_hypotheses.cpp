@@ -1,7 +1,7 @@
 // The hypothesis set of PLOTS-Sketch: the records, the beam (N1 active, the
 // rest frozen, unfrozen when no active one is consistent), merging of
-// duplicates and the undo log that makes a backtrack restore exactly the
-// tracker of the shorter plan. What a hypothesis may be instantiated from and
+// identical hypotheses and the undo log that makes a backtrack restore the
+// tracker of the shorter plan exactly. What a hypothesis may be instantiated from and
 // what it suggests are the evidence rules (sketch_evidence.cpp); how elements
 // cover the plan is alignment fitting (sketch_alignment.cpp).
 #include "plots/agents/sketch_hypotheses.h"
