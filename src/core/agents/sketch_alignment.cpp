@@ -1,0 +1,367 @@
+#include "sketch_alignment.h"
+
+#include <algorithm>
+#include <cassert>
+#include <map>
+
+namespace plots::detail {
+
+SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
+  std::map<std::string, std::uint32_t> ids;
+  for (const std::string& label : sketch) {
+    auto [it, fresh] = ids.try_emplace(label, static_cast<std::uint32_t>(names.size()));
+    if (fresh) names.push_back(label);
+    of_element.push_back(it->second);
+  }
+  occurrences.assign(names.size(), {});
+  for (std::uint32_t i = 0; i < length(); ++i) occurrences[of_element[i]].push_back(i);
+  next_occurrence.assign(of_element.size(), length());
+  previous_occurrence.assign(of_element.size(), kNone);
+  std::vector<std::uint32_t> last_seen(names.size(), kNone);
+  for (std::uint32_t i = length(); i-- > 0;) {
+    if (last_seen[of_element[i]] != kNone) {
+      next_occurrence[i] = last_seen[of_element[i]];
+      previous_occurrence[last_seen[of_element[i]]] = i;
+    }
+    last_seen[of_element[i]] = i;
+  }
+}
+
+std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const {
+  if (from >= to) return 0;
+  const std::vector<std::uint32_t>& elements = occurrences[label];
+  return static_cast<std::size_t>(std::lower_bound(elements.begin(), elements.end(), to) -
+                                  std::lower_bound(elements.begin(), elements.end(), from));
+}
+
+std::uint32_t SketchLabels::next_of(std::uint32_t label, std::uint32_t from) const {
+  const std::vector<std::uint32_t>& elements = occurrences[label];
+  auto it = std::lower_bound(elements.begin(), elements.end(), from);
+  return it == elements.end() ? length() : *it;
+}
+
+namespace {
+// Stretches of elements up to this long are summed or searched directly;
+// longer ones through the label occurrence lists.
+constexpr std::uint32_t kDirectElements = 16;
+}  // namespace
+
+AlignmentFitter::AlignmentFitter(const SketchLabels& sketch, const PlanRepeatIndex& plan,
+                                 const std::vector<std::uint64_t>& position_stamp, std::size_t horizon)
+    : sketch_(sketch), plan_(plan), position_stamp_(position_stamp), horizon_(horizon) {}
+
+std::size_t AlignmentFitter::min_length(const std::vector<Span>& assignment, std::uint32_t from,
+                                        std::uint32_t to) const {
+  if (from >= to) return 0;
+  if (to - from <= kDirectElements) {
+    std::size_t total = 0;
+    for (std::uint32_t i = from; i < to; ++i) {
+      const Span& span = span_of(assignment, i);
+      total += span.assigned() ? span.length : 1;
+    }
+    return total;
+  }
+  std::size_t total = to - from;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) total += (assignment[label].length - 1) * sketch_.count(label, from, to);
+  }
+  return total;
+}
+
+std::size_t AlignmentFitter::assigned_length(const std::vector<Span>& assignment, std::uint32_t from,
+                                             std::uint32_t to) const {
+  if (from >= to) return 0;
+  std::size_t total = 0;
+  if (to - from <= kDirectElements) {
+    for (std::uint32_t i = from; i < to; ++i) total += span_of(assignment, i).length;
+    return total;
+  }
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) total += assignment[label].length * sketch_.count(label, from, to);
+  }
+  return total;
+}
+
+std::uint32_t AlignmentFitter::next_assigned(const std::vector<Span>& assignment, std::uint32_t from) const {
+  const std::uint32_t length = sketch_.length();
+  for (std::uint32_t i = from; i < length && i < from + kDirectElements; ++i) {
+    if (span_of(assignment, i).assigned()) return i;
+  }
+  if (from + kDirectElements >= length) return length;
+  std::uint32_t first = length;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) first = std::min(first, sketch_.next_of(label, from));
+  }
+  return first;
+}
+
+std::uint32_t AlignmentFitter::next_unassigned(const std::vector<Span>& assignment, std::uint32_t from) const {
+  const std::uint32_t length = sketch_.length();
+  for (std::uint32_t i = from; i < length && i < from + kDirectElements; ++i) {
+    if (!span_of(assignment, i).assigned()) return i;
+  }
+  if (from + kDirectElements >= length) return length;
+  std::uint32_t first = length;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (!assignment[label].assigned()) first = std::min(first, sketch_.next_of(label, from));
+  }
+  return first;
+}
+
+Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                             std::size_t x0, std::size_t x1) const {
+  Tiling result;
+  if (x1 < x0) return result;
+  const std::size_t length = x1 - x0;
+  std::size_t unassigned = 0;
+  std::size_t fixed = 0;
+  std::uint32_t free_element = kNone;
+  for (std::uint32_t i = from; i < to; ++i) {
+    const Span& span = assignment[sketch_.of_element[i]];
+    if (span.assigned()) {
+      fixed += span.length;
+    } else {
+      ++unassigned;
+      free_element = i;
+    }
+  }
+  if (unassigned == 0) {
+    if (length != fixed) return result;
+    std::size_t position = x0;
+    for (std::uint32_t i = from; i < to; ++i) {
+      const Span& span = assignment[sketch_.of_element[i]];
+      if (!plan_.same(span.start, position, span.length)) return result;
+      position += span.length;
+    }
+    result.feasible = true;
+    return result;
+  }
+  if (unassigned == 1) {
+    // Every position is forced: assigned elements before the free one
+    // line up from the left end, those after it from the right end.
+    if (length < fixed + 1) return result;
+    std::size_t left = x0;
+    for (std::uint32_t i = from; i < free_element; ++i) {
+      const Span& span = assignment[sketch_.of_element[i]];
+      if (!plan_.same(span.start, left, span.length)) return result;
+      left += span.length;
+    }
+    std::size_t right = x1;
+    for (std::uint32_t i = to; i-- > free_element + 1;) {
+      const Span& span = assignment[sketch_.of_element[i]];
+      right -= span.length;
+      if (!plan_.same(span.start, right, span.length)) return result;
+    }
+    result.feasible = true;
+    result.free_element = free_element;
+    result.free_span = Span{static_cast<std::uint32_t>(left), static_cast<std::uint32_t>(right - left)};
+    return result;
+  }
+  if (fixed == 0) {
+    result.feasible = length >= unassigned;
+    return result;
+  }
+  // Several unassigned elements between assigned ones. An unassigned
+  // element takes any non-empty stretch, so after one the reachable ends are
+  // every position past the earliest, and only the earliest end of each run
+  // of assigned elements in between matters: its first occurrence after the
+  // previous unassigned element's earliest end. The assigned elements before
+  // the first unassigned one are pinned to x0, those after the last one to
+  // x1.
+  std::uint32_t i = from;
+  std::size_t low = x0;  // the earliest start of the current unassigned element
+  for (; span_of(assignment, i).assigned(); ++i) {
+    const Span& span = span_of(assignment, i);
+    if (low + span.length > x1 || !plan_.same(span.start, low, span.length)) return result;
+    low += span.length;
+  }
+  while (true) {
+    const std::uint32_t run = i + 1;  // element i is unassigned and can start at `low`
+    if (run == to) {
+      result.feasible = low + 1 <= x1;
+      return result;
+    }
+    if (!span_of(assignment, run).assigned()) {
+      ++low;
+      ++i;
+      continue;
+    }
+    const std::uint32_t run_end = next_unassigned(assignment, run);
+    const std::size_t run_length = min_length(assignment, run, std::min(run_end, to));
+    if (run_end >= to) {
+      result.feasible = x1 >= low + 1 + run_length && run_matches_at(assignment, run, to, x1 - run_length);
+      return result;
+    }
+    const std::size_t y = first_run_occurrence(assignment, run, run_end, low + 1, x1);
+    if (y == PlanRepeatIndex::npos) return result;
+    low = y + run_length;
+    i = run_end;
+  }
+}
+
+bool AlignmentFitter::walk_assigned(const std::vector<Span>& assignment, std::uint32_t& element, std::size_t& start,
+                                    std::size_t n) const {
+  std::uint32_t j = element;
+  std::size_t s = start;
+  while (j < sketch_.length()) {
+    const Span& span = assignment[sketch_.of_element[j]];
+    if (!span.assigned()) break;
+    if (s + span.length <= n) {
+      if (!plan_.same(span.start, s, span.length)) return false;
+      s += span.length;
+      ++j;
+      continue;
+    }
+    const std::size_t progress = n - s;
+    if (progress > 0 && !plan_.same(span.start, s, progress)) return false;
+    break;
+  }
+  if (j == sketch_.length() && s != n) return false;  // the sketch is used up but the plan goes on
+  element = j;
+  start = s;
+  return true;
+}
+
+bool AlignmentFitter::run_matches_at(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                                     std::size_t y) const {
+  for (std::uint32_t i = from; i < to; ++i) {
+    const Span& span = span_of(assignment, i);
+    if (!plan_.same(span.start, y, span.length)) return false;
+    y += span.length;
+  }
+  return true;
+}
+
+bool AlignmentFitter::run_prefix_ends_plan(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                                           std::size_t m) const {
+  std::size_t position = plan_.size() - m;
+  for (std::uint32_t i = from; i < to && m > 0; ++i) {
+    const Span& span = span_of(assignment, i);
+    const std::size_t part = std::min<std::size_t>(span.length, m);
+    if (!plan_.same(span.start, position, part)) return false;
+    position += part;
+    m -= part;
+  }
+  return true;
+}
+
+std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assignment, std::uint32_t from,
+                                                  std::uint32_t to, std::size_t y, std::size_t limit) const {
+  const std::size_t run_length = min_length(assignment, from, to);
+  const Span& first = span_of(assignment, from);
+  while (y + run_length <= limit) {
+    y = plan_.next_occurrence(first.start, first.length, y);
+    if (y == PlanRepeatIndex::npos || y + run_length > limit) return PlanRepeatIndex::npos;
+    if (run_matches_at(assignment, from + 1, to, y + first.length)) return y;
+    ++y;
+  }
+  return PlanRepeatIndex::npos;
+}
+
+// The search behind fits_horizon. Call E(i) the positions x <= n such that
+// elements [j, i) can exactly cover the plan's [s, x); the rest of the sketch
+// fits if some element i can be in progress at n from some x in E(i) with
+// the elements after it at their minimum length, or E(L) holds n. Since
+// unassigned elements take any non-empty stretch, after an unassigned
+// element u E is every position past low(u) = min E(u), and after a run of
+// assigned elements it is where that run's sequence occurs from there on.
+// The earliest completion T(i) = low(i) + min_length([i, L)) never
+// decreases along the sketch, so the unassigned elements that can be
+// reached with T <= H come first, and of those the last one, u*, is the one
+// best placed to be in progress at n (the fewest actions after it). An
+// element of an assigned run before u* being in progress at n would put u*
+// in progress too, so only three cases remain, all about u* and the run R
+// right after it: u* is in progress; an element of R is (the plan's last m
+// actions begin R, the largest m is the best); or R is the sketch's tail
+// and ends exactly at n.
+bool AlignmentFitter::fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                                   std::size_t n, HorizonWalk& walk) const {
+  assert(n == plan_.size());
+  const std::uint32_t j = element;
+  const std::size_t s = start;
+  const std::uint32_t length = sketch_.length();
+  if (j == length) return s == n;
+  const Span& current = span_of(assignment, j);
+  const std::size_t after_current = min_length(assignment, j + 1, length);
+  if (current.assigned()) {
+    // Its alignment is pinned: it must run past the plan's end.
+    if (s + current.length <= n) return false;
+    if (s < n && !plan_.same(current.start, s, n - s)) return false;
+    return s + current.length + after_current <= horizon_;
+  }
+  if (std::max(n, s + 1) + after_current <= horizon_) return true;  // the common case: j is still in progress
+  if (s + 1 + after_current > horizon_) return false;              // T(j) > H: nothing after j fits either
+
+  advance(assignment, j, s, n, walk);
+  const std::uint32_t u = walk.element;
+  const std::size_t low = walk.low;
+  if (n + min_length(assignment, u + 1, length) <= horizon_) return true;  // u* in progress at n
+  const std::uint32_t run_end = next_unassigned(assignment, u + 1);
+  const std::size_t run_length = min_length(assignment, u + 1, run_end);  // all assigned: their exact length
+  const std::size_t after_run = min_length(assignment, run_end, length);
+  if (run_length > 0 && n > low) {
+    // An element of R in progress: R starts at n - m, after u*'s earliest
+    // end, and ends by the horizon less what follows it.
+    const std::size_t m_max = std::min(run_length - 1, n - low - 1);
+    const std::size_t m_min = n + run_length + after_run > horizon_ ? n + run_length + after_run - horizon_ : 0;
+    for (std::size_t m = m_max + 1; m-- > m_min;) {
+      if (m == 0 || run_prefix_ends_plan(assignment, u + 1, run_end, m)) return true;
+    }
+  }
+  // R is the tail and ends exactly at n.
+  return run_end == length && n >= low + 1 + run_length && run_matches_at(assignment, u + 1, run_end, n - run_length);
+}
+
+void AlignmentFitter::advance(const std::vector<Span>& assignment, std::uint32_t anchor, std::size_t start,
+                              std::size_t n, HorizonWalk& walk) const {
+  const std::uint32_t length = sketch_.length();
+  const bool resumable = walk.anchor_element == anchor && walk.anchor_start == start && walk.computed_at <= n &&
+                         (walk.computed_at == 0 || position_stamp_[walk.computed_at - 1] == walk.stamp);
+  if (!resumable) {
+    walk = HorizonWalk{};
+    walk.anchor_element = anchor;
+    walk.anchor_start = static_cast<std::uint32_t>(start);
+    walk.element = anchor;
+    walk.low = static_cast<std::uint32_t>(start);
+    walk.scan = walk.low + 1;
+  }
+  while (!walk.blocked) {
+    const std::uint32_t u = walk.element;
+    const std::uint32_t run = next_assigned(assignment, u + 1);
+    if (run > u + 1) {
+      // Unassigned elements u+1 .. run-1: each can start one action after
+      // the previous one, as long as that is within the plan. T stays the
+      // same along them.
+      const std::size_t reach = std::min<std::size_t>(run - 1 - u, n - walk.low);
+      walk.element += static_cast<std::uint32_t>(reach);
+      walk.low += static_cast<std::uint32_t>(reach);
+      if (walk.element < run - 1) break;
+      walk.scan = walk.low + 1;
+    }
+    if (run >= length) break;  // walk.element is the last unassigned element
+    const std::uint32_t run_end = next_unassigned(assignment, run);
+    if (run_end >= length) break;  // the run is the tail: fits_horizon checks it against n itself
+    // The earliest occurrence of the run starting after walk.low.
+    const std::size_t run_length = min_length(assignment, run, run_end);
+    const std::size_t y = first_run_occurrence(assignment, run, run_end, walk.scan, n);
+    if (y == PlanRepeatIndex::npos) {
+      // None ends within the plan: it can only start where it would end
+      // past n.
+      if (n + 1 > run_length) walk.scan = std::max<std::uint32_t>(walk.scan, static_cast<std::uint32_t>(n + 1 - run_length));
+      break;
+    }
+    walk.scan = static_cast<std::uint32_t>(y);
+    const std::size_t low = y + run_length;
+    if (low + min_length(assignment, run_end, length) > horizon_) {
+      walk.blocked = true;  // T of the next unassigned element exceeds H, and T never decreases
+      break;
+    }
+    walk.element = run_end;
+    walk.low = static_cast<std::uint32_t>(low);
+    walk.scan = walk.low + 1;
+  }
+  walk.computed_at = static_cast<std::uint32_t>(n);
+  walk.stamp = n > 0 ? position_stamp_[n - 1] : 0;
+}
+
+}  // namespace plots::detail
