@@ -4,9 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/demonstration_json.h"
-#include "core/json_fields.h"
-#include "message_number.h"
+#include "detail/demonstration_json.h"
+#include "detail/json_fields.h"
+#include "detail/message_number.h"
+#include "detail/sha256.h"
 #include "plots/data_files.h"
 
 namespace plots {
@@ -67,6 +68,7 @@ ContinuousDemonstration parse_continuous_demonstration(const std::string& json_t
 
   ContinuousDemonstration demo;
   demo.source = source;
+  demo.content_sha256 = detail::sha256_hex(json_text);
   demo.environment = detail::expect_string(detail::require(document, "environment", source), source, "environment");
   demo.tolerance = detail::expect_number(detail::require(document, "tolerance", source), source, "tolerance");
   check_tolerance(demo.tolerance, detail::at(source, "tolerance"));
@@ -74,14 +76,8 @@ ContinuousDemonstration parse_continuous_demonstration(const std::string& json_t
   const nlohmann::json& observations = detail::require(document, "observations", source);
   detail::expect_array(observations, source, "observations");
   for (std::size_t t = 0; t < observations.size(); ++t) {
-    const std::string field = detail::indexed("observations", t);
+    const std::string field = detail::check_observation_row(observations, t, source);
     const nlohmann::json& row = observations[t];
-    detail::expect_array(row, source, field);
-    if (row.empty()) throw InputError(detail::at(source, field) + " is an empty observation");
-    if (t > 0 && row.size() != observations[0].size()) {
-      throw InputError(detail::at(source, field) + " has " + std::to_string(row.size()) +
-                       " values but observations[0] has " + std::to_string(observations[0].size()));
-    }
     ContinuousObservation observation(static_cast<Eigen::Index>(row.size()));
     for (std::size_t i = 0; i < row.size(); ++i) {
       const std::string cell = detail::indexed(field, i);
@@ -105,29 +101,22 @@ std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo
   text += "  \"environment\": " + nlohmann::json(demo.environment).dump() + ",\n";
   text += "  \"tolerance\": " + json_number(demo.tolerance) + ",\n";
   text += detail::sketch_annotation_lines(demo.structure);
-  text += "  \"observations\": [\n";
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    text += "    " + json_vector(demo.observations[t]);
-    text += (t + 1 < demo.observations.size()) ? ",\n" : "\n";
-  }
-  text += "  ]\n}\n";
-  return text;
+  text += detail::observation_lines(demo.observations, json_vector);
+  return text + "}\n";
 }
 
 void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path) {
   demo.validate();  // never write a file that would be refused on reading
-  detail::write_file_atomically(path, continuous_demonstration_to_json(demo));
+  write_text_file_atomically(path, continuous_demonstration_to_json(demo));
+}
+
+std::string continuous_demonstration_sha256(const ContinuousDemonstration& demo) {
+  return demo.content_sha256.empty() ? detail::sha256_hex(continuous_demonstration_to_json(demo)) : demo.content_sha256;
 }
 
 void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& environment) {
   const std::size_t dimension = environment.observation_dimension();
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    if (static_cast<std::size_t>(demo.observations[t].size()) != dimension) {
-      throw InputError(detail::at(demo.source, detail::indexed("observations", t)) + " has " +
-                       std::to_string(demo.observations[t].size()) + " values but environment '" + demo.environment +
-                       "' observes " + std::to_string(dimension));
-    }
-  }
+  detail::check_observation_sizes(demo.observations, dimension, demo.source, demo.environment);
   const ContinuousObservation initial = environment.reset();
   if (static_cast<std::size_t>(initial.size()) != dimension) {
     throw EnvironmentContractError("environment '" + demo.environment + "': reset() returned " +
@@ -154,6 +143,16 @@ ContinuousDemonstration record_continuous_demonstration(const std::string& envir
   demo.structure = std::move(structure);
   demo.validate();
   return demo;
+}
+
+ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
+                                                        ContinuousEnvironment& environment,
+                                                        const std::vector<ContinuousExpertBlock>& blocks,
+                                                        double tolerance) {
+  SketchAnnotation structure;
+  const std::vector<ContinuousAction> plan =
+      concatenate_blocks(blocks, structure, "recording '" + environment_name + "'");
+  return record_continuous_demonstration(environment_name, environment, plan, tolerance, std::move(structure));
 }
 
 }  // namespace plots

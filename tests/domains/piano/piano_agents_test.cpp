@@ -16,7 +16,7 @@ namespace {
 // A registered agent's refinement policy if it is one of the tabular
 // baselines, nothing if it is not.
 std::optional<KeyRefinement> tabular_refinement(const std::string& agent) {
-  const auto made = Registry::builtin().agent(agent).make({});
+  const auto made = Registry::builtin().agent(agent).make_default();
   if (const auto* tabular = dynamic_cast<const TabularAgent*>(made.get())) return tabular->refinement();
   return std::nullopt;
 }
