@@ -122,7 +122,8 @@ std::vector<float> sample_curve(const std::vector<std::uint32_t>& matched_per_ep
 std::vector<std::string> paper_environments(const Registry& registry);
 // Every discrete environment: the paper's rows first, then the rest by name.
 std::vector<std::string> all_environments(const Registry& registry);
-// Every discrete agent: the paper's columns first, then the rest by name.
+// Every discrete agent benchmarked by default: the paper's columns first,
+// then the rest by name.
 std::vector<std::string> benchmark_agents(const Registry& registry);
 // A comma-separated list of specs, where commas inside a spec's parentheses
 // belong to the spec: "chain(horizon=9,actions=3),gem". Throws InputError

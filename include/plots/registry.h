@@ -101,6 +101,10 @@ struct BasicAgentEntry {
   // The agent's column in the paper's Table 1 (1 = the first), if any: the
   // order benchmarks list agents in.
   std::optional<int> table1_column;
+  // Whether a benchmark given no agent list runs it. False for agents that
+  // are variants of ours beside the paper's table or too slow for the
+  // default run; they run when named.
+  bool benchmarked_by_default = true;
 
   // The agent with every parameter at its default. (Calling `make` with an
   // empty Parameters fails for an agent that declares some.)

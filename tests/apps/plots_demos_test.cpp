@@ -28,8 +28,10 @@ TEST_CASE("plots-demos --write regenerates a demo and warns about expert steps t
   CHECK(written.exit_code == 0);
   CHECK(plots::read_text_file(directory + "/piano.json") ==
         plots::read_text_file(std::string(PLOTS_SOURCE_DIR) + "/data/demos/piano.json"));
-  // Piano's expert step 39 leaves what is heard unchanged; no chain step does.
-  CHECK_THAT(written.output, Contains("warning: " + directory + "/piano.json: expert step 39 leaves the observation "
+  // Piano's expert waits (a silent rest move at the start and before every
+  // figure) leave what is heard unchanged; no chain step does.
+  CHECK_THAT(written.output, Contains("warning: " + directory +
+                                      "/piano.json: expert steps 0, 1, 9, 17, 25, 33, 41, 49, 57 leave the observation "
                                       "unchanged"));
   CHECK_THAT(written.output, !Contains("chain.json: expert step"));
 

@@ -262,7 +262,10 @@ std::vector<std::string> all_environments(const Registry& registry) {
 }
 
 std::vector<std::string> benchmark_agents(const Registry& registry) {
-  std::vector<std::string> names = registry.agent_names();
+  std::vector<std::string> names;
+  for (const std::string& name : registry.agent_names()) {
+    if (registry.agent(name).benchmarked_by_default) names.push_back(name);
+  }
   auto column = [&](const std::string& name) {
     return registry.agent(name).table1_column.value_or(std::numeric_limits<int>::max());
   };

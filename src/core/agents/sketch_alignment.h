@@ -1,0 +1,176 @@
+// Private to PLOTS-Sketch (src/core/agents/): alignment fitting. Given a
+// partial assignment M (label -> a span of the plan), how can a run of sketch
+// elements cover a stretch of the plan, and can the rest of the sketch still
+// follow the plan without overflowing the horizon? The hypothesis set
+// (sketch_hypotheses.cpp) and the evidence rules (sketch_evidence.cpp) ask
+// these questions; neither the answers nor the caches behind them depend on
+// anything but the sketch, the plan and the assignment.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "plots/agents/plan_repeats.h"
+
+namespace plots::detail {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// M(b) for one label: a stretch of the plan that showed the label's actions.
+// The plan below a hypothesis's creation point never changes while the
+// hypothesis lives (backtracking below it removes the hypothesis), so a span
+// is a safe, compact stand-in for the action sequence.
+struct Span {
+  std::uint32_t start = 0;
+  std::uint32_t length = 0;  // 0: the label is unassigned
+  bool assigned() const { return length > 0; }
+};
+
+// Sketch elements [first, end) that exactly cover plan positions
+// [start, stop) in a way the hypothesis leaves open: at least one of them
+// has an unassigned label. Kept so that assigning one of their labels later
+// can be checked against this earlier stretch.
+struct Gap {
+  std::uint32_t first = 0;
+  std::uint32_t end = 0;
+  std::uint32_t start = 0;
+  std::uint32_t stop = 0;
+};
+
+// How a run of sketch elements can cover a stretch of the plan.
+struct Tiling {
+  bool feasible = false;
+  // When exactly one element of the run is unassigned, its position is
+  // forced: that element and its span.
+  std::uint32_t free_element = kNone;
+  Span free_span;
+};
+
+// The demo's sketch with its labels numbered in order of first occurrence,
+// and where each label occurs, so that sums and searches over a stretch of
+// elements cost O(|B| log L) instead of O(L).
+struct SketchLabels {
+  explicit SketchLabels(const std::vector<std::string>& sketch);
+
+  std::uint32_t length() const { return static_cast<std::uint32_t>(of_element.size()); }
+  // How many elements of [from, to) carry `label`.
+  std::size_t count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const;
+  // The first element at or after `from` that carries `label`, or length().
+  std::uint32_t next_of(std::uint32_t label, std::uint32_t from) const;
+
+  std::vector<std::string> names;                       // by label id
+  std::vector<std::uint32_t> of_element;                // of_element[i]: label id of sketch element i
+  std::vector<std::uint32_t> next_occurrence;           // by element: next element with the same label, or length()
+  std::vector<std::uint32_t> previous_occurrence;       // by element: previous element with the same label, or kNone
+  std::vector<std::vector<std::uint32_t>> occurrences;  // by label: its elements, ascending
+};
+
+// Where the horizon check's walk (AlignmentFitter::fits_horizon) stands for
+// one hypothesis: sketch element `element` is unassigned and can start at
+// `low` at the earliest, with the plan as it was at length `computed_at`
+// (whose last position had stamp `stamp`). The walk only moves forward as
+// the plan grows, so keeping it makes the check cost, over a hypothesis's
+// life, about one pass over its open stretch. A cache only: a walk that
+// does not match the hypothesis's anchor or the plan is started afresh, and
+// the answer never depends on it.
+struct HorizonWalk {
+  std::uint32_t anchor_element = kNone;  // the alignment the walk started from
+  std::uint32_t anchor_start = 0;
+  std::uint32_t element = 0;
+  std::uint32_t low = 0;
+  // The assigned run after `element` starts at no position in
+  // [low + 1, scan) (of those it could, by the plan then).
+  std::uint32_t scan = 0;
+  // The run was found, but the sketch after it cannot fit the horizon
+  // from there: `element` is the last that can be in progress.
+  bool blocked = false;
+  std::uint32_t computed_at = 0;
+  std::uint64_t stamp = 0;
+
+  bool operator==(const HorizonWalk& other) const {
+    return anchor_element == other.anchor_element && anchor_start == other.anchor_start && element == other.element &&
+           low == other.low && scan == other.scan && blocked == other.blocked && computed_at == other.computed_at &&
+           stamp == other.stamp;
+  }
+  bool operator!=(const HorizonWalk& other) const { return !(*this == other); }
+};
+
+class AlignmentFitter {
+ public:
+  // `position_stamp[x]` is a number unique to the extension that wrote
+  // plan[x], so a backtrack followed by other actions gives new stamps.
+  // All three are held by reference and must outlive the fitter.
+  AlignmentFitter(const SketchLabels& sketch, const PlanRepeatIndex& plan,
+                  const std::vector<std::uint64_t>& position_stamp, std::size_t horizon);
+
+  std::size_t horizon() const { return horizon_; }
+
+  // Minimum number of actions elements [from, to) need: their assigned
+  // length, or 1 for an unassigned one (every element is non-empty).
+  std::size_t min_length(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
+  // The assigned actions of elements [from, to) (0 for an unassigned one).
+  std::size_t assigned_length(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
+  // The first element at or after `from` whose label is (un)assigned, or
+  // the sketch's length.
+  std::uint32_t next_assigned(const std::vector<Span>& assignment, std::uint32_t from) const;
+  std::uint32_t next_unassigned(const std::vector<Span>& assignment, std::uint32_t from) const;
+
+  // How elements [from, to) can exactly cover plan positions [x0, x1):
+  // assigned elements must equal their sequence where they fall, unassigned
+  // ones take any non-empty stretch. Only the main subtask's own instances
+  // bind an unassigned label; other repeats of unassigned labels are not
+  // cross-checked (one subtask at a time).
+  Tiling tile(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to, std::size_t x0,
+              std::size_t x1) const;
+
+  // Walks an alignment (element, start) forward through the assigned
+  // elements the plan [start, n) completes, checking each against the plan.
+  // Returns false if the plan contradicts the assignment there (a completed
+  // element differs from its sequence, the element in progress is not a
+  // prefix of its sequence, or the sketch is used up before the plan).
+  bool walk_assigned(const std::vector<Span>& assignment, std::uint32_t& element, std::size_t& start,
+                     std::size_t n) const;
+
+  // Whether the rest of the sketch, from element `element` starting at
+  // `start`, can still follow the actions [start, n) already matched without
+  // overflowing the horizon: assigned elements must equal their sequence
+  // where they fall (the last one begun may be cut off by the plan's end),
+  // unassigned ones take any non-empty stretch, and what remains must fit in
+  // the actions left. Ending short of the horizon is not held against a
+  // hypothesis: demos' sketches can be loose (CPR's last "breaths" has two
+  // more actions than the others), and a hypothesis only steers
+  // exploration; once its sketch is used up, the next plan element drops it.
+  // `walk` is the hypothesis's cache (see HorizonWalk). n is the plan's
+  // length.
+  bool fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start, std::size_t n,
+                    HorizonWalk& walk) const;
+
+ private:
+  const Span& span_of(const std::vector<Span>& assignment, std::uint32_t element) const {
+    return assignment[sketch_.of_element[element]];
+  }
+  // Brings `walk` up to plan length n (see fits_horizon).
+  void advance(const std::vector<Span>& assignment, std::uint32_t anchor, std::size_t start, std::size_t n,
+               HorizonWalk& walk) const;
+  // Whether the assigned elements [from, to) follow each other from plan
+  // position y on (y + their length <= n).
+  bool run_matches_at(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to, std::size_t y) const;
+  // The smallest y' >= y at which the assigned elements [from, to) follow
+  // each other, ending by `limit` (y' + their length <= limit), or npos.
+  std::size_t first_run_occurrence(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                                   std::size_t y, std::size_t limit) const;
+  // Whether the plan's last m actions are the first m actions of the
+  // assigned elements [from, to) (m <= their length).
+  bool run_prefix_ends_plan(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to,
+                            std::size_t m) const;
+
+  const SketchLabels& sketch_;
+  const PlanRepeatIndex& plan_;
+  const std::vector<std::uint64_t>& position_stamp_;
+  std::size_t horizon_;
+};
+
+}  // namespace plots::detail
