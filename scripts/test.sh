@@ -1,13 +1,8 @@
 #!/usr/bin/env bash
-# Quick start, step 2: build and run the whole test suite through ctest, then
-# build the Python package into .venv and run its tests with pytest.
+# Quick start, step 2: build and run the whole test suite through ctest
+# (and, in the delimited block below, the Python package's with pytest).
 #   scripts/test.sh              Release build in build/, then the Python package
 #   scripts/test.sh --sanitize   AddressSanitizer + UBSan build in build-sanitize/
-#                                (C++ only: an instrumented library cannot be
-#                                loaded into the distribution's uninstrumented
-#                                python3 without preloading the sanitizer
-#                                runtime, whose leak report would then be
-#                                CPython's own allocations)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,12 +22,28 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/d
 cmake --build "$build_dir" --parallel "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
 
+# --- Python package (issue 13) ---------------------------------------------
+# Not under --sanitize: an instrumented library cannot be loaded into the
+# distribution's uninstrumented python3 without preloading the sanitizer
+# runtime, whose leak report would then be CPython's own allocations.
 if [ "${1:-}" != "--sanitize" ]; then
-  # The package as users install it (pyproject.toml), with the build tools
-  # setup.sh put in .venv; its build tree build/python-* is kept between runs.
-  .venv/bin/python -m pip install --quiet --disable-pip-version-check --no-build-isolation .
-  # The pytest script, not `python -m pytest`, which would put the working
-  # directory on sys.path; `import plots` must be the installed package. The
-  # tests compare it with the tools of $build_dir.
-  PLOTS_BUILD_DIR="$(cd "$build_dir" && pwd)" .venv/bin/pytest -q python/tests
+  bash scripts/setup_python.sh
+  # One wheel, as `pip install .` builds it (pyproject.toml), with the build
+  # tools setup_python.sh put in .venv; its build tree build/python-* is kept
+  # between runs. Installed into .venv, and into .venv-sb3 (gymnasium 0.29
+  # and Stable-Baselines3) when `scripts/setup_python.sh --with-sb3` made it.
+  rm -rf build/wheels
+  .venv/bin/python -m pip wheel --quiet --disable-pip-version-check --no-build-isolation --no-deps \
+    --wheel-dir build/wheels .
+  for venv in .venv .venv-sb3; do
+    [ -x "$venv/bin/python" ] || continue
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall \
+      build/wheels/plots-*.whl
+    # The pytest script, not `python -m pytest`, which would put the working
+    # directory on sys.path: `import plots` must be the installed package.
+    # The tests compare it with the tools of $build_dir.
+    echo "+ $venv/bin/pytest python/tests"
+    PLOTS_BUILD_DIR="$(cd "$build_dir" && pwd)" "$venv/bin/pytest" -q python/tests
+  done
 fi
+# --- end Python package -----------------------------------------------------
