@@ -58,10 +58,12 @@ if $with_sb3; then
   if ! dpkg-query -W -f='${Status}' python3-torch 2>/dev/null | grep -q "install ok installed"; then
     sudo_cmd=()
     if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-    echo "setup_python: installing python3-torch"
+    # About 140 MB to download, 590 MB installed (174 packages).
+    echo "setup_python: installing python3-torch and python3-pandas (dpkg's output is in build/apt-torch.log)"
+    mkdir -p build
     "${sudo_cmd[@]}" apt-get update -qq
     DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
-      python3-torch python3-pandas
+      python3-torch python3-pandas >build/apt-torch.log
   fi
   make_venv .venv-sb3 --system-site-packages --modules nanobind scikit_build_core gymnasium pytest torch \
     -- nanobind scikit-build-core 'gymnasium==0.29.1' pytest
