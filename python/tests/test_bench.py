@@ -53,8 +53,8 @@ def test_any_executor_gives_the_engines_rows(make_executor):
 
 
 def test_a_dask_cluster_with_worker_processes_gives_the_same_rows():
-    distributed = pytest.importorskip("distributed", reason="dask's distributed is not installed (scripts/setup.sh "
-                                                            "--python-extras installs it)")
+    distributed = pytest.importorskip("distributed", reason="dask's distributed is not installed here "
+                                                            "(scripts/setup_python.sh installs it into .venv)")
     alone = plots.bench(ENVIRONMENTS, AGENTS, seeds=2, max_episodes=5000)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
