@@ -11,7 +11,7 @@ import threading
 import pytest
 
 import plots
-from conftest import CORRIDOR_BLOCKS, Corridor
+from conftest import CORRIDOR_BLOCKS, RIGHT, Corridor
 
 
 @pytest.mark.parametrize("environment,agent,seed", [
@@ -59,9 +59,36 @@ def corridor_demo():
     return plots.record_demonstration(Corridor, blocks=CORRIDOR_BLOCKS, environment_name="corridor")
 
 
+# The paper's tabular baselines key their tables by the observation alone
+# (their registry descriptions say so): on an aliased procedure, where one
+# observation is followed by two different ones, no such policy reproduces
+# the demonstration, which is the paper's point about them.
+OBSERVATION_KEYED_AGENTS = {"rmax", "ucb"}
+
+
+def test_the_observation_keyed_agents_are_registered_as_such():
+    for agent in OBSERVATION_KEYED_AGENTS:
+        description = plots.agent_info(agent)["description"]
+        assert "states are observations" in description or "per observed state" in description
+
+
 @pytest.mark.parametrize("agent", plots.agents())
 def test_every_discrete_agent_learns_a_python_environment(agent):
+    # Out to the end of the corridor: no observation repeats, so every agent
+    # learns it, the observation-keyed ones included.
+    demo = plots.record_demonstration(Corridor, blocks=[("out", [RIGHT, RIGHT, RIGHT])], environment_name="corridor")
+    result = plots.learn(Corridor, agent=agent, demo=demo, seed=1, max_episodes=20000)
+    assert result.learned, (agent, result.outcome, result.episodes)
+    assert result.plan == [RIGHT, RIGHT, RIGHT]
+
+
+@pytest.mark.parametrize("agent", plots.agents())
+def test_every_discrete_agent_on_an_aliased_python_environment(agent):
     demo = corridor_demo()
+    if agent in OBSERVATION_KEYED_AGENTS:
+        result = plots.learn(Corridor, agent=agent, demo=demo, seed=1, max_episodes=2000)
+        assert not result.learned and result.outcome in ("budget_exhausted", "gave_up", "no_plan_exists")
+        return
     result = plots.learn(Corridor, agent=agent, demo=demo, seed=1, max_episodes=20000)
     assert result.learned, (agent, result.outcome, result.episodes)
     # The plan must really reproduce the demonstration on a fresh instance.
