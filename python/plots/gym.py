@@ -16,11 +16,13 @@ every continuous one. An episode replays the demonstration's procedure:
 - ``truncated`` when ``max_steps`` steps (a constructor argument, at most H;
   H by default, where termination comes first) have been taken;
 - ``info``: ``step`` (steps since reset), ``matched_prefix`` (demonstrated
-  steps reproduced so far), ``episode`` (the episode's number: resets since
-  the environment was made or last reset with a seed, since a seed starts a
-  new run, and Gymnasium's checker asks that a seeded reset and a step give
-  the same info every time) and ``matched`` (whether this step reproduced
-  its observation); the attribute ``episodes`` counts every reset;
+  steps reproduced so far), ``episode_count`` (the episode's number: resets
+  since the environment was made or last reset with a seed, since a seed
+  starts a new run, and Gymnasium's checker asks that a seeded reset and a
+  step give the same info every time) and ``matched`` (whether this step
+  reproduced its observation); the attribute ``episodes`` counts every
+  reset. (Not ``episode``: Gymnasium's RecordEpisodeStatistics and
+  Stable-Baselines3's Monitor put their episode summary there.)
 - ``render()`` with ``render_mode="ansi"``: the text picture.
 
 An environment's parameters are keyword arguments:
@@ -89,7 +91,7 @@ class _ProcedureEnv(gymnasium.Env):
         self._running = False
 
     def _info(self, matched=None):
-        info = {"step": self._step, "matched_prefix": self._matched_prefix, "episode": self._episode}
+        info = {"step": self._step, "matched_prefix": self._matched_prefix, "episode_count": self._episode}
         if matched is not None:
             info["matched"] = matched
         return info

@@ -36,8 +36,8 @@ def test_spaces_follow_the_environment(env_id):
     assert env.observation_space.dtype == np.int32
     observation, info = env.reset(seed=0)
     assert observation.tolist() == native.reset() == env.demonstration.observations[0]
-    assert info == {"step": 0, "matched_prefix": 0, "episode": 1}
-    assert env.reset()[1]["episode"] == 2 and env.reset(seed=0)[1]["episode"] == 1 and env.episodes == 3
+    assert info == {"step": 0, "matched_prefix": 0, "episode_count": 1}
+    assert env.reset()[1]["episode_count"] == 2 and env.reset(seed=0)[1]["episode_count"] == 1 and env.episodes == 3
 
 
 @pytest.mark.parametrize("env_id", DISCRETE_IDS)
@@ -62,7 +62,7 @@ def test_random_episodes_end_at_the_first_mismatch_or_the_end(env_id):
         assert len(rewards) <= horizon
         assert (rewards[-1] == 1.0) == (len(rewards) == horizon)
         assert infos[-1]["matched_prefix"] == sum(rewards)
-        assert infos[-1]["step"] == len(rewards) and infos[-1]["episode"] == episode
+        assert infos[-1]["step"] == len(rewards) and infos[-1]["episode_count"] == episode
     with pytest.raises(plots.Error, match="call reset"):
         env.step(0)
 
@@ -147,3 +147,16 @@ def test_a_plugin_environment_is_registered_when_loaded(good_plugin):
     assert env.step(1)[1] == 1.0
     with pytest.raises(plots.InputError, match="registered twice"):
         plots.load_plugin(good_plugin)
+
+
+def test_episode_statistics_wrappers_see_their_own_info_key():
+    # RecordEpisodeStatistics (and SB3's Monitor) put the episode's summary
+    # in info["episode"]; the environment's own info must leave that key free.
+    env = gymnasium.wrappers.RecordEpisodeStatistics(gymnasium.make("plots/Gem-v0"))
+    env.reset(seed=0)
+    total, done = 0.0, False
+    while not done:
+        _, reward, terminated, truncated, info = env.step(0)
+        total += reward
+        done = terminated or truncated
+    assert info["episode"]["r"] == total and info["episode"]["l"] == info["step"]
