@@ -14,7 +14,7 @@
 # stable-baselines3 2.3 accepts, and the one the imitation stack pins), and
 # stable-baselines3 2.3.2 (the last release that supports torch 1.13)
 # installed with --no-deps, since the distribution's torch reports a version
-# (1.13.1+dfsg) that pip's resolver rejects. scripts/test.sh installs plots
+# (1.13.0a0) that pip's resolver rejects. scripts/test.sh installs plots
 # into it and runs the tests there too when it exists.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -153,6 +153,14 @@ class RegisteredEnvironment {
 
 std::vector<double> to_vector(const Eigen::VectorXd& values) { return {values.data(), values.data() + values.size()}; }
 
+// A list of real vectors (a continuous demo's observations, a plan) as rows.
+template <class Vectors>
+std::vector<std::vector<double>> to_rows(const Vectors& vectors) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& vector : vectors) rows.push_back(to_vector(vector));
+  return rows;
+}
+
 Eigen::VectorXd to_eigen(const std::vector<double>& values) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
@@ -585,12 +593,7 @@ NB_MODULE(_core, m) {
                                       "A demonstrated sequence of real observations with the tolerance within which "
                                       "a step counts as reproduced (l2 distance).")
       .def_ro("environment", &ContinuousDemonstration::environment)
-      .def_prop_ro("observations",
-                   [](const ContinuousDemonstration& demo) {
-                     std::vector<std::vector<double>> rows;
-                     for (const auto& observation : demo.observations) rows.push_back(to_vector(observation));
-                     return rows;
-                   })
+      .def_prop_ro("observations", [](const ContinuousDemonstration& demo) { return to_rows(demo.observations); })
       .def_rw("tolerance", &ContinuousDemonstration::tolerance)
       .def_prop_ro("sketch", [](const ContinuousDemonstration& demo) { return demo.structure.sketch; })
       .def_prop_ro("alignment", [](const ContinuousDemonstration& demo) { return demo.structure.alignment; })
@@ -677,18 +680,8 @@ NB_MODULE(_core, m) {
   bind_report(continuous_result);
   continuous_result.def_ro("tolerance", &ContinuousLearnResult::tolerance)
       .def_ro("action_names", &ContinuousLearnResult::action_names)
-      .def_prop_ro("plan",
-                   [](const ContinuousLearnResult& r) {
-                     std::vector<std::vector<double>> plan;
-                     for (const auto& action : r.plan) plan.push_back(to_vector(action));
-                     return plan;
-                   })
-      .def_prop_ro("observations",
-                   [](const ContinuousLearnResult& r) {
-                     std::vector<std::vector<double>> observations;
-                     for (const auto& observation : r.observations) observations.push_back(to_vector(observation));
-                     return observations;
-                   })
+      .def_prop_ro("plan", [](const ContinuousLearnResult& r) { return to_rows(r.plan); })
+      .def_prop_ro("observations", [](const ContinuousLearnResult& r) { return to_rows(r.observations); })
       .def_ro("distances", &ContinuousLearnResult::distances)
       .def_ro("episodes_per_step", &ContinuousLearnResult::episodes_per_step);
 
@@ -707,10 +700,10 @@ NB_MODULE(_core, m) {
         "episodes, steps, longest_matched, horizon, wall_seconds. Learning runs with the GIL released; Ctrl-C "
         "stops it and raises KeyboardInterrupt.");
 
-  nb::class_<ConformanceCheck>(m, "ConformanceCheck")
-      .def_ro("name", &ConformanceCheck::name)
+  nb::class_<ConformanceCheck>(m, "ConformanceCheck", "One check of the environment contract and its outcome.")
+      .def_ro("name", &ConformanceCheck::name, "What is checked, e.g. 'deterministic'.")
       .def_ro("passed", &ConformanceCheck::passed)
-      .def_ro("problem", &ConformanceCheck::problem);
+      .def_ro("problem", &ConformanceCheck::problem, "Why it failed (empty when it passed).");
   nb::class_<ConformanceReport>(m, "ConformanceReport", "The environment contract's checks and their outcomes.")
       .def_ro("checks", &ConformanceReport::checks)
       .def_prop_ro("passed", &ConformanceReport::passed)
