@@ -15,3 +15,8 @@ target_sources(plots PRIVATE
 plots_add_registrar(register_sketch_agent)
 plots_add_registrar(register_nosketch_agent)
 plots_add_registrar(register_oracle_agent)
+
+# PLOTS-Auto (issue 15): every source above plus the simulator's earlier
+# answers, arbitrated by their hit rates in the run.
+target_sources(plots PRIVATE plots_auto.cpp)
+plots_add_registrar(register_auto_agent)

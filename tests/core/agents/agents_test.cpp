@@ -17,7 +17,7 @@ using plots::testing::learn_with;
 
 namespace {
 
-const std::vector<std::string> kAgents = {"bps", "sketch", "nosketch", "oracle"};
+const std::vector<std::string> kAgents = {"bps", "sketch", "nosketch", "oracle", "auto"};
 
 EnvironmentFactory chain_factory(const ChainSpec& spec) {
   return [spec] { return std::make_unique<SyntheticChain>(spec); };
@@ -161,6 +161,57 @@ TEST_CASE("The oracle given a wrong alignment still learns") {
   }
 }
 
+TEST_CASE("The auto agent told a wrong sketch and a lying alignment learns at BPS's cost plus a bounded margin") {
+  // Both the sketch and the alignment are wrong, so the assignment,
+  // optimistic and alignment sources mostly suggest wrong actions. auto
+  // follows a source only while its posterior hit rate (Beta(1, 1) prior)
+  // beats a uniform guess among the m untried actions; a source that never
+  // hits is judged wrong at every resolved step where it suggests (followed
+  // or not), and after m - 2 <= k - 2 misses its rate 1/(2 + misses) is no
+  // better than 1/m. Following a wrong action first costs one episode at
+  // most, so each lying source costs at most about k - 1 episodes over BPS
+  // (a source right by chance at rate q < 1/m is followed longer, but each
+  // following then costs only 1 - qm); three lying sources, 3(k - 1). The
+  // means are over 4 seeds of 24 procedures, whose BPS standard error is
+  // about 1.5 episodes, well inside the margin.
+  double with_lies = 0.0;
+  double bps = 0.0;
+  double margin = 0.0;
+  int runs = 0;
+  for (std::uint64_t procedure = 1; procedure <= 12; ++procedure) {
+    for (bool aliased : {false, true}) {
+      const ChainSpec spec = random_procedure(procedure + 300, aliased);
+      Demonstration demo = SyntheticChain(spec).record("chain-sketch");
+      const std::size_t horizon = demo.horizon();
+      Rng rng = make_rng(procedure, 0x6c696573);
+      std::vector<std::string> sketch;
+      const std::size_t elements = 2 + uniform_index(rng, std::min<std::size_t>(horizon - 1, 9));
+      for (std::size_t k = 0; k < elements; ++k) sketch.push_back("W" + std::to_string(uniform_index(rng, 3)));
+      std::vector<std::size_t> alignment(elements);
+      for (std::size_t k = 1; k < elements; ++k) {
+        const std::size_t lowest = alignment[k - 1] + 1;
+        const std::size_t highest = horizon - (elements - k);
+        alignment[k] = lowest + uniform_index(rng, highest - lowest + 1);
+      }
+      demo.structure.sketch = sketch;
+      demo.structure.alignment = alignment;
+      demo.structure.validate(horizon, "lying structure");
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        const LearnResult lied_to = learn_with(chain_factory(spec), demo, "auto", seed);
+        INFO("procedure " << procedure << (aliased ? " aliased" : " Markov") << ", seed " << seed);
+        REQUIRE(lied_to.learned());
+        CHECK(replays(spec, demo, lied_to.plan));
+        with_lies += static_cast<double>(lied_to.episodes);
+        bps += static_cast<double>(learn_with(chain_factory(spec), demo, "bps", seed).episodes);
+        margin += 3.0 * (spec.num_actions - 1);
+        ++runs;
+      }
+    }
+  }
+  INFO("auto with lies " << with_lies / runs << ", bps " << bps / runs << ", margin " << margin / runs);
+  CHECK(with_lies / runs <= bps / runs + margin / runs);
+}
+
 TEST_CASE("The oracle pays BPS's price only on the first instance of each subtask") {
   // On a Markov chain built from a sketch, a later instance of a label
   // repeats the first one's actions exactly, so with the true alignment the
@@ -209,7 +260,7 @@ TEST_CASE("On a procedure with repeated subtasks the sketch agent gets most of t
   CHECK(nosketch < bps - 5.0);
 }
 
-TEST_CASE("On Gem, which has no repeated subtask, all four agents' means lie within 10%") {
+TEST_CASE("On Gem, which has no repeated subtask, every agent's mean lies within 10%") {
   // Gem's sketch has no repeated label, so sketch and oracle never suggest
   // and behave as BPS; NoSketch finds only short repeats. BPS's per-run
   // standard deviation there is sqrt(H(k^2-1)/12) = sqrt(21 * 2) = 6.5, so
@@ -230,7 +281,8 @@ TEST_CASE("On Gem, which has no repeated subtask, all four agents' means lie wit
   }
   const double lowest = *std::min_element(means.begin(), means.end());
   const double highest = *std::max_element(means.begin(), means.end());
-  INFO("bps " << means[0] << ", sketch " << means[1] << ", nosketch " << means[2] << ", oracle " << means[3]);
+  INFO("bps " << means[0] << ", sketch " << means[1] << ", nosketch " << means[2] << ", oracle " << means[3]
+              << ", auto " << means[4]);
   CHECK(highest <= 1.10 * lowest);
 }
 

@@ -1,0 +1,292 @@
+// The `auto` agent (PLOTS-Auto, issue 15): the transition memory, the
+// arbitration between suggestion sources by their hit rates in this run,
+// and the registration. The sources themselves are the other agents'
+// components, used as they are: the sketch hypothesis tracker, the repeated
+// subsequences and the oracle alignment.
+#include "plots/agents/plots_auto.h"
+
+#include <algorithm>
+#include <cassert>
+#include <string>
+
+#include "hash_mix.h"
+#include "plots/errors.h"
+#include "plots/registry.h"
+
+namespace plots {
+
+// --- TransitionMemory ---
+
+std::size_t TransitionMemory::ObservationHash::operator()(const Observation& observation) const {
+  std::uint64_t hash = 0x6f62;
+  for (std::int32_t value : observation) hash = detail::mix_hash(hash, static_cast<std::uint32_t>(value));
+  return static_cast<std::size_t>(hash);
+}
+
+std::uint64_t TransitionMemory::pair_key(std::uint32_t observation, Action action) {
+  return (static_cast<std::uint64_t>(observation) << 32) | static_cast<std::uint32_t>(action);
+}
+
+std::uint64_t TransitionMemory::step_key(std::size_t step, std::uint32_t observation) {
+  return (static_cast<std::uint64_t>(step) << 32) | observation;
+}
+
+void TransitionMemory::clear() { *this = TransitionMemory(); }
+
+std::uint32_t TransitionMemory::intern(const Observation& observation) {
+  return ids_.try_emplace(observation, static_cast<std::uint32_t>(ids_.size())).first->second;
+}
+
+void TransitionMemory::see(std::size_t step, const Observation& observation) {
+  current_ = intern(observation);
+  // The runner only lets an episode reach `step` after every earlier step
+  // matched, so what is seen there is the demonstrated observation.
+  if (demonstrated_.size() <= step) demonstrated_.resize(step + 1, kUnknown);
+  demonstrated_[step] = current_;
+}
+
+void TransitionMemory::record(std::size_t step, Action action, const Observation& next, bool matched) {
+  assert(current_ != kUnknown);
+  const std::uint32_t outcome = intern(next);
+  if (matched) {
+    if (demonstrated_.size() <= step + 1) demonstrated_.resize(step + 2, kUnknown);
+    demonstrated_[step + 1] = outcome;
+    std::vector<Action>& choices = matched_from_[current_];
+    if (std::find(choices.begin(), choices.end(), action) == choices.end()) choices.push_back(action);
+  } else {
+    rejected_.insert(step_key(step + 1, outcome));
+  }
+  auto [it, fresh] = transitions_.try_emplace(pair_key(current_, action), Outcome{outcome, false});
+  if (!fresh && !it->second.aliased && it->second.next != outcome) {
+    // The same observation and action gave two next observations: a hidden
+    // state differs, and the pair's memory would mislead in either
+    // direction.
+    it->second.aliased = true;
+    ++aliased_pairs_;
+  }
+}
+
+TransitionMemory::Prediction TransitionMemory::predict(std::size_t step, Action action) const {
+  auto it = transitions_.find(pair_key(current_, action));
+  if (it == transitions_.end() || it->second.aliased) return Prediction::unknown;
+  const std::uint32_t wanted = demonstrated(step + 1);
+  if (wanted != kUnknown) return it->second.next == wanted ? Prediction::matches : Prediction::fails;
+  return rejected_.count(step_key(step + 1, it->second.next)) != 0 ? Prediction::fails : Prediction::unknown;
+}
+
+std::optional<Action> TransitionMemory::known_to_match(std::size_t step, const std::vector<bool>& failed) const {
+  if (demonstrated(step + 1) == kUnknown) return std::nullopt;
+  for (std::size_t a = 0; a < failed.size(); ++a) {
+    if (!failed[a] && predict(step, static_cast<Action>(a)) == Prediction::matches) return static_cast<Action>(a);
+  }
+  return std::nullopt;
+}
+
+std::optional<Action> TransitionMemory::earlier_choice(std::size_t step, const std::vector<bool>& failed) const {
+  auto it = matched_from_.find(current_);
+  if (it == matched_from_.end()) return std::nullopt;
+  for (Action action : it->second) {
+    const auto a = static_cast<std::size_t>(action);
+    if (a < failed.size() && failed[a]) continue;
+    if (predict(step, action) == Prediction::fails) continue;
+    return action;
+  }
+  return std::nullopt;
+}
+
+// --- PlotsAuto ---
+
+const char* PlotsAuto::source_name(std::size_t source) {
+  switch (source) {
+    case transition: return "transition";
+    case alignment: return "alignment";
+    case assignment: return "from_assignment";
+    case repeats: return "repeats";
+    case revisit: return "revisit";
+    case optimistic: return "optimistic";
+    default: return "?";
+  }
+}
+
+PlotsAuto::PlotsAuto(std::size_t active_hypotheses) : active_hypotheses_(active_hypotheses) {}
+
+void PlotsAuto::start(const Task& task) {
+  tracker_.reset();
+  if (task.structure.sketch && !task.structure.sketch->empty()) {
+    tracker_.emplace(*task.structure.sketch, task.horizon, active_hypotheses_);
+  }
+  alignment_.reset();
+  if (task.structure.sketch && task.structure.alignment) {
+    alignment_.emplace();
+    alignment_->start(task);  // validates the alignment against the sketch
+  }
+  subsequences_ = RepeatedSubsequences();
+  memory_.clear();
+  sources_.fill(SuggestionSource{});
+  fail_predictions_ = SuggestionSource{};
+  pending_ = Pending{};
+}
+
+std::optional<Action> PlotsAuto::suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng& rng) {
+  const std::size_t step = plan.size();
+  pending_ = Pending{};
+  pending_.step = step;
+  pending_.valid = true;
+  if (tracker_) {
+    if (const std::optional<SketchSuggestion> best = tracker_->best_suggestion(failed)) {
+      pending_.action[best->kind == SuggestionKind::from_assignment ? assignment : optimistic] = best->action;
+    }
+  }
+  pending_.action[repeats] = subsequences_.suggest(failed);
+  if (alignment_) pending_.action[alignment] = alignment_->suggest(plan, failed, rng);
+  pending_.action[transition] = memory_.known_to_match(step, failed);
+  pending_.action[revisit] = memory_.earlier_choice(step, failed);
+
+  // Each untried action's chance of being right: the best hit rate among
+  // the sources suggesting it, but never below a uniform guess among the
+  // untried actions (a source worse than that is ignored), and discounted
+  // by the memory's "will fail" record when the memory expects it to fail.
+  std::size_t untried = 0;
+  for (bool f : failed) untried += f ? 0 : 1;
+  if (untried == 0) return std::nullopt;  // the search backtracks before asking; nothing to order
+  const double uniform = 1.0 / static_cast<double>(untried);
+  const double fails_discount = 1.0 - fail_predictions_.hit_rate();
+
+  struct Candidate {
+    double chance = 0;
+    std::size_t agreeing = 0;  // sources that suggest it and beat a uniform guess
+    std::size_t first_source = kSources;
+  };
+  std::vector<Candidate> candidates(failed.size());
+  bool any_preference = false;
+  for (std::size_t a = 0; a < failed.size(); ++a) {
+    if (failed[a]) continue;
+    Candidate& candidate = candidates[a];
+    candidate.chance = uniform;
+    for (std::size_t s = 0; s < kSources; ++s) {
+      if (!pending_.action[s] || static_cast<std::size_t>(*pending_.action[s]) != a) continue;
+      const double rate = sources_[s].hit_rate();
+      if (rate <= uniform) continue;
+      candidate.chance = std::max(candidate.chance, rate);
+      ++candidate.agreeing;
+      candidate.first_source = std::min(candidate.first_source, s);
+    }
+    if (memory_.predict(step, static_cast<Action>(a)) == TransitionMemory::Prediction::fails) {
+      candidate.chance *= fails_discount;
+    }
+    if (candidate.agreeing > 0 || candidate.chance != uniform) any_preference = true;
+  }
+  if (!any_preference) return std::nullopt;  // the search's own uniform choice
+
+  auto better = [](const Candidate& x, const Candidate& y) {
+    if (x.chance != y.chance) return x.chance > y.chance;
+    if (x.agreeing != y.agreeing) return x.agreeing > y.agreeing;
+    return x.first_source < y.first_source;
+  };
+  std::vector<Action> best;
+  for (std::size_t a = 0; a < failed.size(); ++a) {
+    if (failed[a]) continue;
+    if (best.empty() || better(candidates[a], candidates[static_cast<std::size_t>(best.front())])) {
+      best.assign(1, static_cast<Action>(a));
+    } else if (!better(candidates[static_cast<std::size_t>(best.front())], candidates[a])) {
+      best.push_back(static_cast<Action>(a));
+    }
+  }
+  return best.size() == 1 ? best.front() : best[uniform_index(rng, best.size())];
+}
+
+void PlotsAuto::see(std::size_t step, const Observation& observation) { memory_.see(step, observation); }
+
+void PlotsAuto::heard(std::size_t step, Action action, const Observation& next, bool matched, bool frontier) {
+  if (frontier && pending_.valid && pending_.step == step) {
+    // A source whose suggestion was tried learns whether it was right. One
+    // that suggested another action learns it was wrong when this one
+    // matched: on a deterministic procedure the step is then resolved. (If
+    // two actions give the same observation this counts a right suggestion
+    // as wrong; it only makes that source look worse than it is.) After a
+    // mismatch of another action its suggestion is still open.
+    for (std::size_t s = 0; s < kSources; ++s) {
+      if (!pending_.action[s]) continue;
+      const bool tried = *pending_.action[s] == action;
+      if (!tried && !matched) continue;
+      ++sources_[s].suggested;
+      if (tried && matched) ++sources_[s].matched;
+    }
+    if (memory_.predict(step, action) == TransitionMemory::Prediction::fails) {
+      ++fail_predictions_.suggested;
+      if (!matched) ++fail_predictions_.matched;
+    }
+    pending_.valid = false;
+  }
+  memory_.record(step, action, next, matched);
+}
+
+void PlotsAuto::on_extend(const std::vector<Action>& plan) {
+  if (tracker_) tracker_->extend(plan.back());
+  subsequences_.extend(plan.back());
+}
+
+void PlotsAuto::on_backtrack(const std::vector<Action>& plan) {
+  if (tracker_) tracker_->backtrack();
+  subsequences_.backtrack();
+  assert(subsequences_.plan() == plan);
+  (void)plan;
+}
+
+void PlotsAuto::add_stats(AgentStats& stats) const {
+  for (std::size_t s = 0; s < kSources; ++s) {
+    const std::string name = std::string("suggestions_") + source_name(s);
+    stats[name] = sources_[s].suggested;
+    stats[name + "_matched"] = sources_[s].matched;
+  }
+  stats["memory_pairs"] = static_cast<long long>(memory_.pairs());
+  stats["memory_aliased_pairs"] = memory_.aliased_pairs();
+  stats["memory_fail_predictions"] = fail_predictions_.suggested;
+  stats["memory_fail_predictions_right"] = fail_predictions_.matched;
+  if (tracker_) stats["hypotheses_created"] = tracker_->stats().created;
+  stats["subtasks_hypothesised"] = static_cast<long long>(subsequences_.size());
+}
+
+// --- PlotsAutoAgent ---
+
+PlotsAutoAgent::PlotsAutoAgent(std::size_t active_hypotheses)
+    : PlotsAutoAgent(std::make_unique<PlotsAuto>(active_hypotheses)) {}
+
+PlotsAutoAgent::PlotsAutoAgent(std::unique_ptr<PlotsAuto> strategy)
+    : strategy_(strategy.get()), search_(std::move(strategy)) {}
+
+void PlotsAutoAgent::start(const Task& task) { search_.start(task); }
+
+Action PlotsAutoAgent::propose(std::size_t step, const Observation& observation, Rng& rng) {
+  strategy_->see(step, observation);
+  return search_.propose(step, observation, rng);
+}
+
+void PlotsAutoAgent::observe(std::size_t step, Action action, const Observation& next, bool matched) {
+  // Before the search hears it: the strategy judges its pending suggestions
+  // at the frontier the search still stands on.
+  strategy_->heard(step, action, next, matched, step == search_.plan().size());
+  search_.observe(step, action, next, matched);
+}
+
+namespace registrars {
+
+void register_auto_agent(Registry& registry) {
+  AgentEntry entry{
+      "auto",
+      "PLOTS-Auto: BPS following whichever source has been right most often in this run (sketch hypotheses, "
+      "repeated subsequences, the alignment, the simulator's earlier answers)",
+      [](const Parameters& parameters) {
+        const std::uint64_t active = parameters.unsigned_integer("hypotheses");
+        if (active == 0) throw InputError("parameter 'hypotheses' of agent 'auto' must be at least 1");
+        return std::make_unique<PlotsAutoAgent>(static_cast<std::size_t>(active));
+      },
+      {unsigned_parameter("hypotheses", SketchHypothesisTracker::kDefaultActiveHypotheses,
+                          "active hypotheses N1 of the sketch source (also --hypotheses)")},
+      /*needs=*/{}, /*table1_column=*/std::nullopt};
+  entry.benchmarked_by_default = true;
+  registry.add(std::move(entry));
+}
+
+}  // namespace registrars
+}  // namespace plots
