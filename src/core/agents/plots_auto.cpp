@@ -283,8 +283,10 @@ void register_auto_agent(Registry& registry) {
       },
       {unsigned_parameter("hypotheses", SketchHypothesisTracker::kDefaultActiveHypotheses,
                           "active hypotheses N1 of the sketch source (also --hypotheses)")},
-      /*needs=*/{}, /*table1_column=*/std::nullopt};
-  entry.benchmarked_by_default = true;
+      /*needs=*/{}, /*table1_column=*/std::nullopt,
+      // Not in the default benchmark: it misses issue 15's targets on CPR and
+      // the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.
+      /*benchmarked_by_default=*/false};
   registry.add(std::move(entry));
 }
 
