@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -112,7 +113,18 @@ class PlotsAuto final : public ExplorationStrategy {
   enum Source : std::size_t { transition, alignment, assignment, repeats, revisit, optimistic, kSources };
   static const char* source_name(std::size_t source);
 
-  explicit PlotsAuto(std::size_t active_hypotheses = 0);
+  // The sources can be switched off in groups (to measure what each adds):
+  // the sketch hypotheses (assignment and optimistic), the alignment, the
+  // repeated subsequences, and the memory (transition and revisit, and its
+  // "will fail" ordering).
+  enum Group : unsigned { sketch_group = 1u, alignment_group = 2u, repeats_group = 4u, memory_group = 8u };
+  static constexpr unsigned kAllGroups = sketch_group | alignment_group | repeats_group | memory_group;
+  // Parses "all" or group names (sketch, alignment, repeats, memory)
+  // separated by '.'; throws InputError naming `owner` and the bad name.
+  static unsigned parse_groups(const std::string& text, const std::string& owner);
+
+  // active_hypotheses 0 means the tracker's default.
+  explicit PlotsAuto(std::size_t active_hypotheses = 0, unsigned groups = kAllGroups);
 
   // Uses the sketch and the alignment when the demo has them; throws
   // InputError (naming task.demo_source) only for a malformed alignment.
@@ -143,6 +155,7 @@ class PlotsAuto final : public ExplorationStrategy {
   };
 
   std::size_t active_hypotheses_;
+  unsigned groups_;
   std::optional<SketchHypothesisTracker> tracker_;
   RepeatedSubsequences subsequences_;
   std::optional<OracleAlignment> alignment_;
@@ -157,7 +170,7 @@ class PlotsAuto final : public ExplorationStrategy {
 // PlanSearchAgent's.
 class PlotsAutoAgent final : public Agent {
  public:
-  explicit PlotsAutoAgent(std::size_t active_hypotheses = 0);
+  explicit PlotsAutoAgent(std::size_t active_hypotheses = 0, unsigned groups = PlotsAuto::kAllGroups);
 
   void start(const Task& task) override;
   bool begin_episode() override { return search_.begin_episode(); }

@@ -108,15 +108,41 @@ const char* PlotsAuto::source_name(std::size_t source) {
   }
 }
 
-PlotsAuto::PlotsAuto(std::size_t active_hypotheses) : active_hypotheses_(active_hypotheses) {}
+unsigned PlotsAuto::parse_groups(const std::string& text, const std::string& owner) {
+  if (text == "all") return kAllGroups;
+  unsigned groups = 0;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find('.', begin), text.size());
+    const std::string name = text.substr(begin, end - begin);
+    if (name == "sketch") {
+      groups |= sketch_group;
+    } else if (name == "alignment") {
+      groups |= alignment_group;
+    } else if (name == "repeats") {
+      groups |= repeats_group;
+    } else if (name == "memory") {
+      groups |= memory_group;
+    } else {
+      throw InputError(owner + ": unknown source '" + name + "' in '" + text +
+                       "' (expected 'all' or sketch, alignment, repeats, memory separated by '.')");
+    }
+    if (end == text.size()) break;
+    begin = end + 1;
+  }
+  return groups;
+}
+
+PlotsAuto::PlotsAuto(std::size_t active_hypotheses, unsigned groups)
+    : active_hypotheses_(active_hypotheses), groups_(groups) {}
 
 void PlotsAuto::start(const Task& task) {
   tracker_.reset();
-  if (task.structure.sketch && !task.structure.sketch->empty()) {
+  if ((groups_ & sketch_group) && task.structure.sketch && !task.structure.sketch->empty()) {
     tracker_.emplace(*task.structure.sketch, task.horizon, active_hypotheses_);
   }
   alignment_.reset();
-  if (task.structure.sketch && task.structure.alignment) {
+  if ((groups_ & alignment_group) && task.structure.sketch && task.structure.alignment) {
     alignment_.emplace();
     alignment_->start(task);  // validates the alignment against the sketch
   }
@@ -137,10 +163,13 @@ std::optional<Action> PlotsAuto::suggest(const std::vector<Action>& plan, const 
       pending_.action[best->kind == SuggestionKind::from_assignment ? assignment : optimistic] = best->action;
     }
   }
-  pending_.action[repeats] = subsequences_.suggest(failed);
+  if (groups_ & repeats_group) pending_.action[repeats] = subsequences_.suggest(failed);
   if (alignment_) pending_.action[alignment] = alignment_->suggest(plan, failed, rng);
-  pending_.action[transition] = memory_.known_to_match(step, failed);
-  pending_.action[revisit] = memory_.earlier_choice(step, failed);
+  const bool use_memory = (groups_ & memory_group) != 0;
+  if (use_memory) {
+    pending_.action[transition] = memory_.known_to_match(step, failed);
+    pending_.action[revisit] = memory_.earlier_choice(step, failed);
+  }
 
   // Each untried action's chance of being right: the best hit rate among
   // the sources suggesting it, but never below a uniform guess among the
@@ -171,7 +200,7 @@ std::optional<Action> PlotsAuto::suggest(const std::vector<Action>& plan, const 
       ++candidate.agreeing;
       candidate.first_source = std::min(candidate.first_source, s);
     }
-    if (memory_.predict(step, static_cast<Action>(a)) == TransitionMemory::Prediction::fails) {
+    if (use_memory && memory_.predict(step, static_cast<Action>(a)) == TransitionMemory::Prediction::fails) {
       candidate.chance *= fails_discount;
     }
     if (candidate.agreeing > 0 || candidate.chance != uniform) any_preference = true;
@@ -249,8 +278,8 @@ void PlotsAuto::add_stats(AgentStats& stats) const {
 
 // --- PlotsAutoAgent ---
 
-PlotsAutoAgent::PlotsAutoAgent(std::size_t active_hypotheses)
-    : PlotsAutoAgent(std::make_unique<PlotsAuto>(active_hypotheses)) {}
+PlotsAutoAgent::PlotsAutoAgent(std::size_t active_hypotheses, unsigned groups)
+    : PlotsAutoAgent(std::make_unique<PlotsAuto>(active_hypotheses, groups)) {}
 
 PlotsAutoAgent::PlotsAutoAgent(std::unique_ptr<PlotsAuto> strategy)
     : strategy_(strategy.get()), search_(std::move(strategy)) {}
@@ -279,10 +308,14 @@ void register_auto_agent(Registry& registry) {
       [](const Parameters& parameters) {
         const std::uint64_t active = parameters.unsigned_integer("hypotheses");
         if (active == 0) throw InputError("parameter 'hypotheses' of agent 'auto' must be at least 1");
-        return std::make_unique<PlotsAutoAgent>(static_cast<std::size_t>(active));
+        const unsigned groups =
+            PlotsAuto::parse_groups(parameters.string("sources"), "parameter 'sources' of agent 'auto'");
+        return std::make_unique<PlotsAutoAgent>(static_cast<std::size_t>(active), groups);
       },
       {unsigned_parameter("hypotheses", SketchHypothesisTracker::kDefaultActiveHypotheses,
-                          "active hypotheses N1 of the sketch source (also --hypotheses)")},
+                          "active hypotheses N1 of the sketch source (also --hypotheses)"),
+       string_parameter("sources", "all",
+                        "sources to use: 'all' or sketch, alignment, repeats, memory separated by '.'")},
       /*needs=*/{}, /*table1_column=*/std::nullopt,
       // Not in the default benchmark: it misses issue 15's targets on CPR and
       // the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.

@@ -119,3 +119,37 @@ TEST_CASE("The auto agent refuses a malformed alignment naming the demo, and acc
   demo.structure.alignment.reset();
   CHECK(plots::testing::learn_with(factory, demo, "auto", 1).learned());
 }
+
+TEST_CASE("The sources parameter switches source groups off, and a bad name is an input error naming it") {
+  CHECK(PlotsAuto::parse_groups("all", "test") == PlotsAuto::kAllGroups);
+  CHECK(PlotsAuto::parse_groups("memory.sketch", "test") == (PlotsAuto::memory_group | PlotsAuto::sketch_group));
+  CHECK_THROWS_WITH(PlotsAuto::parse_groups("sketch.oracle", "agent 'auto'"), Catch::Contains("'oracle'"));
+  CHECK_THROWS_AS(PlotsAuto::parse_groups("sketch..memory", "test"), InputError);
+  CHECK_THROWS_AS(PlotsAuto::parse_groups("", "test"), InputError);
+
+  // A sketched, aliased chain with an alignment: every source has something
+  // to say, but with only the repeats on, no other source may suggest.
+  ChainSpec spec;
+  spec.seed = 5;
+  spec.sketch = {"A", "B", "A", "C", "A", "B"};
+  spec.alias_every = 4;
+  const Demonstration demo = SyntheticChain(spec).record("chain-sketch");
+  REQUIRE(demo.structure.alignment.has_value());
+  auto run = [&](unsigned groups) {
+    PlotsAutoAgent agent(0, groups);
+    RunnerOptions options;
+    options.seed = 2;
+    EpisodeRunner runner([spec] { return std::make_unique<SyntheticChain>(spec); }, demo, options);
+    REQUIRE(runner.learn(agent, "auto").learned());
+    return agent.stats();
+  };
+  const AgentStats all = run(PlotsAuto::kAllGroups);
+  const AgentStats repeats_only = run(PlotsAuto::repeats_group);
+  CHECK(all.at("suggestions_alignment") > 0);
+  CHECK(all.at("suggestions_from_assignment") > 0);
+  for (const char* off : {"alignment", "from_assignment", "optimistic", "transition", "revisit"}) {
+    INFO("source " << off);
+    CHECK(repeats_only.at(std::string("suggestions_") + off) == 0);
+  }
+  CHECK(repeats_only.at("suggestions_repeats") > 0);
+}
