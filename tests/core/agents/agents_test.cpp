@@ -90,16 +90,22 @@ TEST_CASE("Every agent learns random sketched procedures, Markov and aliased, an
   CHECK(backtracks > 0);  // the aliased procedures did force backtracking
 }
 
-TEST_CASE("NoSketch learns procedures without a sketch; sketch and oracle refuse them") {
+TEST_CASE("NoSketch and auto learn procedures without a sketch; sketch and oracle refuse them") {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     ChainSpec spec;
     spec.seed = seed;
     spec.horizon = 40;
     spec.alias_every = seed % 2 == 0 ? 6 : 0;
     const Demonstration demo = SyntheticChain(spec).record("chain");
-    const LearnResult result = learn_with(chain_factory(spec), demo, "nosketch", seed);
-    REQUIRE(result.learned());
-    CHECK(replays(spec, demo, result.plan));
+    for (const char* agent : {"nosketch", "auto"}) {
+      INFO("agent " << agent << ", seed " << seed);
+      const LearnResult result = learn_with(chain_factory(spec), demo, agent, seed);
+      REQUIRE(result.learned());
+      CHECK(replays(spec, demo, result.plan));
+      // No backtracking on the Markov ones, so at most k - 1 failures a step.
+      const std::size_t most = 1 + spec.horizon * static_cast<std::size_t>(spec.num_actions - 1);
+      if (spec.alias_every == 0) CHECK(result.episodes <= most);
+    }
     CHECK_THROWS_AS(learn_with(chain_factory(spec), demo, "sketch", seed), InputError);
     CHECK_THROWS_AS(learn_with(chain_factory(spec), demo, "oracle", seed), InputError);
   }
