@@ -67,18 +67,27 @@ def test_random_episodes_end_at_the_first_mismatch_or_the_end(env_id):
         env.step(0)
 
 
-@pytest.mark.parametrize("spec,gym_id,kwargs", [
-    ("island", "plots/Island-v0", {}),
-    ("gem", "plots/Gem-v0", {}),
-    ("chain(actions=3,horizon=15)", "plots/Chain-v0", {"horizon": 15, "actions": 3}),
-])
+def _reproducing_plan(spec):
+    """A plan that reproduces the spec's demonstration. The domains' expert
+    plans never leave them (only their observations do), so this is the plan
+    plots.learn verified against the demonstration: the oracle's where the
+    demo has an alignment, else BPS's."""
+    agent = "oracle" if plots.demonstration(spec).alignment is not None else "bps"
+    result = plots.learn(spec, agent=agent, seed=1, max_episodes=100000)
+    assert result.learned, (spec, agent, result.outcome)
+    return result.plan
+
+
+@pytest.mark.parametrize("spec,gym_id,kwargs",
+                         [(name, gymnasium_id(name), {}) for name in plots.environments()] +
+                         [("chain(actions=3,horizon=15)", "plots/Chain-v0", {"horizon": 15, "actions": 3})])
 def test_the_expert_plan_collects_reward_h(spec, gym_id, kwargs):
-    plan = plots.learn(spec, agent="sketch" if spec == "island" else "bps", seed=1).plan
+    plan = _reproducing_plan(spec)
     env = gymnasium.make(gym_id, **kwargs).unwrapped
     assert env.plots_spec == spec
     env.reset(seed=3)
     total, terminated = 0.0, False
-    for t, action in enumerate(plan):
+    for action in plan:
         assert not terminated
         _, reward, terminated, truncated, info = env.step(action)
         total += reward
