@@ -6,6 +6,7 @@
 // its build tree. An installed library never reads the source tree.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace plots {
@@ -28,8 +29,16 @@ std::string demo_path(const std::string& demo_file);
 // exists.
 std::string scripts_directory();
 
-// The whole content of a text file; throws InputError naming the file if it
-// cannot be read.
+// The largest input file plots reads (64 MiB): a demonstration of a million
+// steps takes a few MiB, and the cap keeps a mistaken path (a disk image, a
+// log) from filling memory.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
+
+// The whole content of a text file. Throws InputError naming the file if it
+// cannot be opened or read, if it is not a regular file (a directory, a
+// FIFO, a device such as /dev/zero, also through a symbolic link: refused
+// before anything is read, so none of them can hang or fill memory), or if
+// it holds more than kMaxInputFileBytes.
 std::string read_text_file(const std::string& path);
 
 // Writes `text` to `path` through a temporary file in the same folder that

@@ -71,6 +71,11 @@ struct EnvironmentEntry {
   // domain has no expert plan; filled from `configure` like `make`.
   std::function<Demonstration()> record_demo;
 
+  // The data file that defines this environment (a craft task file), or
+  // empty for one defined in code. A name it shares with another
+  // environment is then reported as that file's error.
+  std::string defined_by_file;
+
   // A synthetic or test environment: left out of default benchmarks.
   bool is_fixture = false;
   // The paper's Table 1 row, for environments the paper reports.
@@ -241,8 +246,11 @@ class Registry {
 
   // Throws Error if `name` is taken by an environment (agent) of any kind;
   // otherwise records it as one of `kind`. Sections call these from their
-  // own add().
-  void claim_environment_name(const std::string& name, const std::string& kind);
+  // own add(). When the new environment or the one holding the name was
+  // defined by a data file (`defined_by_file`, EnvironmentEntry's), the clash
+  // is the user's input: InputError naming that file.
+  void claim_environment_name(const std::string& name, const std::string& kind,
+                              const std::string& defined_by_file = "");
   void claim_agent_name(const std::string& name, const std::string& kind);
 
   // The section of `kind`, or null.

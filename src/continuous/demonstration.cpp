@@ -7,6 +7,7 @@
 #include "detail/demonstration_json.h"
 #include "detail/json_fields.h"
 #include "detail/message_number.h"
+#include "detail/observation_distance.h"
 #include "detail/sha256.h"
 #include "plots/data_files.h"
 
@@ -65,6 +66,7 @@ void ContinuousDemonstration::validate() const {
 ContinuousDemonstration parse_continuous_demonstration(const std::string& json_text, const std::string& source) {
   const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
+  detail::expect_known_fields(document, {"environment", "tolerance", "observations", "sketch", "alignment"}, source, "");
 
   ContinuousDemonstration demo;
   demo.source = source;
@@ -119,15 +121,15 @@ void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& envi
   detail::check_observation_sizes(demo.observations, dimension, demo.source, demo.environment);
   const ContinuousObservation initial = environment.reset();
   if (static_cast<std::size_t>(initial.size()) != dimension) {
-    throw EnvironmentContractError("environment '" + demo.environment + "': reset() returned " +
+    throw EnvironmentContractError("environment " + detail::quoted(demo.environment) + ": reset() returned " +
                                    std::to_string(initial.size()) + " values but observation_dimension() is " +
                                    std::to_string(dimension));
   }
-  const double distance = (initial - demo.observations[0]).norm();
+  const double distance = detail::observation_distance(initial, demo.observations[0]);
   if (!(distance <= demo.tolerance)) {
     throw InputError(detail::at(demo.source, "observations[0]") + " is " + detail::message_number(distance) +
-                     " away from the initial observation of environment '" + demo.environment +
-                     "' (tolerance " + detail::message_number(demo.tolerance) + "): the demonstration must start where reset() starts");
+                     " away from the initial observation of environment " + detail::quoted(demo.environment) +
+                     " (tolerance " + detail::message_number(demo.tolerance) + "): the demonstration must start where reset() starts");
   }
 }
 
@@ -151,7 +153,7 @@ ContinuousDemonstration record_continuous_demonstration(const std::string& envir
                                                         double tolerance) {
   SketchAnnotation structure;
   const std::vector<ContinuousAction> plan =
-      concatenate_blocks(blocks, structure, "recording '" + environment_name + "'");
+      concatenate_blocks(blocks, structure, "recording " + detail::quoted(environment_name));
   return record_continuous_demonstration(environment_name, environment, plan, tolerance, std::move(structure));
 }
 

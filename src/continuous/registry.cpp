@@ -1,5 +1,6 @@
 #include "plots/continuous/registry.h"
 
+#include "detail/json_fields.h"
 #include "detail/registry_support.h"
 
 namespace plots {
@@ -8,14 +9,14 @@ using detail::joined;
 using detail::sorted_names;
 
 void ContinuousSection::add(ContinuousEnvironmentEntry entry) {
-  if (!entry.make) throw Error("registry: continuous environment '" + entry.name + "' has no factory");
+  if (!entry.make) throw Error("registry: continuous environment " + detail::quoted(entry.name) + " has no factory");
   registry().claim_environment_name(entry.name, kKind);
   const std::string name = entry.name;
   environments_.emplace(name, std::move(entry));
 }
 
 void ContinuousSection::add(ContinuousAgentEntry entry) {
-  if (!entry.make) throw Error("registry: continuous agent '" + entry.name + "' has no factory");
+  if (!entry.make) throw Error("registry: continuous agent " + detail::quoted(entry.name) + " has no factory");
   default_parameters(entry.parameters);  // throws on a malformed declaration
   registry().claim_agent_name(entry.name, kKind);
   const std::string name = entry.name;
@@ -26,9 +27,9 @@ const ContinuousEnvironmentEntry& ContinuousSection::environment(const std::stri
   auto it = environments_.find(name);
   if (it != environments_.end()) return it->second;
   if (auto kind = registry().environment_kind(name)) {
-    throw InputError("'" + name + "' is a " + *kind + " environment, not a continuous one");
+    throw InputError(detail::quoted(name) + " is a " + *kind + " environment, not a continuous one");
   }
-  throw InputError("unknown environment '" + name + "'; " + registry().list_environments());
+  throw InputError("unknown environment " + detail::quoted(name) + "; " + registry().list_environments());
 }
 
 const ContinuousAgentEntry& ContinuousSection::agent(const std::string& name) const {
@@ -36,9 +37,9 @@ const ContinuousAgentEntry& ContinuousSection::agent(const std::string& name) co
   if (it != agents_.end()) return it->second;
   const std::string known = "continuous agents: " + joined(agent_names());
   if (auto kind = registry().agent_kind(name)) {
-    throw InputError("'" + name + "' is a " + *kind + " agent, not a continuous one; " + known);
+    throw InputError(detail::quoted(name) + " is a " + *kind + " agent, not a continuous one; " + known);
   }
-  throw InputError("unknown agent '" + name + "'; " + known);
+  throw InputError("unknown agent " + detail::quoted(name) + "; " + known);
 }
 
 std::vector<std::string> ContinuousSection::environment_names() const { return sorted_names(environments_); }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "detail/observation_distance.h"
 #include "detail/run_bookkeeping.h"
 
 namespace plots {
@@ -86,7 +87,7 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
   for (std::size_t t = 0; t < actions.size(); ++t) {
     ContinuousObservation next = state.environment->step(actions[t]);
     ++result.steps;
-    const double distance = (next - demo.observations[t + 1]).norm();
+    const double distance = detail::observation_distance(next, demo.observations[t + 1]);
     report.observations.push_back(std::move(next));
     report.distances.push_back(distance);
     if (!(distance <= demo.tolerance)) break;
@@ -134,7 +135,7 @@ void verify_on_fresh_instance(const ContinuousEnvironmentFactory& make_environme
                                      "' environment gives a different observation at step " + std::to_string(t) +
                                      "; the environment is not deterministic");
     }
-    if (!((replayed[t] - demo.observations[t]).norm() <= demo.tolerance)) {
+    if (!(detail::observation_distance(replayed[t], demo.observations[t]) <= demo.tolerance)) {
       throw EnvironmentContractError("verification: the learned plan misses the demonstration at step " +
                                      std::to_string(t) + " on a fresh '" + demo.environment + "' environment");
     }

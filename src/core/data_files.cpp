@@ -1,15 +1,21 @@
 #include "plots/data_files.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
 
+#include "detail/json_fields.h"
 #include "plots/errors.h"
 
 namespace plots {
@@ -95,13 +101,62 @@ std::string scripts_directory() {
   throw InputError("cannot find the plots scripts folder; searched" + searched);
 }
 
+namespace {
+
+// What `mode` is, for "is a directory, not a regular file".
+std::string file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// Closes a descriptor on every way out.
+struct Descriptor {
+  int fd;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace
+
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": reading failed");
-  return text.str();
+  const std::string name = detail::quoted(path);
+  // O_NONBLOCK so that opening a FIFO nobody writes to returns at once
+  // instead of waiting for a writer; the kind is then checked on the open
+  // descriptor itself, so nothing can be swapped in between.
+  Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (file.fd < 0) throw InputError(name + ": cannot open file for reading: " + std::strerror(errno));
+  struct stat status {};
+  if (::fstat(file.fd, &status) != 0) throw InputError(name + ": cannot read its status: " + std::strerror(errno));
+  if (!S_ISREG(status.st_mode)) {
+    throw InputError(name + " is " + file_kind(status.st_mode) + ", not a regular file; plots reads its input from files");
+  }
+  const auto limit = static_cast<std::uintmax_t>(kMaxInputFileBytes);
+  if (static_cast<std::uintmax_t>(status.st_size) > limit) {
+    throw InputError(name + " is " + std::to_string(static_cast<long long>(status.st_size)) +
+                     " bytes, more than the " + std::to_string(limit) + " bytes plots reads from one input file");
+  }
+  std::string text;
+  text.reserve(static_cast<std::size_t>(status.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(file.fd, buffer, sizeof buffer);
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(name + ": reading failed: " + std::strerror(errno));
+    }
+    // A file that grows while it is read is still held to the cap.
+    if (text.size() + static_cast<std::size_t>(got) > kMaxInputFileBytes) {
+      throw InputError(name + " grew beyond the " + std::to_string(limit) + " bytes plots reads from one input file");
+    }
+    text.append(buffer, static_cast<std::size_t>(got));
+  }
+  return text;
 }
 
 void write_text_file_atomically(const std::string& path, const std::string& text) {

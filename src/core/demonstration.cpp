@@ -70,8 +70,8 @@ SketchAnnotation parse_sketch_annotation(const nlohmann::json& document, const s
     expect_array(*it, source, "alignment");
     std::vector<std::size_t> alignment;
     for (std::size_t j = 0; j < it->size(); ++j) {
-      const long long start = expect_integer((*it)[j], source, indexed("alignment", j));
-      if (start < 0) throw InputError(at(source, indexed("alignment", j)) + " is negative (" + std::to_string(start) + ")");
+      const long long start =
+          expect_integer((*it)[j], source, indexed("alignment", j), 0, std::numeric_limits<long long>::max());
       alignment.push_back(static_cast<std::size_t>(start));
     }
     structure.alignment = std::move(alignment);
@@ -103,6 +103,7 @@ std::string sketch_annotation_lines(const SketchAnnotation& structure) {
 Demonstration parse_demonstration(const std::string& json_text, const std::string& source) {
   const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
+  detail::expect_known_fields(document, {"environment", "observations", "sketch", "alignment"}, source, "");
 
   Demonstration demo;
   demo.source = source;
@@ -121,10 +122,9 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
     observation.reserve(row.size());
     for (std::size_t i = 0; i < row.size(); ++i) {
       const std::string cell = detail::indexed(field, i);
-      const long long value = detail::expect_integer(row[i], source, cell);
-      if (value < std::numeric_limits<std::int32_t>::min() || value > std::numeric_limits<std::int32_t>::max()) {
-        throw InputError(detail::at(source, cell) + " = " + std::to_string(value) + " does not fit a 32-bit observation value");
-      }
+      // Observation values are 32-bit (Observation's element type).
+      const long long value = detail::expect_integer(row[i], source, cell, std::numeric_limits<std::int32_t>::min(),
+                                                     std::numeric_limits<std::int32_t>::max());
       observation.push_back(static_cast<std::int32_t>(value));
     }
     demo.observations.push_back(std::move(observation));
@@ -179,13 +179,13 @@ Demonstration record_demonstration(const std::string& environment_name, Environm
 void check_expert_block(const std::string& label, std::size_t actions, std::size_t index, const std::string& who) {
   const std::string block = who + ": expert block " + std::to_string(index);
   if (label.empty()) throw InputError(block + " has an empty label");
-  if (actions == 0) throw InputError(block + " ('" + label + "') has no actions; every sketch element needs one");
+  if (actions == 0) throw InputError(block + " (" + detail::quoted(label) + ") has no actions; every sketch element needs one");
 }
 
 Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
                                    const std::vector<ExpertBlock>& blocks) {
   SketchAnnotation structure;
-  const std::vector<Action> plan = concatenate_blocks(blocks, structure, "recording '" + environment_name + "'");
+  const std::vector<Action> plan = concatenate_blocks(blocks, structure, "recording " + detail::quoted(environment_name));
   return record_demonstration(environment_name, environment, plan, std::move(structure));
 }
 

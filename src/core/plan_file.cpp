@@ -1,5 +1,7 @@
 #include "plots/plan_file.h"
 
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 #include "detail/json_fields.h"
@@ -50,12 +52,6 @@ std::map<std::string, ParameterValue> parse_values(const nlohmann::json& object,
   return values;
 }
 
-std::uint64_t expect_unsigned(const nlohmann::json& value, const std::string& source, const std::string& field) {
-  const long long number = detail::expect_integer(value, source, field);
-  if (number < 0) throw InputError(detail::at(source, field) + " is negative (" + std::to_string(number) + ")");
-  return static_cast<std::uint64_t>(number);
-}
-
 }  // namespace
 
 std::string plan_file_json(const PlanFile& plan) {
@@ -82,11 +78,17 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
   using detail::require;
   const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
+  detail::expect_known_fields(document,
+                              {"format", "format_version", "environment", "environment_parameters", "action_names",
+                               "plan", "plan_names", "demo", "agent", "agent_parameters", "seed", "episodes",
+                               "plots_version", "git_commit"},
+                              source, "");
   if (detail::expect_string(require(document, "format", source), source, "format") != "plots-plan") {
     throw InputError(at(source, "format") + " is not \"plots-plan\": this is not a plots plan file");
   }
   PlanFile plan;
-  const long long version = detail::expect_integer(require(document, "format_version", source), source, "format_version");
+  const long long version = detail::expect_integer(require(document, "format_version", source), source, "format_version",
+                                                   0, std::numeric_limits<int>::max());
   if (version != kPlanFileFormatVersion) {
     throw InputError(at(source, "format_version") + " is " + std::to_string(version) + "; this plots reads version " +
                      std::to_string(kPlanFileFormatVersion));
@@ -105,7 +107,8 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
   detail::expect_array(actions, source, "plan");
   for (std::size_t t = 0; t < actions.size(); ++t) {
     const std::string field = detail::indexed("plan", t);
-    const long long action = detail::expect_integer(actions[t], source, field);
+    const long long action = detail::expect_integer(actions[t], source, field, std::numeric_limits<long long>::min(),
+                                                    std::numeric_limits<long long>::max());
     if (action < 0 || static_cast<unsigned long long>(action) >= plan.action_names.size()) {
       throw InputError(at(source, field) + " is " + std::to_string(action) + ", not one of the " +
                        std::to_string(plan.action_names.size()) + " actions in 'action_names'");
@@ -114,6 +117,7 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
   }
   const nlohmann::json& demo = require(document, "demo", source);
   detail::expect_object(demo, source, "demo");
+  detail::expect_known_fields(demo, {"origin", "source", "sha256"}, source, "demo");
   const std::string origin = detail::expect_string(require(demo, "origin", source, "demo"), source, "demo.origin");
   if (origin == "committed") {
     plan.demo_origin = DemoOrigin::committed;
@@ -122,7 +126,7 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
   } else if (origin == "recorded") {
     plan.demo_origin = DemoOrigin::recorded;
   } else {
-    throw InputError(at(source, "demo.origin") + " is '" + origin + "'; it is committed, file or recorded");
+    throw InputError(at(source, "demo.origin") + " is " + detail::quoted(origin) + "; it is committed, file or recorded");
   }
   plan.demo_source = detail::expect_string(require(demo, "source", source, "demo"), source, "demo.source");
   plan.demo_sha256 = detail::expect_string(require(demo, "sha256", source, "demo"), source, "demo.sha256");
@@ -133,8 +137,8 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
   if (auto it = document.find("agent_parameters"); it != document.end()) {
     plan.agent_parameters = parse_values(*it, source, "agent_parameters");
   }
-  plan.seed = expect_unsigned(require(document, "seed", source), source, "seed");
-  plan.episodes = expect_unsigned(require(document, "episodes", source), source, "episodes");
+  plan.seed = detail::expect_unsigned(require(document, "seed", source), source, "seed");
+  plan.episodes = detail::expect_unsigned(require(document, "episodes", source), source, "episodes");
   plan.plots_version = detail::expect_string(require(document, "plots_version", source), source, "plots_version");
   plan.git_commit = detail::expect_string(require(document, "git_commit", source), source, "git_commit");
   return plan;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "detail/json_fields.h"
 #include "detail/registry_support.h"
 
 namespace plots {
@@ -37,8 +38,8 @@ void claim(std::map<std::string, std::string>& kinds, const std::string& name, c
            const std::string& noun) {
   auto [it, fresh] = kinds.emplace(name, kind);
   if (fresh) return;
-  if (it->second == kind) throw Error("registry: " + kind + " " + noun + " '" + name + "' is registered twice");
-  throw Error("registry: " + kind + " " + noun + " '" + name + "' is already registered as a " + it->second + " " +
+  if (it->second == kind) throw Error("registry: " + kind + " " + noun + " " + detail::quoted(name) + " is registered twice");
+  throw Error("registry: " + kind + " " + noun + " " + detail::quoted(name) + " is already registered as a " + it->second + " " +
               noun);
 }
 
@@ -47,7 +48,7 @@ void claim(std::map<std::string, std::string>& kinds, const std::string& name, c
 // --- sections and copies ---
 
 Registry& RegistrySection::registry() const {
-  if (!registry_) throw Error("registry section '" + kind() + "' is not part of a registry");
+  if (!registry_) throw Error("registry section " + detail::quoted(kind()) + " is not part of a registry");
   return *registry_;
 }
 
@@ -103,13 +104,24 @@ RegistrySection& Registry::add_section(std::unique_ptr<RegistrySection> section)
   const std::string kind = section->kind();
   if (kind == kDiscrete) throw Error("registry: the registry's own entries are the discrete ones");
   auto [it, fresh] = sections_.emplace(kind, std::move(section));
-  if (!fresh) throw Error("registry: a section of kind '" + kind + "' is already there");
+  if (!fresh) throw Error("registry: a section of kind " + detail::quoted(kind) + " is already there");
   it->second->registry_ = this;
   return *it->second;
 }
 
-void Registry::claim_environment_name(const std::string& name, const std::string& kind) {
+void Registry::claim_environment_name(const std::string& name, const std::string& kind,
+                                      const std::string& defined_by_file) {
   if (name.empty()) throw Error("registry: a " + kind + " environment has no name");
+  if (const auto taken = environment_kind(name)) {
+    const auto existing = environments_.find(name);
+    const std::string& file =
+        !defined_by_file.empty() || existing == environments_.end() ? defined_by_file : existing->second.defined_by_file;
+    if (!file.empty()) {
+      throw InputError(detail::quoted(file) + " defines environment " + detail::quoted(name) +
+                       ", a name another (" + (file == defined_by_file ? *taken : kind) +
+                       ") environment also has; rename the file");
+    }
+  }
   claim(environment_kinds_, name, kind, "environment");
 }
 
@@ -145,19 +157,19 @@ std::string Registry::list_agents() const { return listing(agent_kinds_, "agents
 
 void Registry::add(EnvironmentEntry entry) {
   if (!entry.parameters.empty()) {
-    if (!entry.configure) throw Error("registry: environment '" + entry.name + "' has parameters but no configure");
+    if (!entry.configure) throw Error("registry: environment " + detail::quoted(entry.name) + " has parameters but no configure");
     const ConfiguredEnvironment defaults = entry.configure(default_parameters(entry.parameters));
     if (!entry.make) entry.make = defaults.make;
     if (!entry.record_demo) entry.record_demo = defaults.record_demo;
   }
-  if (!entry.make) throw Error("registry: environment '" + entry.name + "' has no factory");
-  claim_environment_name(entry.name, kDiscrete);
+  if (!entry.make) throw Error("registry: environment " + detail::quoted(entry.name) + " has no factory");
+  claim_environment_name(entry.name, kDiscrete, entry.defined_by_file);
   const std::string name = entry.name;
   environments_.emplace(name, std::move(entry));
 }
 
 void Registry::add(AgentEntry entry) {
-  if (!entry.make) throw Error("registry: agent '" + entry.name + "' has no factory");
+  if (!entry.make) throw Error("registry: agent " + detail::quoted(entry.name) + " has no factory");
   default_parameters(entry.parameters);  // throws on a malformed declaration
   claim_agent_name(entry.name, kDiscrete);
   const std::string name = entry.name;
@@ -168,16 +180,16 @@ const EnvironmentEntry& Registry::environment(const std::string& name) const {
   auto it = environments_.find(name);
   if (it != environments_.end()) return it->second;
   if (auto kind = environment_kind(name)) {
-    throw InputError("'" + name + "' is a " + *kind + " environment, not a discrete one");
+    throw InputError(detail::quoted(name) + " is a " + *kind + " environment, not a discrete one");
   }
-  throw InputError("unknown environment '" + name + "'; " + list_environments());
+  throw InputError("unknown environment " + detail::quoted(name) + "; " + list_environments());
 }
 
 const AgentEntry& Registry::agent(const std::string& name) const {
   auto it = agents_.find(name);
   if (it != agents_.end()) return it->second;
-  if (auto kind = agent_kind(name)) throw InputError("'" + name + "' is a " + *kind + " agent, not a discrete one");
-  throw InputError("unknown agent '" + name + "'; " + list_agents());
+  if (auto kind = agent_kind(name)) throw InputError(detail::quoted(name) + " is a " + *kind + " agent, not a discrete one");
+  throw InputError("unknown agent " + detail::quoted(name) + "; " + list_agents());
 }
 
 std::vector<std::string> Registry::environment_names() const { return sorted_names(environments_); }
@@ -198,9 +210,9 @@ Demonstration Registry::default_demo(const std::string& environment_name) const 
 EnvironmentChoice Registry::choose_environment(const std::string& spec) const {
   const ParsedSpec parsed = parse_spec(spec, "environment");
   const EnvironmentEntry& entry = environment(parsed.name);
-  const std::string owner = "environment '" + entry.name + "'";
+  const std::string owner = "environment " + detail::quoted(entry.name);
   if (entry.parameters.empty() && !parsed.arguments.empty()) {
-    throw InputError(owner + " takes no parameters (given: '" + spec + "')");
+    throw InputError(owner + " takes no parameters (given: " + detail::quoted(spec) + ")");
   }
   EnvironmentChoice choice;
   choice.name = entry.name;

@@ -48,7 +48,7 @@ void check_observation_sizes(const Observations& observations, std::size_t size,
     const auto length = static_cast<std::size_t>(observations[t].size());
     if (length != size) {
       throw InputError(at(source, indexed("observations", t)) + " has " + std::to_string(length) +
-                       " values but environment '" + environment + "' observes " + std::to_string(size));
+                       " values but environment " + detail::quoted(environment) + " observes " + std::to_string(size));
     }
   }
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "detail/json_fields.h"
 #include "plots/data_files.h"
 #include "plots/errors.h"
 
@@ -31,11 +32,11 @@ inline std::string joined(const std::vector<std::string>& names) {
 // `load(path)` reads the demo at the entry's resolved `demo_file`.
 template <class Loader>
 auto load_registered_demo(const std::string& demo_file, const std::string& environment_name, const Loader& load) {
-  if (demo_file.empty()) throw InputError("environment '" + environment_name + "' has no committed demonstration");
+  if (demo_file.empty()) throw InputError("environment " + detail::quoted(environment_name) + " has no committed demonstration");
   auto demo = load(demo_path(demo_file));
   if (demo.environment != environment_name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the demo is registered for '" +
-                     environment_name + "'");
+    throw InputError(at(demo.source, "environment") + " is " + detail::quoted(demo.environment) +
+                     " but the demo is registered for " + detail::quoted(environment_name));
   }
   return demo;
 }

@@ -147,3 +147,20 @@ TEST_CASE("plots-demos checks and regenerates the arm demo") {
   CHECK(plots::read_text_file(directory + "/arm.json") ==
         plots::read_text_file(std::string(PLOTS_SOURCE_DIR) + "/data/demos/arm.json"));
 }
+
+// Valid demos whose later observations are near 1e154 (squares overflow)
+// or 1e308 (differences overflow): the arm cannot reach them, so learning
+// ends "not learned" (exit 1) instead of an internal error from a NaN
+// distance handed to COBYLA.
+TEST_CASE("plots-run on a continuous demo with huge observation values ends not learned, not internal error") {
+  for (const std::string huge : {"1e154", "-3e154", "1.5e308", "-1.7e308"}) {
+    const std::string demo = write_scratch("huge-arm.json", R"({"environment": "arm", "tolerance": 0.02,
+      "observations": [[0.2531217932701111, 1.0508636236190796], [)" + huge + ", " + huge + "], [" + huge + ", 0]]}");
+    for (const std::string agent : {"cobyla", "cobyla-sketch"}) {
+      INFO(huge << " " << agent);
+      const auto result = run_command(kRun + " --env arm --agent " + agent + " --demo " + demo + " --max-episodes 300");
+      CHECK(result.exit_code == 1);
+      CHECK_THAT(result.output, !Contains("internal error") && !Contains("nan"));
+    }
+  }
+}

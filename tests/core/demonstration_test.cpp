@@ -39,7 +39,8 @@ TEST_CASE("Bad demonstrations are refused with file, field and position") {
   using Catch::Contains;
   CHECK_THAT(rejection("{\"environment\": \"chain\", \"observations\": [[0], [1]"), Contains("demo.json") && Contains("malformed JSON"));
   CHECK_THAT(rejection("[1, 2]"), Contains("must be an object"));
-  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1e999]]})"), Contains("demo.json") && Contains("out of range"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1e999]]})"),
+             Contains("demo.json: field 'observations[1][0]' at byte") && Contains("beyond the range of a double"));
   CHECK_THAT(rejection(R"({"observations": [[0], [1]]})"), Contains("'environment' is missing"));
   CHECK_THAT(rejection(R"({"environment": 3, "observations": [[0], [1]]})"), Contains("'environment' must be a string, found integer"));
   CHECK_THAT(rejection(R"({"environment": "chain"})"), Contains("'observations' is missing"));
@@ -62,7 +63,29 @@ TEST_CASE("Bad demonstrations are refused with file, field and position") {
   CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [0]})"),
              Contains("'alignment' has 1 entries but the sketch has 2"));
   CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [0, -1]})"),
-             Contains("'alignment[1]' is negative"));
+             Contains("'alignment[1]' is -1, outside the range"));
+}
+
+TEST_CASE("Demonstrations follow the one rule for every file: no unknown or repeated field, no wrapped integer") {
+  using Catch::Contains;
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1]], "skecth": ["a"]})"),
+             Contains("demo.json: field 'skecth' is not a known field here"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "environment": "cpr", "observations": [[0], [1]]})"),
+             Contains("demo.json: field 'environment' is given twice"));
+  // 2^64 - 1 once wrapped to -1 and "learned"; 2^31 does not fit 32 bits.
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [18446744073709551615]]})"),
+             Contains("field 'observations[1][0]' is 18446744073709551615, outside the range -2147483648 .. 2147483647"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [2147483648]]})"),
+             Contains("'observations[1][0]' is 2147483648, outside the range"));
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [99999999999999999999]]})"),
+             Contains("'observations[1][0]' is 1e+20, outside the range"));
+  CHECK(rejection(R"({"environment": "chain", "observations": [[-2147483648], [2147483647]]})").empty());
+  CHECK_THAT(rejection(R"({"environment": "chain", "observations": [[0], [1], [2]], "sketch": ["a", "b"], "alignment": [0, 18446744073709551615]})"),
+             Contains("'alignment[1]' is 18446744073709551615"));
+  // Strings from the file reach the message escaped.
+  SyntheticChain chain(ChainSpec{});
+  Demonstration demo = parse_demonstration("{\"environment\": \"ch\\u001b[2Jain\", \"observations\": [[0, 0], [1, 0]]}", "demo.json");
+  CHECK_THROWS_WITH(check_fits(demo, chain), Contains("environment 'ch\\u001b[2Jain' observes 1"));
 }
 
 TEST_CASE("A demonstration of the wrong shape for its environment is refused") {

@@ -111,6 +111,8 @@ TEST_CASE("A malformed plan file is refused, naming the file and the field") {
     return std::string("(no error)");
   };
   CHECK_THROWS_WITH(parse_plan_file("{\"format\": ", "bad.plan.json"), Contains("bad.plan.json: malformed JSON"));
+  CHECK_THROWS_WITH(parse_plan_file(R"({"format": "plots-plan", "format": "plots-plan"})", "bad.plan.json"),
+                    Contains("bad.plan.json: field 'format' is given twice"));
   CHECK_THAT(error_of([](auto& d) { d["format"] = "plots-demo"; }), Contains("not a plots plan file"));
   CHECK_THAT(error_of([](auto& d) { d["format_version"] = 99; }), Contains("field 'format_version' is 99"));
   CHECK_THAT(error_of([](auto& d) { d.erase("plan"); }), Contains("bad.plan.json: field 'plan' is missing"));
@@ -118,6 +120,10 @@ TEST_CASE("A malformed plan file is refused, naming the file and the field") {
   CHECK_THAT(error_of([](auto& d) { d["plan"][1] = "a1"; }), Contains("field 'plan[1]' must be an integer"));
   CHECK_THAT(error_of([](auto& d) { d["demo"]["origin"] = "somewhere"; }), Contains("demo.origin' is 'somewhere'"));
   CHECK_THAT(error_of([](auto& d) { d["demo"]["sha256"] = "abc"; }), Contains("not 64 lowercase hex digits"));
-  CHECK_THAT(error_of([](auto& d) { d["seed"] = -1; }), Contains("field 'seed' is negative"));
+  CHECK_THAT(error_of([](auto& d) { d["seed"] = -1; }), Contains("field 'seed' is -1, outside the range"));
+  CHECK_THAT(error_of([](auto& d) { d["seeed"] = 1; }), Contains("field 'seeed' is not a known field here"));
+  CHECK_THAT(error_of([](auto& d) { d["demo"]["hash"] = "x"; }), Contains("field 'demo.hash' is not a known field"));
+  CHECK_THAT(error_of([](auto& d) { d["format_version"] = 18446744073709551615ULL; }),
+             Contains("field 'format_version' is 18446744073709551615, outside the range"));
   CHECK(error_of([](auto&) {}) == "(no error)");
 }

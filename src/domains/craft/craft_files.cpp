@@ -3,7 +3,6 @@
 // position, because these files are what users edit by hand.
 #include <cstdlib>
 #include <filesystem>
-#include <set>
 
 #include "detail/json_fields.h"
 #include "plots/data_files.h"
@@ -16,22 +15,9 @@ namespace {
 using detail::at;
 using detail::indexed;
 
-// Refuses members that are not in `allowed`: a misspelt optional field
-// ("inventroy") would otherwise be ignored without a word.
-void reject_unknown_fields(const nlohmann::json& object, const std::set<std::string>& allowed,
-                           const std::string& source, const std::string& where) {
-  for (const auto& member : object.items()) {
-    if (allowed.count(member.key())) continue;
-    std::string names;
-    for (const auto& name : allowed) names += (names.empty() ? "" : ", ") + name;
-    const std::string field = where.empty() ? member.key() : where + "." + member.key();
-    throw InputError(at(source, field) + " is not a known field here; known fields: " + names);
-  }
-}
-
 char parse_symbol(const nlohmann::json& value, const std::string& source, const std::string& field) {
   const std::string symbol = detail::expect_string(value, source, field);
-  if (symbol.size() != 1) throw InputError(at(source, field) + " must be exactly one character, found \"" + symbol + "\"");
+  if (symbol.size() != 1) throw InputError(at(source, field) + " must be exactly one character, found " + detail::quoted(symbol));
   return symbol[0];
 }
 
@@ -42,7 +28,7 @@ void parse_kind_list(const nlohmann::json& document, const std::string& list_nam
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string field = indexed(list_name, i);
     detail::expect_object(list[i], source, field);
-    reject_unknown_fields(list[i], {"name", "symbol"}, source, field);
+    detail::expect_known_fields(list[i], {"name", "symbol"}, source, field);
     const std::string name = detail::expect_string(detail::require(list[i], "name", source, field), source, field + ".name");
     const char symbol = parse_symbol(detail::require(list[i], "symbol", source, field), source, field + ".symbol");
     cookbook.add_kind(name, symbol, kind_class, at(source, field));
@@ -54,10 +40,9 @@ void parse_kind_list(const nlohmann::json& document, const std::string& list_nam
 PaperTableRow parse_paper_row(const nlohmann::json& value, const std::string& source) {
   const std::string field = "paper_table1";
   detail::expect_object(value, source, field);
-  reject_unknown_fields(value, {"row", "episodes"}, source, field);
+  detail::expect_known_fields(value, {"row", "episodes"}, source, field);
   PaperTableRow row;
-  const long long position = detail::expect_integer(detail::require(value, "row", source, field), source, field + ".row");
-  if (position < 1 || position > 1000) throw InputError(at(source, field + ".row") + " must be 1 .. 1000");
+  const long long position = detail::expect_integer(detail::require(value, "row", source, field), source, field + ".row", 1, 1000);
   row.row = static_cast<int>(position);
   const nlohmann::json& episodes = detail::require(value, "episodes", source, field);
   detail::expect_object(episodes, source, field + ".episodes");
@@ -70,7 +55,7 @@ PaperTableRow parse_paper_row(const nlohmann::json& value, const std::string& so
       figure.episodes = std::strtod(text.c_str(), &end);
       figure.at_least = true;
       if (text.empty() || std::string(end) != "+" || !(figure.episodes > 0)) {
-        throw InputError(at(source, cell) + " is '" + text + "'; a lower bound is written as a number and '+', e.g. \"30000+\"");
+        throw InputError(at(source, cell) + " is " + detail::quoted(text) + "; a lower bound is written as a number and '+', e.g. \"30000+\"");
       }
     } else {
       figure.episodes = detail::expect_number(member.value(), source, cell);
@@ -86,7 +71,7 @@ PaperTableRow parse_paper_row(const nlohmann::json& value, const std::string& so
 CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::string& source) {
   const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
-  reject_unknown_fields(document, {"environment", "primitives", "recipes"}, source, "");
+  detail::expect_known_fields(document, {"environment", "primitives", "recipes"}, source, "");
 
   CraftCookbook cookbook;
   parse_kind_list(document, "environment", CraftKindClass::environment, source, cookbook);
@@ -99,7 +84,7 @@ CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::stri
   for (std::size_t i = 0; i < recipes.size(); ++i) {
     const std::string field = indexed("recipes", i);
     detail::expect_object(recipes[i], source, field);
-    reject_unknown_fields(recipes[i], {"output", "symbol", "at", "ingredients"}, source, field);
+    detail::expect_known_fields(recipes[i], {"output", "symbol", "at", "ingredients"}, source, field);
     const std::string output =
         detail::expect_string(detail::require(recipes[i], "output", source, field), source, field + ".output");
     const char symbol = parse_symbol(detail::require(recipes[i], "symbol", source, field), source, field + ".symbol");
@@ -116,8 +101,8 @@ CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::stri
     const auto workshop_kind = cookbook.find_kind(workshop);
     if (!workshop_kind || cookbook.kind(*workshop_kind).kind_class != CraftKindClass::environment ||
         workshop == "boundary" || workshop == "water" || workshop == "stone") {
-      throw InputError(at(source, field + ".at") + " is '" + workshop +
-                       "', which is not a workshop: it must name an environment kind other than boundary, water "
+      throw InputError(at(source, field + ".at") + " is " + detail::quoted(workshop) +
+                       ", which is not a workshop: it must name an environment kind other than boundary, water "
                        "and stone");
     }
     recipe.workshop = *workshop_kind;
@@ -129,13 +114,10 @@ CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::stri
       const std::string ingredient_field = field + ".ingredients." + member.key();
       const auto item = cookbook.find_kind(member.key());
       if (!item || cookbook.inventory_slot(*item) < 0) {
-        throw InputError(at(source, ingredient_field) + ": '" + member.key() +
-                         "' is not a primitive or craftable of this file");
+        throw InputError(at(source, ingredient_field) + ": " + detail::quoted(member.key()) +
+                         " is not a primitive or craftable of this file");
       }
-      const long long needed = detail::expect_integer(member.value(), source, ingredient_field);
-      if (needed < 1 || needed > 1000000) {
-        throw InputError(at(source, ingredient_field) + " is " + std::to_string(needed) + "; a count must be 1 .. 1000000");
-      }
+      const long long needed = detail::expect_integer(member.value(), source, ingredient_field, 1, 1000000);
       recipe.ingredients.emplace_back(*item, static_cast<std::int32_t>(needed));
     }
     cookbook.add_recipe(std::move(recipe));
@@ -151,7 +133,7 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
   if (!cookbook) throw Error("parse_craft_task: no cookbook given");
   const nlohmann::json document = detail::parse_json(json_text, source);
   detail::expect_object(document, source, "(top level)");
-  reject_unknown_fields(document, {"description", "recipes", "map", "start", "inventory", "expert", "paper_table1"}, source,
+  detail::expect_known_fields(document, {"description", "recipes", "map", "start", "inventory", "expert", "paper_table1"}, source,
                         "");
 
   CraftTask task;
@@ -182,13 +164,13 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
       const std::string where = at(source, field) + " column " + std::to_string(x);
       const auto kind = cookbook->find_symbol(symbol);
       if (!kind) {
-        throw InputError(where + ": unknown symbol '" + std::string(1, symbol) +
-                         "' (no kind of the recipes file uses it; '.' is an empty cell)");
+        throw InputError(where + ": unknown symbol " + detail::quoted(std::string(1, symbol)) +
+                         " (no kind of the recipes file uses it; '.' is an empty cell)");
       }
       const bool ring = x == 0 || y == 0 || x == kCraftGridSize - 1 || y == kCraftGridSize - 1;
       if (ring && *kind != boundary) {
-        throw InputError(where + ": the outer ring must be boundary ('" + std::string(1, boundary_symbol) + "'), found '" +
-                         std::string(1, symbol) + "'");
+        throw InputError(where + ": the outer ring must be boundary (" + detail::quoted(std::string(1, boundary_symbol)) + "), found " +
+                         detail::quoted(std::string(1, symbol)));
       }
       task.initial.at(x, y) = *kind;
     }
@@ -197,24 +179,23 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
   // The start: an empty cell inside the ring, and a facing.
   const nlohmann::json& start = detail::require(document, "start", source);
   detail::expect_object(start, source, "start");
-  reject_unknown_fields(start, {"x", "y", "facing"}, source, "start");
-  const long long x = detail::expect_integer(detail::require(start, "x", source, "start"), source, "start.x");
-  const long long y = detail::expect_integer(detail::require(start, "y", source, "start"), source, "start.y");
-  if (x < 1 || x > kCraftGridSize - 2 || y < 1 || y > kCraftGridSize - 2) {
-    throw InputError(at(source, "start") + " (x " + std::to_string(x) + ", y " + std::to_string(y) +
-                     ") is not inside the boundary ring: x and y must be 1 .. " + std::to_string(kCraftGridSize - 2));
-  }
+  detail::expect_known_fields(start, {"x", "y", "facing"}, source, "start");
+  // Inside the boundary ring.
+  const long long x =
+      detail::expect_integer(detail::require(start, "x", source, "start"), source, "start.x", 1, kCraftGridSize - 2);
+  const long long y =
+      detail::expect_integer(detail::require(start, "y", source, "start"), source, "start.y", 1, kCraftGridSize - 2);
   task.initial.x = static_cast<int>(x);
   task.initial.y = static_cast<int>(y);
   if (task.initial.at(task.initial.x, task.initial.y) != kCraftEmpty) {
-    throw InputError(at(source, "start") + " (x " + std::to_string(x) + ", y " + std::to_string(y) + ") is on '" +
-                     cookbook->kind(task.initial.at(task.initial.x, task.initial.y)).name +
-                     "'; the agent must start on an empty cell");
+    throw InputError(at(source, "start") + " (x " + std::to_string(x) + ", y " + std::to_string(y) + ") is on " +
+                     detail::quoted(cookbook->kind(task.initial.at(task.initial.x, task.initial.y)).name) +
+                     "; the agent must start on an empty cell");
   }
   const std::string facing = detail::expect_string(detail::require(start, "facing", source, "start"), source, "start.facing");
   const auto facing_action = craft_action_from_name(facing);
   if (!facing_action || *facing_action == kCraftUse) {
-    throw InputError(at(source, "start.facing") + " is '" + facing + "'; it must be down, up, left or right");
+    throw InputError(at(source, "start.facing") + " is " + detail::quoted(facing) + "; it must be down, up, left or right");
   }
   task.initial.facing = *facing_action;
 
@@ -226,12 +207,9 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
       const std::string field = "inventory." + member.key();
       const auto item = cookbook->find_kind(member.key());
       if (!item || cookbook->inventory_slot(*item) < 0) {
-        throw InputError(at(source, field) + ": '" + member.key() + "' is not a primitive or craftable of the recipes file");
+        throw InputError(at(source, field) + ": " + detail::quoted(member.key()) + " is not a primitive or craftable of the recipes file");
       }
-      const long long amount = detail::expect_integer(member.value(), source, field);
-      if (amount < 0 || amount > 1000000) {
-        throw InputError(at(source, field) + " is " + std::to_string(amount) + "; a count must be 0 .. 1000000");
-      }
+      const long long amount = detail::expect_integer(member.value(), source, field, 0, 1000000);
       task.initial.inventory[static_cast<std::size_t>(cookbook->inventory_slot(*item))] = static_cast<std::int32_t>(amount);
     }
   }
@@ -243,7 +221,7 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
   for (std::size_t b = 0; b < expert.size(); ++b) {
     const std::string field = indexed("expert", b);
     detail::expect_object(expert[b], source, field);
-    reject_unknown_fields(expert[b], {"subtask", "actions"}, source, field);
+    detail::expect_known_fields(expert[b], {"subtask", "actions"}, source, field);
     ExpertBlock block;
     block.label = detail::expect_string(detail::require(expert[b], "subtask", source, field), source, field + ".subtask");
     if (block.label.empty()) throw InputError(at(source, field + ".subtask") + " is an empty label");
@@ -255,8 +233,8 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
       const std::string action_name = detail::expect_string(actions[i], source, action_field);
       const auto action = craft_action_from_name(action_name);
       if (!action) {
-        throw InputError(at(source, action_field) + " is '" + action_name +
-                         "', not an action; the actions are down, up, left, right, use");
+        throw InputError(at(source, action_field) + " is " + detail::quoted(action_name) +
+                         ", not an action; the actions are down, up, left, right, use");
       }
       block.actions.push_back(*action);
     }

@@ -39,6 +39,7 @@ void register_craft_tasks(Registry& registry, const std::string& tasks_directory
       broken.description = "craft task with an invalid file: " + problem;
       broken.make = [problem]() -> std::unique_ptr<Environment> { throw InputError(problem); };
       broken.demo_file = name + ".json";
+      broken.defined_by_file = file.string();
       broken.record_demo = [problem]() -> Demonstration { throw InputError(problem); };
       registry.add(std::move(broken));
       continue;
@@ -48,6 +49,7 @@ void register_craft_tasks(Registry& registry, const std::string& tasks_directory
     entry.description = "craft: " + task->description;
     entry.make = [task] { return std::make_unique<CraftWorld>(task); };
     entry.demo_file = name + ".json";
+    entry.defined_by_file = file.string();
     entry.record_demo = [task] { return record_craft_demonstration(*task); };
     entry.table1 = task->paper_table1;
     registry.add(std::move(entry));

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "detail/json_fields.h"
 #include "plots/domains/craft.h"
 
 namespace plots {
@@ -28,17 +29,17 @@ std::optional<Action> craft_action_from_name(const std::string& name) {
 CraftKind CraftCookbook::add_kind(const std::string& name, char symbol, CraftKindClass kind_class,
                                   const std::string& where) {
   if (name.empty()) throw InputError(where + ": a kind needs a non-empty name");
-  if (find_kind(name)) throw InputError(where + ": kind '" + name + "' is defined twice");
+  if (find_kind(name)) throw InputError(where + ": kind " + detail::quoted(name) + " is defined twice");
   if (reserved_symbol(symbol)) {
-    throw InputError(where + ": symbol '" + std::string(1, symbol) +
-                     "' is reserved ('.' is the empty cell, v ^ < > draw the agent)");
+    throw InputError(where + ": symbol " + detail::quoted(std::string(1, symbol)) +
+                     " is reserved ('.' is the empty cell, v ^ < > draw the agent)");
   }
   if (static_cast<unsigned char>(symbol) <= ' ' || static_cast<unsigned char>(symbol) > '~') {
     throw InputError(where + ": a symbol must be one printable, non-space ASCII character");
   }
   if (auto other = find_symbol(symbol)) {
-    throw InputError(where + ": symbol '" + std::string(1, symbol) + "' is already used by kind '" +
-                     kind(*other).name + "'");
+    throw InputError(where + ": symbol " + detail::quoted(std::string(1, symbol)) + " is already used by kind " +
+                     detail::quoted(kind(*other).name));
   }
   const CraftKind number = static_cast<CraftKind>(kinds_.size());
   kinds_.push_back(KindInfo{name, symbol, kind_class});
@@ -83,12 +84,12 @@ void CraftCookbook::finish(const std::string& where) {
   boundary_ = boundary;
   for (const char* rule_kind : {"water", "stone"}) {
     if (auto k = find_kind(rule_kind); k && kind(*k).kind_class != CraftKindClass::environment) {
-      throw InputError(where + ": '" + rule_kind + "' must be an environment kind (the rules treat it as terrain)");
+      throw InputError(where + ": " + detail::quoted(rule_kind) + " must be an environment kind (the rules treat it as terrain)");
     }
   }
   for (const char* rule_item : {"bridge", "axe", "raft"}) {
     if (auto k = find_kind(rule_item); k && inventory_slot(*k) < 0) {
-      throw InputError(where + ": '" + rule_item + "' must be a primitive or craftable (the rules look for it in the inventory)");
+      throw InputError(where + ": " + detail::quoted(rule_item) + " must be a primitive or craftable (the rules look for it in the inventory)");
     }
   }
 }

@@ -112,6 +112,8 @@ TEST_CASE("Craft: bad recipes files are refused with file, field and position") 
   CHECK_THAT(cookbook_rejection(R"({"primitives": [], "recipes": []})"), Contains("field 'environment' is missing"));
   CHECK_THAT(cookbook_rejection(R"({"environment": [], "primitives": [], "recipes": [], "recipies": []})"),
              Contains("field 'recipies' is not a known field"));
+  CHECK_THAT(cookbook_rejection(R"({"environment": [], "environment": [], "primitives": [], "recipes": []})"),
+             Contains("bad_recipes.json: field 'environment' is given twice"));
   CHECK_THAT(cookbook_rejection(R"({"environment": [{"name": "water", "symbol": "~"}], "primitives": [], "recipes": []})"),
              Contains("must include 'boundary'"));
   CHECK_THAT(cookbook_rejection(R"({"environment": [{"name": "boundary", "symbol": "##"}], "primitives": [], "recipes": []})"),
@@ -193,7 +195,12 @@ TEST_CASE("Craft: bad task files are refused with file, field and position") {
   CHECK_THAT(with([](auto& d) { d["map"][0] = "####.#####"; }),
              Contains("field 'map[0]' column 4: the outer ring must be boundary ('#'), found '.'"));
   CHECK_THAT(with([](auto& d) { d["map"][5] = "w........#"; }), Contains("field 'map[5]' column 0: the outer ring"));
-  CHECK_THAT(with([](auto& d) { d["start"]["x"] = 9; }), Contains("field 'start' (x 9, y 3) is not inside the boundary ring"));
+  CHECK_THAT(with([](auto& d) { d["start"]["x"] = 9; }), Contains("field 'start.x' is 9, outside the range 1 .. 8"));
+  CHECK_THAT(with([](auto& d) { d["start"]["x"] = 18446744073709551615ULL; }),
+             Contains("field 'start.x' is 18446744073709551615, outside the range 1 .. 8"));
+  CHECK_THAT(task_rejection(std::string(R"({"description": "a", "description": "b"})")),
+             Contains("bad_task.json: field 'description' is given twice"));
+  CHECK_THAT(with([](auto& d) { d["inventory"] = {{"wo\x1b[2Jod", 1}}; }), Contains("'inventory.wo\\u001b[2Jod'"));
   CHECK_THAT(with([](auto& d) { d["start"]["y"] = 2; }), Contains("field 'start' (x 3, y 2) is on 'wood'"));
   CHECK_THAT(with([](auto& d) { d["start"]["y"] = "3"; }), Contains("field 'start.y' must be an integer"));
   CHECK_THAT(with([](auto& d) { d["start"]["facing"] = "use"; }), Contains("field 'start.facing' is 'use'"));
