@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "plots/continuous/registry.h"
+#include "plots/data_files.h"
 #include "plots/errors.h"
 #include "plots/plugin.h"
 
@@ -79,13 +80,14 @@ Registry tool_registry(const std::vector<std::string>& plugins) {
 }
 
 void check_writable(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  namespace fs = std::filesystem;
-  const fs::path parent = fs::absolute(fs::path(path)).parent_path();
-  if (!fs::is_directory(parent)) {
-    throw InputError(flag + ": cannot write '" + path + "': directory '" + parent.string() + "' does not exist");
-  }
-  if (fs::is_directory(path)) throw InputError(flag + ": '" + path + "' is a directory");
+  if (!path.empty()) check_output_file(path, flag);
+}
+
+void check_png_output(const std::string& path, const std::string& flag) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extension != ".png") throw InputError(flag + ": '" + path + "' must name a .png file (the figure is a PNG)");
+  check_output_file(path, flag);
 }
 
 TerminalProgress::TerminalProgress() : enabled_(isatty(STDERR_FILENO) != 0) {}

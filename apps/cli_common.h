@@ -50,9 +50,13 @@ void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
 // built-in entries, then every plugin's, in order (plots/plugin.h).
 Registry tool_registry(const std::vector<std::string>& plugins);
 
-// Throws InputError naming `flag` unless `path` can be written: its folder
-// exists and it is not a folder. Checked before a long run, not after.
+// Throws InputError naming `flag` unless `path` is empty or can be written
+// (plots::check_output_file). Checked before a long run, not after.
 void check_writable(const std::string& path, const std::string& flag);
+
+// As check_writable, and `path` must end in .png: the plot scripts draw
+// PNGs, and matplotlib would pick another format (or fail) from the name.
+void check_png_output(const std::string& path, const std::string& flag);
 
 // One line of progress on stderr, redrawn in place, only when stderr is a
 // terminal.

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
@@ -77,11 +79,26 @@ PlotScript::PlotScript(const std::string& script_name) {
 }
 
 void PlotScript::draw(const std::string& data_json, const std::string& data_path, const std::string& png_path) const {
-  write_text_file_atomically(data_path, data_json);
-  const int status = run_program({python_, script_, data_path, png_path}, false);
+  // Temporaries beside the PNG (the rename stays on one file system), named
+  // with the process id; the PNG's keeps ".png" so matplotlib draws a PNG.
+  const std::string tag = ".tmp." + std::to_string(static_cast<long long>(getpid()));
+  const std::string data_file = data_path.empty() ? png_path + tag + ".data.json" : data_path;
+  const std::string drawn = png_path + tag + ".png";
+  struct Remove {
+    std::vector<std::string> paths;
+    ~Remove() {
+      for (const std::string& path : paths) std::remove(path.c_str());
+    }
+  } temporaries{{drawn}};
+  if (data_path.empty()) temporaries.paths.push_back(data_file);
+  write_text_file_atomically(data_file, data_json);
+  const int status = run_program({python_, script_, data_file, drawn}, false);
   if (status != 0) {
     throw Error("the plot script failed (exit status " + std::to_string(status) + "): " + python_ + " " + script_ +
-                " " + data_path + " " + png_path);
+                " " + data_file + " " + drawn);
+  }
+  if (std::rename(drawn.c_str(), png_path.c_str()) != 0) {
+    throw InputError("--plot: cannot move the drawn figure into place as '" + png_path + "': " + std::strerror(errno));
   }
 }
 

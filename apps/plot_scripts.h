@@ -19,8 +19,11 @@ class PlotScript {
   explicit PlotScript(const std::string& script_name);
 
   // Writes `data_json` to `data_path` (atomically) and runs the script on
-  // it to draw `png_path`. Throws plots::Error naming the command when the
-  // script fails.
+  // it to draw `png_path`; with `data_path` empty the data goes to a
+  // temporary file beside the PNG, removed afterwards. The script draws
+  // into a temporary PNG that is renamed into place, so an interrupted or
+  // failed drawing never leaves a cut-short PNG. Throws plots::Error naming
+  // the command when the script fails.
   void draw(const std::string& data_json, const std::string& data_path, const std::string& png_path) const;
 
   const std::string& python() const { return python_; }

@@ -3,10 +3,8 @@
 // library's (plots/benchmark.h), so its results are the same from any
 // caller.
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -133,11 +131,8 @@ int run(int argc, char** argv) {
   std::optional<PlotScript> plotter;
   if (!options.plot_file.empty()) {
     const std::string& plot = options.plot_file;
-    std::string extension = std::filesystem::path(plot).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (extension != ".png") throw InputError("--plot: '" + plot + "' must name a .png file");
+    check_png_output(plot, "--plot");
     if (options.curves_file.empty()) options.curves_file = plot.substr(0, plot.size() - 4) + ".curves.json";
-    check_writable(plot, "--plot");
     check_writable(options.curves_file, "--curves");
     plotter.emplace("plot_curves.py");
   } else if (!options.curves_file.empty()) {

@@ -81,7 +81,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
   }
   std::optional<PlotScript> plotter;
   if (!options.plot_file.empty()) {
-    check_writable(options.plot_file, "--plot");
+    check_png_output(options.plot_file, "--plot");
     plotter.emplace("plot_arm.py");
   }
   const ContinuousDemonstration demonstrated = demo;
@@ -98,14 +98,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
   print_result(options, result, environment.make, print_continuous_summary);
   if (plotter) {
     // The figure's data lives beside the picture only while it is drawn.
-    const std::string data_path = options.plot_file + ".data.json";
-    try {
-      plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), data_path, options.plot_file);
-    } catch (...) {
-      std::remove(data_path.c_str());
-      throw;
-    }
-    std::remove(data_path.c_str());
+    plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), "", options.plot_file);
     if (!options.quiet && !options.json && !options.json_line) std::cout << "figure       " << options.plot_file << "\n";
   }
   return result.learned() ? kLearned : kNotLearned;

@@ -41,9 +41,18 @@ inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
 // it holds more than kMaxInputFileBytes.
 std::string read_text_file(const std::string& path);
 
+// Throws InputError naming `what` (a flag, "--csv") and `path` unless an
+// output file can be written there: its folder exists and is writable, and
+// the path is not a directory, a device, a FIFO or anything else that is
+// not a regular file (an existing regular file is replaced). Tools call it
+// for every output before the work starts.
+void check_output_file(const std::string& path, const std::string& what);
+
 // Writes `text` to `path` through a temporary file in the same folder that
 // is renamed into place, so a failed or interrupted write never leaves a
-// partial file or destroys the old one. Throws InputError naming the path.
+// partial file or destroys the old one. Checks `path` as check_output_file
+// does (a device such as /dev/full is refused, never replaced) and every
+// write, flush and close. Throws InputError naming the path.
 void write_text_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace plots

@@ -11,9 +11,7 @@
 #include <cstring>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "detail/json_fields.h"
 #include "plots/errors.h"
@@ -159,24 +157,60 @@ std::string read_text_file(const std::string& path) {
   return text;
 }
 
+void check_output_file(const std::string& path, const std::string& what) {
+  const std::string prefix = (what.empty() ? "" : what + ": ") + detail::quoted(path);
+  if (path.empty()) throw InputError((what.empty() ? std::string("output") : what) + ": empty file name");
+  struct stat status {};
+  if (::stat(path.c_str(), &status) == 0 && !S_ISREG(status.st_mode)) {
+    throw InputError(prefix + " is " + file_kind(status.st_mode) + "; outputs are written to regular files");
+  }
+  const fs::path parent = fs::absolute(fs::path(path)).parent_path();
+  std::error_code error;
+  if (!fs::is_directory(parent, error)) {
+    throw InputError(prefix + ": cannot write there, directory " + detail::quoted(parent.string()) + " does not exist");
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    throw InputError(prefix + ": cannot write there, directory " + detail::quoted(parent.string()) +
+                     " is not writable: " + std::strerror(errno));
+  }
+}
+
 void write_text_file_atomically(const std::string& path, const std::string& text) {
+  check_output_file(path, "");
+  const std::string name = detail::quoted(path);
   // In the same folder, so the rename cannot cross file systems; with the
   // process id, so two writers never share a temporary.
   const std::string temporary = path + ".tmp." + std::to_string(static_cast<long long>(getpid()));
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot open '" + temporary + "' for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temporary.c_str());
-      throw InputError(path + ": writing '" + temporary + "' failed");
-    }
+  Descriptor file{::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)};
+  if (file.fd < 0) {
+    throw InputError(name + ": cannot create " + detail::quoted(temporary) + ": " + std::strerror(errno));
+  }
+  auto fail = [&](const std::string& doing) {
+    const std::string reason = std::strerror(errno);
+    ::close(file.fd);
+    file.fd = -1;
+    std::remove(temporary.c_str());
+    throw InputError(name + ": " + doing + " " + detail::quoted(temporary) + " failed: " + reason);
+  };
+  for (std::size_t written = 0; written < text.size();) {
+    const ssize_t put = ::write(file.fd, text.data() + written, text.size() - written);
+    if (put < 0 && errno == EINTR) continue;
+    if (put <= 0) fail("writing");
+    written += static_cast<std::size_t>(put);
+  }
+  // A full disk may only show at fsync or close.
+  if (::fsync(file.fd) != 0) fail("flushing");
+  const int closed = ::close(file.fd);
+  file.fd = -1;
+  if (closed != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw InputError(name + ": closing " + detail::quoted(temporary) + " failed: " + reason);
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
     std::remove(temporary.c_str());
-    throw InputError(path + ": cannot move the new file into place");
+    throw InputError(name + ": cannot move the new file into place: " + reason);
   }
 }
 
