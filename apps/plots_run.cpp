@@ -160,6 +160,25 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
   return report.reproduced ? kLearned : kNotLearned;
 }
 
+// Throws InputError for the first option given on the command line that
+// `mode` does not read: a flag that would be ignored is a usage error, never
+// silently dropped.
+void refuse_inapplicable_options(const CLI::App& app, const std::string& mode,
+                                 std::initializer_list<const char*> applicable) {
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->count() == 0 || option->get_lnames().empty()) continue;
+    const std::string flag = "--" + option->get_lnames().front();
+    if (flag == "--help") continue;
+    bool reads = false;
+    for (const char* name : applicable) reads = reads || flag == name;
+    if (!reads) {
+      std::string accepted;
+      for (const char* name : applicable) accepted += (accepted.empty() ? "" : ", ") + std::string(name);
+      throw InputError(flag + " does not apply to " + mode + " (it reads " + accepted + ")");
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{kDescription, "plots-run"};
   RunOptions options;
@@ -202,6 +221,8 @@ int run(int argc, char** argv) {
   if (options.demo_file.empty() && app.count("--demo")) throw InputError("--demo: empty file name");
   if (options.json && options.json_line) throw InputError("--json and --jsonl: choose one");
 
+  if (list) refuse_inapplicable_options(app, "--list", {"--list", "--plugin"});
+  if (!replay_file.empty()) refuse_inapplicable_options(app, "--replay", {"--replay", "--demo", "--quiet", "--plugin"});
   const Registry registry = tool_registry(plugins);
   if (list) {
     print_list(registry);
@@ -212,14 +233,27 @@ int run(int argc, char** argv) {
   const std::string name = parse_spec(options.environment, "--env").name;
   const std::optional<std::string> kind = registry.environment_kind(name);
   if (!kind) throw InputError("unknown environment '" + name + "'; " + registry.list_environments());
-  if (*kind != Registry::kDiscrete) {
-    if (*kind != ContinuousSection::kKind) throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
-    return check ? check_continuous(options, registry) : run_continuous(options, registry);
+  const bool continuous = *kind == ContinuousSection::kKind;
+  if (!continuous && *kind != Registry::kDiscrete) {
+    throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
   }
-  if (options.tolerance_given || !options.plot_file.empty()) {
+  if (!continuous && (options.tolerance_given || !options.plot_file.empty())) {
     throw InputError("--tolerance and --plot apply to continuous environments (" +
                      join(registry.environment_names_of_kind(ContinuousSection::kKind)) + "); '" + name + "' is discrete");
   }
+  const std::string which = std::string(continuous ? "continuous" : "discrete") + " environment '" + name + "'";
+  if (check) {
+    refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin"});
+  } else if (continuous) {
+    refuse_inapplicable_options(app, "learning " + which,
+                                {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
+                                 "--jsonl", "--render", "--quiet", "--plugin", "--tolerance", "--plot"});
+  } else {
+    refuse_inapplicable_options(app, "learning " + which,
+                                {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
+                                 "--jsonl", "--render", "--quiet", "--plugin", "--save-plan"});
+  }
+  if (continuous) return check ? check_continuous(options, registry) : run_continuous(options, registry);
   return check ? check_discrete(options, registry) : run_discrete(options, registry);
 }
 

@@ -164,3 +164,14 @@ TEST_CASE("plots-run on a continuous demo with huge observation values ends not 
     }
   }
 }
+
+TEST_CASE("plots-run --plot: a path that cannot take the PNG is refused before learning") {
+  const std::string folder = plots::testing::scratch_path("");
+  for (const std::string& plot : {folder, folder + "figure.txt", folder + "no-such-dir/figure.png",
+                                  std::string("/dev/full")}) {
+    INFO(plot);
+    const auto result = run_command(kRun + " --env arm --plot " + plot);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains("--plot") && !Contains("Traceback") && !Contains("episodes"));
+  }
+}

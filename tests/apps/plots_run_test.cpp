@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -252,4 +253,74 @@ TEST_CASE("plots-run shows progress on a terminal, and Ctrl-C stops learning wit
   const auto quiet = run_command(interrupt + kRun + long_chain);
   CHECK(quiet.exit_code == 1);
   CHECK(!Contains("of 20000 steps,").match(quiet.output));
+}
+
+TEST_CASE("plots-run refuses bad numbers in plain words, without DBL_MAX") {
+  for (const std::string& flags : {std::string("--seed -1"), std::string("--max-episodes 99999999999999999999"),
+                                   std::string("--max-episodes 0"), std::string("--seed 1.5"),
+                                   std::string("--max-episodes 18446744073709551616")}) {
+    INFO(flags);
+    const auto result = run_command(kRun + " --env chain --agent bps " + flags);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(flags.substr(0, flags.find(' '))) && !Contains("1.79769") && !Contains("e+308"));
+  }
+  // The largest seed is a seed.
+  CHECK(run_command(kRun + " --env chain --agent bps --quiet --seed 18446744073709551615").exit_code == 0);
+}
+
+TEST_CASE("plots-run: an option the chosen mode does not read is a usage error") {
+  const auto list = run_command(kRun + " --list --env nosuch");
+  CHECK(list.exit_code == 2);
+  CHECK_THAT(list.output, Contains("--env does not apply to --list"));
+  const auto check = run_command(kRun + " --check --env chain --agent bps");
+  CHECK(check.exit_code == 2);
+  CHECK_THAT(check.output, Contains("--agent does not apply to --check"));
+  const auto replay = run_command(kRun + " --replay x.plan.json --seed 3");
+  CHECK(replay.exit_code == 2);
+  CHECK_THAT(replay.output, Contains("--seed does not apply to --replay"));
+  const auto save = run_command(kRun + " --env arm --save-plan x.plan.json");
+  CHECK(save.exit_code == 2);
+  CHECK_THAT(save.output, Contains("--save-plan does not apply to learning continuous environment 'arm'"));
+  const auto empty_demo = run_command(kRun + " --env chain --demo ''");
+  CHECK(empty_demo.exit_code == 2);
+  CHECK_THAT(empty_demo.output, Contains("--demo: empty file name"));
+}
+
+TEST_CASE("plots-run: input paths that are not regular files are refused at once, naming them") {
+  // Under `timeout`: a FIFO or /dev/zero once hung or filled memory.
+  const std::string fifo = plots::testing::scratch_path("run-demo-fifo");
+  std::remove(fifo.c_str());
+  REQUIRE(run_command("mkfifo " + fifo).exit_code == 0);
+  for (const std::string& path : {fifo, std::string("/dev/zero"), std::string("/dev/urandom"),
+                                  std::string(PLOTS_TEST_TMP_DIR)}) {
+    INFO(path);
+    const auto result = run_command("timeout 60 " + kRun + " --env chain --demo " + path);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(path) && Contains("not a regular file"));
+  }
+}
+
+TEST_CASE("plots-run: a task file whose recipes are /dev/zero does not hang --list; a name clash names the file") {
+  namespace fs = std::filesystem;
+  const fs::path data = plots::testing::scratch_path("run-data-dir");
+  fs::remove_all(data);
+  fs::create_directories(data / "craft" / "tasks");
+  fs::copy(fs::path(PLOTS_SOURCE_DIR) / "data" / "demos", data / "demos");
+  std::ofstream(data / "craft" / "tasks" / "zero.json")
+      << R"({"description": "z", "recipes": "/dev/zero", "map": [], "start": {}, "expert": []})";
+  const std::string env = "PLOTS_DATA_DIR=" + data.string() + " timeout 60 ";
+  const auto listed = run_command(env + kRun + " --list");
+  CHECK(listed.exit_code == 0);
+  CHECK_THAT(listed.output, Contains("zero") && Contains("/dev/zero") && Contains("character device"));
+  const auto zero = run_command(env + kRun + " --env zero");
+  CHECK(zero.exit_code == 2);
+  CHECK_THAT(zero.output, Contains("/dev/zero"));
+
+  // A task file named like a built-in environment: exit 2 naming it, not 3.
+  fs::copy_file(fs::path(PLOTS_SOURCE_DIR) / "data" / "craft" / "tasks" / "island.json",
+                data / "craft" / "tasks" / "chain.json");
+  fs::copy_file(fs::path(PLOTS_SOURCE_DIR) / "data" / "craft" / "recipes.json", data / "craft" / "recipes.json");
+  const auto clash = run_command(env + kRun + " --list");
+  CHECK(clash.exit_code == 2);
+  CHECK_THAT(clash.output, Contains((data / "craft" / "tasks" / "chain.json").string()) && Contains("rename the file"));
 }

@@ -3,6 +3,8 @@
 // a PNG, and bad arguments get a clear message and exit code 2.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -290,4 +292,21 @@ TEST_CASE("plots-bench refuses bad arguments with exit code 2 and a clear messag
     CHECK(result.exit_code == 2);
     CHECK_THAT(result.output, Contains(c.message));
   }
+}
+
+TEST_CASE("plots-bench: an output that cannot be written is refused before any run, and a device is never replaced") {
+  struct stat before {};
+  REQUIRE(stat("/dev/full", &before) == 0);
+  for (const std::string& flags : {std::string("--csv /dev/full"), std::string("--json /dev/null"),
+                                   std::string("--jsonl ") + plots::testing::scratch_path("missing-dir/runs.jsonl"),
+                                   std::string("--csv ") + plots::testing::scratch_path("")}) {
+    INFO(flags);
+    const auto result = run_command(kBench + " --envs chain --agents bps --seeds 1 " + flags);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(flags.substr(0, flags.find(' '))) && !Contains("runs on"));
+  }
+  struct stat after {};
+  REQUIRE(stat("/dev/full", &after) == 0);
+  CHECK(S_ISCHR(after.st_mode));
+  CHECK(after.st_rdev == before.st_rdev);
 }
