@@ -1,14 +1,19 @@
 #include "cli_common.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
@@ -19,12 +24,37 @@
 
 namespace plots::cli {
 
+namespace {
+
+// The limit apply_memory_limit() set, for the out-of-memory message.
+std::uint64_t memory_limit_mebibytes = 0;
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+}  // namespace
+
 int run_guarded(const std::string& tool, const std::function<int()>& body) {
   try {
     return body();
   } catch (const InputError& e) {
     std::cerr << tool << ": error: " << e.what() << "\n";
     return kUsageError;
+  } catch (const std::bad_alloc&) {
+    std::cerr << tool << ": out of memory: the run needed more than "
+              << (memory_limit_mebibytes ? "the limit of " + std::to_string(memory_limit_mebibytes) + " MiB (--max-memory)"
+                                         : std::string("the memory available"))
+              << "; stopped (raise --max-memory, or use a shorter demonstration or a smaller configuration)\n";
+    return kNotLearned;
   } catch (const EnvironmentContractError& e) {
     std::cerr << tool << ": environment error: " << e.what() << "\n";
     return kInternalError;
@@ -64,6 +94,37 @@ CLI::Validator whole_number(bool positive) {
         return "";
       },
       positive ? "POSITIVE" : "NON-NEGATIVE");
+}
+
+void add_memory_option(CLI::App& app, std::uint64_t& mebibytes) {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page_size > 0) {
+    mebibytes = static_cast<std::uint64_t>(pages) / 2 * static_cast<std::uint64_t>(page_size) >> 20;
+  }
+  app.add_option("--max-memory", mebibytes,
+                 "stop with 'out of memory' (exit 1) rather than use more than this many MiB of address space; 0: no "
+                 "limit (default: half the physical memory)")
+      ->capture_default_str()
+      ->check(whole_number(false));
+}
+
+void apply_memory_limit(std::uint64_t mebibytes) {
+  if (mebibytes == 0 || kSanitized) return;
+  if (mebibytes > (std::numeric_limits<rlim_t>::max() >> 20)) {
+    throw InputError("--max-memory: " + std::to_string(mebibytes) + " MiB is beyond what the system can limit");
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("getrlimit: ") + std::strerror(errno));
+  const rlim_t wanted = static_cast<rlim_t>(mebibytes) << 20;
+  // Never raise a limit set from outside (ulimit -v); only lower it.
+  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur <= wanted) {
+    memory_limit_mebibytes = static_cast<std::uint64_t>(limit.rlim_cur >> 20);
+    return;
+  }
+  limit.rlim_cur = wanted;
+  if (setrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("setrlimit: ") + std::strerror(errno));
+  memory_limit_mebibytes = mebibytes;
 }
 
 void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins) {

@@ -4,6 +4,7 @@
 // --plugin libraries), progress on a terminal, and Ctrl-C as a stop request.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -22,13 +23,14 @@ namespace plots::cli {
 // Exit codes, documented in README.md and each tool's --help.
 enum ExitCode : int {
   kLearned = 0,         // success (for plots-run: the procedure was learned)
-  kNotLearned = 1,      // not learned within budget, no plan exists, or stopped
+  kNotLearned = 1,      // not learned within budget (episodes or memory), no plan exists, or stopped
   kUsageError = 2,      // bad flags, unknown names, bad input files
   kInternalError = 3,   // an environment broke its contract, or a bug
 };
 
 // Runs `body`, turning plots::InputError and CLI parse errors into a message
-// on stderr and kUsageError, and other failures into kInternalError.
+// on stderr and kUsageError, running out of memory (the --max-memory limit)
+// into kNotLearned, and other failures into kInternalError.
 int run_guarded(const std::string& tool, const std::function<int()>& body);
 
 // Parses the command line. Returns the exit code to stop with (0 after
@@ -42,6 +44,17 @@ std::string join(const std::vector<std::string>& names, const std::string& separ
 // A validator for whole numbers that says what is wanted (CLI11's own
 // reports its range as 0 to DBL_MAX).
 CLI::Validator whole_number(bool positive);
+
+// Adds --max-memory MiB to `app`, defaulting to half the machine's physical
+// memory (0: no limit). Call apply_memory_limit() with it after parsing.
+void add_memory_option(CLI::App& app, std::uint64_t& mebibytes);
+
+// Caps the process's address space at `mebibytes` MiB (setrlimit
+// RLIMIT_AS; 0 leaves it alone), so a run that would need more fails with
+// std::bad_alloc, which run_guarded reports as "out of memory" with exit
+// code kNotLearned, instead of eating the machine. Not applied in a
+// sanitizer build, whose shadow memory needs the whole address space.
+void apply_memory_limit(std::uint64_t mebibytes);
 
 // Adds the repeatable --plugin option.
 void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);

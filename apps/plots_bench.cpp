@@ -121,7 +121,10 @@ int run(int argc, char** argv) {
   app.add_option("--curves", options.curves_file,
                  "where --plot keeps the curve data it plots (default: the plot's name with .curves.json)");
   add_plugin_option(app, options.plugins);
+  std::uint64_t max_memory = 0;
+  add_memory_option(app, max_memory);
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
+  apply_memory_limit(max_memory);
 
   const Registry registry = tool_registry(options.plugins);
   const std::vector<std::string> environments = choose_environments(registry, options.environments);

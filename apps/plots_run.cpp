@@ -209,20 +209,23 @@ int run(int argc, char** argv) {
   app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)");
   app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit");
   add_plugin_option(app, plugins);
+  std::uint64_t max_memory = 0;
+  add_memory_option(app, max_memory);
   app.add_option("--tolerance", options.tolerance,
                  "continuous environments: l2 distance within which a step matches (default: the demo's)");
   app.add_option("--plot", options.plot_file,
                  "continuous environments: draw the demonstrated and learned paths into this PNG file");
 
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
+  apply_memory_limit(max_memory);
   options.agent_given = app.count("--agent") > 0;
   options.tolerance_given = app.count("--tolerance") > 0;
   if (app.count("--hypotheses")) options.agent_arguments.emplace_back("hypotheses", std::to_string(hypotheses));
   if (options.demo_file.empty() && app.count("--demo")) throw InputError("--demo: empty file name");
   if (options.json && options.json_line) throw InputError("--json and --jsonl: choose one");
 
-  if (list) refuse_inapplicable_options(app, "--list", {"--list", "--plugin"});
-  if (!replay_file.empty()) refuse_inapplicable_options(app, "--replay", {"--replay", "--demo", "--quiet", "--plugin"});
+  if (list) refuse_inapplicable_options(app, "--list", {"--list", "--plugin", "--max-memory"});
+  if (!replay_file.empty()) refuse_inapplicable_options(app, "--replay", {"--replay", "--demo", "--quiet", "--plugin", "--max-memory"});
   const Registry registry = tool_registry(plugins);
   if (list) {
     print_list(registry);
@@ -243,15 +246,15 @@ int run(int argc, char** argv) {
   }
   const std::string which = std::string(continuous ? "continuous" : "discrete") + " environment '" + name + "'";
   if (check) {
-    refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin"});
+    refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory"});
   } else if (continuous) {
     refuse_inapplicable_options(app, "learning " + which,
                                 {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
-                                 "--jsonl", "--render", "--quiet", "--plugin", "--tolerance", "--plot"});
+                                 "--jsonl", "--render", "--quiet", "--plugin", "--max-memory", "--tolerance", "--plot"});
   } else {
     refuse_inapplicable_options(app, "learning " + which,
                                 {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
-                                 "--jsonl", "--render", "--quiet", "--plugin", "--save-plan"});
+                                 "--jsonl", "--render", "--quiet", "--plugin", "--max-memory", "--save-plan"});
   }
   if (continuous) return check ? check_continuous(options, registry) : run_continuous(options, registry);
   return check ? check_discrete(options, registry) : run_discrete(options, registry);
