@@ -13,6 +13,7 @@ endif()
 option(PLOTS_BUILD_TESTS "Build the test suite" ON)
 option(PLOTS_BUILD_BENCHMARKS "Build the Google Benchmark wall-clock benchmarks" ON)
 option(PLOTS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PLOTS_FUZZ "Build the libFuzzer harnesses of tests/fuzzing/ (clang only; see tests/fuzzing/run.sh)" OFF)
 # Shared, so that a plugin and the tool that loads it share one copy of the
 # library (and so one registry); static builds cannot load plugins.
 option(PLOTS_SHARED_LIBS "Build plots and plots_continuous as shared libraries" ON)
@@ -26,6 +27,14 @@ find_package(CLI11 REQUIRED)
 if(PLOTS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PLOTS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PLOTS_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation for libFuzzer in everything; each harness links
+  # libFuzzer's main itself (tests/fuzzing/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Warnings for our own targets only (not for consumers of the package).
@@ -156,6 +165,10 @@ add_subdirectory(apps)
 if(PLOTS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(PLOTS_FUZZ)
+  add_subdirectory(tests/fuzzing)
 endif()
 
 if(PLOTS_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

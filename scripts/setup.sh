@@ -10,6 +10,11 @@ packages=(
   python3 python3-matplotlib
 )
 
+# --- fuzzing (tests/fuzzing/run.sh, .ci/run): clang and its compiler-rt,
+# which holds libFuzzer and the sanitizer runtimes; the distribution's own.
+packages+=(clang libclang-rt-dev)
+# --- end fuzzing
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
