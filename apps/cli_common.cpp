@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -17,6 +18,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "detail/json_fields.h"
 #include "plots/continuous/registry.h"
 #include "plots/data_files.h"
 #include "plots/errors.h"
@@ -76,6 +78,8 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+std::string quoted(const std::string& text) { return detail::quoted(text); }
+
 std::string join(const std::vector<std::string>& names, const std::string& separator) {
   std::string text;
   for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
@@ -90,7 +94,10 @@ CLI::Validator whole_number(bool positive) {
         if (!digits || (positive && text.find_first_not_of('0') == std::string::npos)) {
           return std::string("must be a ") + (positive ? "positive" : "non-negative") + " whole number, got '" + text + "'";
         }
-        if (text.size() > 19) return "'" + text + "' is too large";
+        // Digits only, so strtoull fails on nothing but a value beyond 64 bits.
+        errno = 0;
+        std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE) return "'" + text + "' is too large; the largest is 18446744073709551615";
         return "";
       },
       positive ? "POSITIVE" : "NON-NEGATIVE");

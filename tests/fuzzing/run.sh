@@ -18,7 +18,7 @@ fi
 build_dir=${PLOTS_BUILD_DIR:-build-fuzz}
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found; run scripts/setup.sh" >&2; exit 2; }
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DPLOTS_SANITIZE=ON -DPLOTS_FUZZ=ON \
   -DPLOTS_BUILD_TESTS=OFF -DPLOTS_BUILD_BENCHMARKS=OFF >/dev/null
 nice -n 10 cmake --build "$build_dir" --target "${harnesses[@]}" --parallel "$(nproc)"
