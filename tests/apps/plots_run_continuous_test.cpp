@@ -154,7 +154,7 @@ TEST_CASE("plots-demos checks and regenerates the arm demo") {
 // distance handed to COBYLA.
 TEST_CASE("plots-run on a continuous demo with huge observation values ends not learned, not internal error") {
   for (const std::string huge : {"1e154", "-3e154", "1.5e308", "-1.7e308"}) {
-    const std::string demo = write_scratch("huge-arm.json", R"({"environment": "arm", "tolerance": 0.02,
+    const std::string demo = write_scratch("huge-arm.json", R"({"environment": "arm", "tolerance": 0.02, "sketch": ["reach"], "alignment": [0],
       "observations": [[0.2531217932701111, 1.0508636236190796], [)" + huge + ", " + huge + "], [" + huge + ", 0]]}");
     for (const std::string agent : {"cobyla", "cobyla-sketch"}) {
       INFO(huge << " " << agent);

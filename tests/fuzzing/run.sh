@@ -23,11 +23,19 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
   -DPLOTS_BUILD_TESTS=OFF -DPLOTS_BUILD_BENCHMARKS=OFF >/dev/null
 nice -n 10 cmake --build "$build_dir" --target "${harnesses[@]}" --parallel "$(nproc)"
 
-# The seed corpus: every JSON file the project ships, and one plan file.
+# The seed corpus: every JSON file the project ships, and a plan file. The
+# learn harness reads one byte (agent and seed) before the demo, so its
+# seeds are the demos behind each agent's byte.
 seeds=$build_dir/seeds
-rm -rf "$seeds" && mkdir -p "$seeds"
+learn_seeds=$build_dir/learn_seeds
+rm -rf "$seeds" "$learn_seeds" && mkdir -p "$seeds" "$learn_seeds"
 find data -name '*.json' -exec cp {} "$seeds"/ \;
-cp tests/fuzzing/seeds/* "$seeds"/ 2>/dev/null || true
+cp tests/fuzzing/seeds/* "$seeds"/
+for demo in data/demos/*.json; do
+  for byte in A B C D E; do
+    { printf '%s' "$byte"; cat "$demo"; } >"$learn_seeds/$byte-$(basename "$demo")"
+  done
+done
 
 export PLOTS_DATA_DIR=$PWD/data
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
@@ -41,7 +49,7 @@ for harness in "${harnesses[@]}"; do
   echo "fuzz: $harness for $seconds s"
   if ! "$build_dir/tests/fuzzing/$harness" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
        -max_len=16384 -dict=tests/fuzzing/plots.dict -artifact_prefix="$findings/" -print_final_stats=1 \
-       "$corpus" "$seeds" >"$log" 2>&1; then
+       "$corpus" "$([ "$harness" = learn_fuzzer ] && echo "$learn_seeds" || echo "$seeds")" >"$log" 2>&1; then
     echo "fuzz: $harness FAILED (see $log and $findings/)" >&2
     tail -40 "$log" >&2
     status=1
