@@ -78,7 +78,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
-std::string quoted(const std::string& text) { return detail::quoted(text); }
+std::string quote_input(const std::string& text) { return detail::quoted(text); }
 
 std::string join(const std::vector<std::string>& names, const std::string& separator) {
   std::string text;

@@ -40,7 +40,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 // A string from a file or the command line as messages show it: quoted,
 // control characters escaped (the library's own rule, detail::quoted).
-std::string quoted(const std::string& text);
+std::string quote_input(const std::string& text);
 
 // Names joined for messages.
 std::string join(const std::vector<std::string>& names, const std::string& separator = ", ");

@@ -83,8 +83,8 @@ ChosenDemo choose_demo(const EnvironmentChoice& environment, const std::string& 
     chosen.origin = environment.demo_origin;
   }
   if (chosen.demo.environment != environment.name) {
-    throw InputError(quoted(chosen.demo.source) + ": field 'environment' is " + quoted(chosen.demo.environment) +
-                     " but --env is " + quoted(environment.name));
+    throw InputError(chosen.demo.source + ": field 'environment' is " + quote_input(chosen.demo.environment) +
+                     " but --env is " + quote_input(environment.name));
   }
   return chosen;
 }
@@ -137,7 +137,7 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
   const PlanFile plan = load_plan_file(path);
   if (auto kind = registry.environment_kind(parse_spec(plan.environment_spec, path + ": environment").name);
       kind && *kind != Registry::kDiscrete) {
-    throw InputError(quoted(path) + ": environment " + quoted(plan.environment_spec) + " is " + *kind +
+    throw InputError(path + ": environment " + quote_input(plan.environment_spec) + " is " + *kind +
                      "; plan files hold discrete plans");
   }
   const EnvironmentChoice environment = registry.choose_environment(plan.environment_spec);

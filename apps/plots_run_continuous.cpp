@@ -22,8 +22,8 @@ ContinuousDemonstration choose_continuous_demo(const ContinuousSection& section,
   ContinuousDemonstration demo = options.demo_file.empty() ? section.default_demo(options.environment)
                                                            : load_continuous_demonstration(options.demo_file);
   if (demo.environment != options.environment) {
-    throw InputError(quoted(demo.source) + ": field 'environment' is " + quoted(demo.environment) + " but --env is " +
-                     quoted(options.environment));
+    throw InputError(demo.source + ": field 'environment' is " + quote_input(demo.environment) + " but --env is " +
+                     quote_input(options.environment));
   }
   return demo;
 }

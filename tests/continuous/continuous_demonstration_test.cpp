@@ -92,10 +92,11 @@ TEST_CASE("Wrong dimensions are refused, naming the observation") {
 
 TEST_CASE("NaN and infinite values are refused") {
   // JSON has no NaN or infinity literals: the parser refuses them as
-  // malformed, and a literal beyond double's range as out of range.
+  // malformed, and a literal beyond double's range naming its field.
   check_refused(document("0.1", "[[0, 0], [NaN, 0]]"), "malformed JSON");
-  check_refused(document("0.1", "[[0, 0], [1e999, 0]]"), "out of range");
-  check_refused(document("1e999"), "out of range");
+  check_refused(document("0.1", "[[0, 0], [1e999, 0]]"), "field 'observations[1][0]' at byte");
+  check_refused(document("1e999"), "field 'tolerance' at byte");
+  check_refused(document("-1e400"), "'-1e400' is beyond the range of a double");
 
   // In memory they can exist; validate() names the cell.
   ContinuousDemonstration demo = parse(document());

@@ -99,6 +99,6 @@ TEST_CASE("A task file named like a built-in environment is the file's error, na
     register_craft_tasks(registry, tasks);
     FAIL("accepted");
   } catch (const InputError& e) {
-    CHECK_THAT(std::string(e.what()), Contains(tasks + "/chain.json") && Contains("\"chain\"") && Contains("rename"));
+    CHECK_THAT(std::string(e.what()), Contains(tasks + "/chain.json") && Contains("'chain'") && Contains("rename"));
   }
 }
