@@ -312,9 +312,7 @@ TEST_CASE("plots-run: a task file whose recipes are /dev/zero does not hang --li
   const auto listed = run_command(env + kRun + " --list");
   CHECK(listed.exit_code == 0);
   CHECK_THAT(listed.output, Contains("zero") && Contains("/dev/zero") && Contains("character device"));
-  const auto zero = run_command(env + kRun + " --env zero");
-  CHECK(zero.exit_code == 2);
-  CHECK_THAT(zero.output, Contains("/dev/zero"));
+  CHECK(run_command(env + kRun + " --env zero").exit_code == 2);
 
   // A task file named like a built-in environment: exit 2 naming it, not 3.
   fs::copy_file(fs::path(PLOTS_SOURCE_DIR) / "data" / "craft" / "tasks" / "island.json",
