@@ -31,6 +31,18 @@ namespace {
 // The limit apply_memory_limit() set, for the out-of-memory message.
 std::uint64_t memory_limit_mebibytes = 0;
 
+// Address space held back under the limit and given up at the first failed
+// allocation, so that unwinding (nlohmann's destructor, for one, allocates
+// its work list) and the message still have memory to run in; without it
+// the second std::bad_alloc, in a noexcept destructor, ends in terminate.
+void* memory_reserve = nullptr;
+
+void release_reserve_and_fail() {
+  std::free(memory_reserve);
+  memory_reserve = nullptr;
+  throw std::bad_alloc();
+}
+
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool kSanitized = true;
 #elif defined(__has_feature)
@@ -132,6 +144,10 @@ void apply_memory_limit(std::uint64_t mebibytes) {
   limit.rlim_cur = wanted;
   if (setrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("setrlimit: ") + std::strerror(errno));
   memory_limit_mebibytes = mebibytes;
+  // A quarter of the limit (at least 32 MiB): address space only, never
+  // touched, so it costs no memory until it is needed.
+  memory_reserve = std::malloc(std::max<std::size_t>(std::size_t{32} << 20, static_cast<std::size_t>(wanted / 4)));
+  std::set_new_handler(release_reserve_and_fail);
 }
 
 void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins) {

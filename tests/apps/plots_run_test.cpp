@@ -322,3 +322,20 @@ TEST_CASE("plots-run: a task file whose recipes are /dev/zero does not hang --li
   CHECK(clash.exit_code == 2);
   CHECK_THAT(clash.output, Contains((data / "craft" / "tasks" / "chain.json").string()) && Contains("rename the file"));
 }
+
+// The memory limit is not applied in a sanitizer build (its shadow memory
+// needs the whole address space), so there is nothing to check there.
+#if !defined(__SANITIZE_ADDRESS__)
+TEST_CASE("plots-run --max-memory: a run that needs more stops with 'out of memory', exit 1") {
+  // 4 MB of JSON holding a million observations: about 150 MiB once parsed.
+  std::string text = "{\"environment\": \"chain\", \"observations\": [[0]";
+  for (int i = 0; i < 1000000; ++i) text += ",[0]";
+  const std::string demo = write_scratch("run-big-demo.json", text + "]}");
+  const auto result = run_command(kRun + " --env chain --demo " + demo + " --max-memory 120 --quiet");
+  CHECK(result.exit_code == 1);
+  CHECK_THAT(result.output, Contains("out of memory") && Contains("120 MiB (--max-memory)") && !Contains("terminate"));
+  const auto refused = run_command(kRun + " --env chain --max-memory -5");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("--max-memory"));
+}
+#endif
