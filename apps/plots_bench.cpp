@@ -40,7 +40,8 @@ constexpr const char* kDescription =
     "installed share/plots/scripts/, else the source tree's scripts/) with Python 3 and matplotlib:\n"
     "$PLOTS_PYTHON if set, else /usr/bin/python3, else python3.\n\n"
     "Exit codes: 0 the benchmark ran (whether or not every run learned); 1 interrupted (finished runs are\n"
-    "            written); 2 usage or input error; 3 an environment broke its contract, the plot script\n"
+    "            written) or out of memory (--max-memory); 2 usage or input error, or an output that cannot\n"
+    "            be written; 3 an environment broke its contract, the plot script\n"
     "            failed, or an internal error.";
 
 struct Options {

@@ -32,8 +32,10 @@ constexpr const char* kDescription =
     "An environment or agent is NAME or NAME(key=value,...); --list shows every parameter.\n"
     "On a terminal, progress is shown on stderr; Ctrl-C stops learning and reports what was learned.\n\n"
     "Exit codes: 0 learned (--check: conforms; --replay: reproduces the demonstration);\n"
-    "            1 not learned within budget, no plan exists, or stopped (--replay: diverges);\n"
-    "            2 usage or input error (--replay: malformed plan file, demo hash mismatch);\n"
+    "            1 not learned within budget, no plan exists, stopped, or out of memory (--max-memory)\n"
+    "              (--replay: diverges);\n"
+    "            2 usage or input error, an option the mode does not read, an input that is not a regular\n"
+    "              file (--replay: malformed plan file, demo hash mismatch);\n"
     "            3 environment contract violation (--check: a check failed), plot script failure or internal error.";
 
 // One entry of --list: its name and description, then a line per parameter.
