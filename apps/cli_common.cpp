@@ -119,11 +119,12 @@ void add_memory_option(CLI::App& app, std::uint64_t& mebibytes) {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page_size = sysconf(_SC_PAGESIZE);
   if (pages > 0 && page_size > 0) {
-    mebibytes = static_cast<std::uint64_t>(pages) / 2 * static_cast<std::uint64_t>(page_size) >> 20;
+    mebibytes = static_cast<std::uint64_t>(pages) / 4 * 3 * static_cast<std::uint64_t>(page_size) >> 20;
   }
   app.add_option("--max-memory", mebibytes,
-                 "stop with 'out of memory' (exit 1) rather than use more than this many MiB of address space; 0: no "
-                 "limit (default: half the physical memory)")
+                 "stop with 'out of memory' (exit 1) rather than use more than this many MiB of address space (half "
+                 "of it is held back so that stopping always has room); 0: no limit (default: 3/4 of the physical "
+                 "memory)")
       ->capture_default_str()
       ->check(whole_number(false));
 }
@@ -144,9 +145,10 @@ void apply_memory_limit(std::uint64_t mebibytes) {
   limit.rlim_cur = wanted;
   if (setrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("setrlimit: ") + std::strerror(errno));
   memory_limit_mebibytes = mebibytes;
-  // A quarter of the limit (at least 32 MiB): address space only, never
-  // touched, so it costs no memory until it is needed.
-  memory_reserve = std::malloc(std::max<std::size_t>(std::size_t{32} << 20, static_cast<std::size_t>(wanted / 4)));
+  // Half the limit (at least 32 MiB): address space only, never touched,
+  // so it costs no memory. Half, because nlohmann's destructor needs a work
+  // list as long as the largest array it frees, while unwinding.
+  memory_reserve = std::malloc(std::max<std::size_t>(std::size_t{32} << 20, static_cast<std::size_t>(wanted / 2)));
   std::set_new_handler(release_reserve_and_fail);
 }
 

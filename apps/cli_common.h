@@ -49,13 +49,14 @@ std::string join(const std::vector<std::string>& names, const std::string& separ
 // reports its range as 0 to DBL_MAX).
 CLI::Validator whole_number(bool positive);
 
-// Adds --max-memory MiB to `app`, defaulting to half the machine's physical
-// memory (0: no limit). Call apply_memory_limit() with it after parsing.
+// Adds --max-memory MiB to `app`, defaulting to 3/4 of the machine's
+// physical memory (0: no limit). Call apply_memory_limit() with it after parsing.
 void add_memory_option(CLI::App& app, std::uint64_t& mebibytes);
 
 // Caps the process's address space at `mebibytes` MiB (setrlimit
 // RLIMIT_AS; 0 leaves it alone), so a run that would need more fails with
-// std::bad_alloc, which run_guarded reports as "out of memory" with exit
+// std::bad_alloc (half the limit is held as a reserve that the first failed
+// allocation releases, so unwinding and the message have room), which run_guarded reports as "out of memory" with exit
 // code kNotLearned, instead of eating the machine. Not applied in a
 // sanitizer build, whose shadow memory needs the whole address space.
 void apply_memory_limit(std::uint64_t mebibytes);
