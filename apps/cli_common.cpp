@@ -1,22 +1,61 @@
 #include "cli_common.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
+#include "detail/json_fields.h"
 #include "plots/continuous/registry.h"
+#include "plots/data_files.h"
 #include "plots/errors.h"
 #include "plots/plugin.h"
 
 namespace plots::cli {
+
+namespace {
+
+// The limit apply_memory_limit() set, for the out-of-memory message.
+std::uint64_t memory_limit_mebibytes = 0;
+
+// Address space held back under the limit and given up at the first failed
+// allocation, so that unwinding (nlohmann's destructor, for one, allocates
+// its work list) and the message still have memory to run in; without it
+// the second std::bad_alloc, in a noexcept destructor, ends in terminate.
+void* memory_reserve = nullptr;
+
+void release_reserve_and_fail() {
+  std::free(memory_reserve);
+  memory_reserve = nullptr;
+  throw std::bad_alloc();
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+}  // namespace
 
 int run_guarded(const std::string& tool, const std::function<int()>& body) {
   try {
@@ -24,6 +63,12 @@ int run_guarded(const std::string& tool, const std::function<int()>& body) {
   } catch (const InputError& e) {
     std::cerr << tool << ": error: " << e.what() << "\n";
     return kUsageError;
+  } catch (const std::bad_alloc&) {
+    std::cerr << tool << ": out of memory: the run needed more than "
+              << (memory_limit_mebibytes ? "the limit of " + std::to_string(memory_limit_mebibytes) + " MiB (--max-memory)"
+                                         : std::string("the memory available"))
+              << "; stopped (raise --max-memory, or use a shorter demonstration or a smaller configuration)\n";
+    return kNotLearned;
   } catch (const EnvironmentContractError& e) {
     std::cerr << tool << ": environment error: " << e.what() << "\n";
     return kInternalError;
@@ -45,6 +90,8 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+std::string quote_input(const std::string& text) { return detail::quoted(text); }
+
 std::string join(const std::vector<std::string>& names, const std::string& separator) {
   std::string text;
   for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
@@ -59,10 +106,50 @@ CLI::Validator whole_number(bool positive) {
         if (!digits || (positive && text.find_first_not_of('0') == std::string::npos)) {
           return std::string("must be a ") + (positive ? "positive" : "non-negative") + " whole number, got '" + text + "'";
         }
-        if (text.size() > 19) return "'" + text + "' is too large";
+        // Digits only, so strtoull fails on nothing but a value beyond 64 bits.
+        errno = 0;
+        std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE) return "'" + text + "' is too large; the largest is 18446744073709551615";
         return "";
       },
       positive ? "POSITIVE" : "NON-NEGATIVE");
+}
+
+void add_memory_option(CLI::App& app, std::uint64_t& mebibytes) {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page_size > 0) {
+    mebibytes = static_cast<std::uint64_t>(pages) / 4 * 3 * static_cast<std::uint64_t>(page_size) >> 20;
+  }
+  app.add_option("--max-memory", mebibytes,
+                 "stop with 'out of memory' (exit 1) rather than use more than this many MiB of address space (half "
+                 "of it is held back so that stopping always has room); 0: no limit (default: 3/4 of the physical "
+                 "memory)")
+      ->capture_default_str()
+      ->check(whole_number(false));
+}
+
+void apply_memory_limit(std::uint64_t mebibytes) {
+  if (mebibytes == 0 || kSanitized) return;
+  if (mebibytes > (std::numeric_limits<rlim_t>::max() >> 20)) {
+    throw InputError("--max-memory: " + std::to_string(mebibytes) + " MiB is beyond what the system can limit");
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("getrlimit: ") + std::strerror(errno));
+  const rlim_t wanted = static_cast<rlim_t>(mebibytes) << 20;
+  // Never raise a limit set from outside (ulimit -v); only lower it.
+  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur <= wanted) {
+    memory_limit_mebibytes = static_cast<std::uint64_t>(limit.rlim_cur >> 20);
+    return;
+  }
+  limit.rlim_cur = wanted;
+  if (setrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("setrlimit: ") + std::strerror(errno));
+  memory_limit_mebibytes = mebibytes;
+  // Half the limit (at least 32 MiB): address space only, never touched,
+  // so it costs no memory. Half, because nlohmann's destructor needs a work
+  // list as long as the largest array it frees, while unwinding.
+  memory_reserve = std::malloc(std::max<std::size_t>(std::size_t{32} << 20, static_cast<std::size_t>(wanted / 2)));
+  std::set_new_handler(release_reserve_and_fail);
 }
 
 void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins) {
@@ -79,13 +166,14 @@ Registry tool_registry(const std::vector<std::string>& plugins) {
 }
 
 void check_writable(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  namespace fs = std::filesystem;
-  const fs::path parent = fs::absolute(fs::path(path)).parent_path();
-  if (!fs::is_directory(parent)) {
-    throw InputError(flag + ": cannot write '" + path + "': directory '" + parent.string() + "' does not exist");
-  }
-  if (fs::is_directory(path)) throw InputError(flag + ": '" + path + "' is a directory");
+  if (!path.empty()) check_output_file(path, flag);
+}
+
+void check_png_output(const std::string& path, const std::string& flag) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extension != ".png") throw InputError(flag + ": '" + path + "' must name a .png file (the figure is a PNG)");
+  check_output_file(path, flag);
 }
 
 TerminalProgress::TerminalProgress() : enabled_(isatty(STDERR_FILENO) != 0) {}

@@ -32,8 +32,10 @@ constexpr const char* kDescription =
     "An environment or agent is NAME or NAME(key=value,...); --list shows every parameter.\n"
     "On a terminal, progress is shown on stderr; Ctrl-C stops learning and reports what was learned.\n\n"
     "Exit codes: 0 learned (--check: conforms; --replay: reproduces the demonstration);\n"
-    "            1 not learned within budget, no plan exists, or stopped (--replay: diverges);\n"
-    "            2 usage or input error (--replay: malformed plan file, demo hash mismatch);\n"
+    "            1 not learned within budget, no plan exists, stopped, or out of memory (--max-memory)\n"
+    "              (--replay: diverges);\n"
+    "            2 usage or input error, an option the mode does not read, an input that is not a regular\n"
+    "              file (--replay: malformed plan file, demo hash mismatch);\n"
     "            3 environment contract violation (--check: a check failed), plot script failure or internal error.";
 
 // One entry of --list: its name and description, then a line per parameter.
@@ -83,8 +85,8 @@ ChosenDemo choose_demo(const EnvironmentChoice& environment, const std::string& 
     chosen.origin = environment.demo_origin;
   }
   if (chosen.demo.environment != environment.name) {
-    throw InputError(chosen.demo.source + ": field 'environment' is '" + chosen.demo.environment + "' but --env is '" +
-                     environment.name + "'");
+    throw InputError(chosen.demo.source + ": field 'environment' is " + quote_input(chosen.demo.environment) +
+                     " but --env is " + quote_input(environment.name));
   }
   return chosen;
 }
@@ -137,7 +139,7 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
   const PlanFile plan = load_plan_file(path);
   if (auto kind = registry.environment_kind(parse_spec(plan.environment_spec, path + ": environment").name);
       kind && *kind != Registry::kDiscrete) {
-    throw InputError(path + ": environment '" + plan.environment_spec + "' is " + *kind +
+    throw InputError(path + ": environment " + quote_input(plan.environment_spec) + " is " + *kind +
                      "; plan files hold discrete plans");
   }
   const EnvironmentChoice environment = registry.choose_environment(plan.environment_spec);
@@ -158,6 +160,25 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
     std::printf("replay       %s\n", report.text(plan.plan_names()).c_str());
   }
   return report.reproduced ? kLearned : kNotLearned;
+}
+
+// Throws InputError for the first option given on the command line that
+// `mode` does not read: a flag that would be ignored is a usage error, never
+// silently dropped.
+void refuse_inapplicable_options(const CLI::App& app, const std::string& mode,
+                                 std::initializer_list<const char*> applicable) {
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->count() == 0 || option->get_lnames().empty()) continue;
+    const std::string flag = "--" + option->get_lnames().front();
+    if (flag == "--help") continue;
+    bool reads = false;
+    for (const char* name : applicable) reads = reads || flag == name;
+    if (!reads) {
+      std::string accepted;
+      for (const char* name : applicable) accepted += (accepted.empty() ? "" : ", ") + std::string(name);
+      throw InputError(flag + " does not apply to " + mode + " (it reads " + accepted + ")");
+    }
+  }
 }
 
 int run(int argc, char** argv) {
@@ -190,18 +211,23 @@ int run(int argc, char** argv) {
   app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)");
   app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit");
   add_plugin_option(app, plugins);
+  std::uint64_t max_memory = 0;
+  add_memory_option(app, max_memory);
   app.add_option("--tolerance", options.tolerance,
                  "continuous environments: l2 distance within which a step matches (default: the demo's)");
   app.add_option("--plot", options.plot_file,
                  "continuous environments: draw the demonstrated and learned paths into this PNG file");
 
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
+  apply_memory_limit(max_memory);
   options.agent_given = app.count("--agent") > 0;
   options.tolerance_given = app.count("--tolerance") > 0;
   if (app.count("--hypotheses")) options.agent_arguments.emplace_back("hypotheses", std::to_string(hypotheses));
   if (options.demo_file.empty() && app.count("--demo")) throw InputError("--demo: empty file name");
   if (options.json && options.json_line) throw InputError("--json and --jsonl: choose one");
 
+  if (list) refuse_inapplicable_options(app, "--list", {"--list", "--plugin", "--max-memory"});
+  if (!replay_file.empty()) refuse_inapplicable_options(app, "--replay", {"--replay", "--demo", "--quiet", "--plugin", "--max-memory"});
   const Registry registry = tool_registry(plugins);
   if (list) {
     print_list(registry);
@@ -212,14 +238,27 @@ int run(int argc, char** argv) {
   const std::string name = parse_spec(options.environment, "--env").name;
   const std::optional<std::string> kind = registry.environment_kind(name);
   if (!kind) throw InputError("unknown environment '" + name + "'; " + registry.list_environments());
-  if (*kind != Registry::kDiscrete) {
-    if (*kind != ContinuousSection::kKind) throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
-    return check ? check_continuous(options, registry) : run_continuous(options, registry);
+  const bool continuous = *kind == ContinuousSection::kKind;
+  if (!continuous && *kind != Registry::kDiscrete) {
+    throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
   }
-  if (options.tolerance_given || !options.plot_file.empty()) {
+  if (!continuous && (options.tolerance_given || !options.plot_file.empty())) {
     throw InputError("--tolerance and --plot apply to continuous environments (" +
                      join(registry.environment_names_of_kind(ContinuousSection::kKind)) + "); '" + name + "' is discrete");
   }
+  const std::string which = std::string(continuous ? "continuous" : "discrete") + " environment '" + name + "'";
+  if (check) {
+    refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory"});
+  } else if (continuous) {
+    refuse_inapplicable_options(app, "learning " + which,
+                                {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
+                                 "--jsonl", "--render", "--quiet", "--plugin", "--max-memory", "--tolerance", "--plot"});
+  } else {
+    refuse_inapplicable_options(app, "learning " + which,
+                                {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
+                                 "--jsonl", "--render", "--quiet", "--plugin", "--max-memory", "--save-plan"});
+  }
+  if (continuous) return check ? check_continuous(options, registry) : run_continuous(options, registry);
   return check ? check_discrete(options, registry) : run_discrete(options, registry);
 }
 

@@ -22,8 +22,8 @@ ContinuousDemonstration choose_continuous_demo(const ContinuousSection& section,
   ContinuousDemonstration demo = options.demo_file.empty() ? section.default_demo(options.environment)
                                                            : load_continuous_demonstration(options.demo_file);
   if (demo.environment != options.environment) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but --env is '" +
-                     options.environment + "'");
+    throw InputError(demo.source + ": field 'environment' is " + quote_input(demo.environment) + " but --env is " +
+                     quote_input(options.environment));
   }
   return demo;
 }
@@ -81,7 +81,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
   }
   std::optional<PlotScript> plotter;
   if (!options.plot_file.empty()) {
-    check_writable(options.plot_file, "--plot");
+    check_png_output(options.plot_file, "--plot");
     plotter.emplace("plot_arm.py");
   }
   const ContinuousDemonstration demonstrated = demo;
@@ -98,14 +98,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
   print_result(options, result, environment.make, print_continuous_summary);
   if (plotter) {
     // The figure's data lives beside the picture only while it is drawn.
-    const std::string data_path = options.plot_file + ".data.json";
-    try {
-      plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), data_path, options.plot_file);
-    } catch (...) {
-      std::remove(data_path.c_str());
-      throw;
-    }
-    std::remove(data_path.c_str());
+    plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), "", options.plot_file);
     if (!options.quiet && !options.json && !options.json_line) std::cout << "figure       " << options.plot_file << "\n";
   }
   return result.learned() ? kLearned : kNotLearned;

@@ -6,6 +6,7 @@
 // its build tree. An installed library never reads the source tree.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace plots {
@@ -28,13 +29,30 @@ std::string demo_path(const std::string& demo_file);
 // exists.
 std::string scripts_directory();
 
-// The whole content of a text file; throws InputError naming the file if it
-// cannot be read.
+// The largest input file plots reads (64 MiB): a demonstration of a million
+// steps takes a few MiB, and the cap keeps a mistaken path (a disk image, a
+// log) from filling memory.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
+
+// The whole content of a text file. Throws InputError naming the file if it
+// cannot be opened or read, if it is not a regular file (a directory, a
+// FIFO, a device such as /dev/zero, also through a symbolic link: refused
+// before anything is read, so none of them can hang or fill memory), or if
+// it holds more than kMaxInputFileBytes.
 std::string read_text_file(const std::string& path);
+
+// Throws InputError naming `what` (a flag, "--csv") and `path` unless an
+// output file can be written there: its folder exists and is writable, and
+// the path is not a directory, a device, a FIFO or anything else that is
+// not a regular file (an existing regular file is replaced). Tools call it
+// for every output before the work starts.
+void check_output_file(const std::string& path, const std::string& what);
 
 // Writes `text` to `path` through a temporary file in the same folder that
 // is renamed into place, so a failed or interrupted write never leaves a
-// partial file or destroys the old one. Throws InputError naming the path.
+// partial file or destroys the old one. Checks `path` as check_output_file
+// does (a device such as /dev/full is refused, never replaced) and every
+// write, flush and close. Throws InputError naming the path.
 void write_text_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace plots
