@@ -89,6 +89,14 @@ class TeaEnvironment final : public plots::Environment {
     return text.str();
   }
 
+  // The whole kitchen is one plain struct, so a snapshot is its bytes.
+  bool supports_snapshots() const override { return true; }
+  void save_state(std::vector<std::int64_t>& words) const override { plots::append_state_words(state_, words); }
+  void restore_state(const std::int64_t* words, std::size_t count) override {
+    if (count != plots::state_word_count<Kitchen>()) throw plots::Error("tea: a snapshot of the wrong size");
+    plots::read_state_words(state_, words);
+  }
+
  protected:
   Observation apply(Action action) override {
     Kitchen& k = state_;

@@ -56,6 +56,19 @@ class Agent {
   // ends; after a match at the last step the procedure is learned.
   virtual void observe(std::size_t step, Action action, const Observation& next, bool matched) = 0;
 
+  // Optional, for speed. Called after begin_episode() returned true: how many
+  // of this episode's first actions the agent will take exactly as the
+  // previous episode took them. All of them matched then, so this must not
+  // exceed the previous episode's matched steps (0 in the first episode).
+  // The runner takes those steps for the agent without calling propose() or
+  // observe() (restoring a snapshot, or resetting and replaying them), counts
+  // them as steps of this episode, and first calls propose() for step n.
+  // Afterwards the agent must stand where proposing and observing those
+  // steps would have left it. Whether the runner restores or replays, the
+  // agent sees the same calls, so snapshots change no count. The default, 0,
+  // asks for nothing.
+  virtual std::size_t repeated_steps() { return 0; }
+
   // Counters for the result; "backtracks" is reported in LearnResult.
   virtual AgentStats stats() const { return {}; }
 };

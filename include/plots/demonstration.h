@@ -87,8 +87,15 @@ void save_demonstration(const Demonstration& demo, const std::string& path);
 // in memory, of demonstration_to_json(demo) (what saving it would write).
 std::string demonstration_sha256(const Demonstration& demo);
 
-// Throws InputError unless `demo` fits `environment`: every observation has
-// the environment's observation_size() and observations[0] equals reset().
+// Throws InputError (naming demo.source and the field) unless `demo` is a
+// demonstration at all: an initial observation and at least one more, and a
+// sketch annotation that fits its horizon (SketchAnnotation::validate). The
+// one check for demos from files and demos made in memory alike.
+void check_well_formed(const Demonstration& demo);
+
+// Throws InputError unless `demo` is well formed (check_well_formed) and
+// fits `environment`: every observation has the environment's
+// observation_size() and observations[0] equals reset().
 void check_fits(const Demonstration& demo, Environment& environment);
 
 // Records a demonstration by running an expert plan. The expert's actions

@@ -2,11 +2,26 @@
 // compares each observation with the demonstration, and counts episodes
 // (resets) and environment steps; agents only propose actions. Before it
 // reports success it replays the plan on a fresh environment instance and
-// checks it step by step, so a reported plan is always a real one.
+// checks it step by step, so a reported plan is always a real one; before
+// it reports that no plan exists it replays every episode that verdict
+// rests on, so a nondeterministic environment cannot pass for a proof.
+//
+// The runner holds environments to their contract as it goes: every reset
+// must give the demonstration's first observation, every observation must
+// have observation_size() values, and an exception from the environment
+// comes back as an EnvironmentFailure naming the episode, the step and the
+// actions since reset, with the result so far.
+//
+// When the agent says how many steps it repeats from the previous episode
+// (Agent::repeated_steps) and the environment offers snapshots, an episode
+// starts from the snapshot at that depth instead of reset() and a replay:
+// the counts of episodes and steps stay what they would be (the paper's
+// metric), only LearnResult::simulator_steps drops.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +42,18 @@ struct LearnResult : RunReport {
 
 // The LearnResult as a JSON document, with the plots version and commit.
 std::string to_json(const LearnResult& result, JsonOptions options = {});
+
+// An environment threw (or broke its contract) during learning. The message
+// names the episode, the step and the actions since reset; partial() is
+// the result up to the failure (outcome budget_exhausted: not learned).
+class EnvironmentFailure : public EnvironmentContractError {
+ public:
+  EnvironmentFailure(const std::string& message, LearnResult partial);
+  const LearnResult& partial() const { return *partial_; }
+
+ private:
+  std::shared_ptr<const LearnResult> partial_;  // shared: exceptions are copied
+};
 
 class EpisodeRunner {
  public:

@@ -56,6 +56,9 @@ class PlanSearchAgent final : public Agent {
   bool begin_episode() override;
   Action propose(std::size_t step, const Observation& observation, Rng& rng) override;
   void observe(std::size_t step, Action action, const Observation& next, bool matched) override;
+  // The matched prefix: it is what the previous episode matched, less what
+  // the search backtracked out of.
+  std::size_t repeated_steps() override { return plan_.size(); }
   AgentStats stats() const override;
 
   // The matched prefix the search currently stands on.
@@ -74,6 +77,7 @@ class PlanSearchAgent final : public Agent {
   // failed_[d][a]: action a failed after the prefix plan_[0..d). Only depths
   // up to plan_.size() are meaningful.
   std::vector<std::vector<bool>> failed_;
+  std::vector<Action> untried_;  // scratch for propose()
   bool exhausted_ = false;
   long long backtracks_ = 0;
   long long suggestions_followed_ = 0;

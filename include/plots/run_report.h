@@ -27,15 +27,16 @@ enum class Outcome {
   no_plan_exists,     // the agent exhausted the search space: no plan reproduces the demo
   gave_up,            // the agent stopped searching (e.g. its back-up limit) without reproducing the demo
   stopped,            // the stop token was set (e.g. Ctrl-C) before the demo was learned
+  memory_limit,       // the process's resident memory passed RunnerOptions::max_memory_bytes
 };
 
 // "learned", "not learned within budget", "no plan reproduces this
 // demonstration", "not learned: the agent gave up", "stopped before it was
-// learned": for people.
+// learned", "stopped: the memory limit was reached": for people.
 std::string describe(Outcome outcome);
 
-// "learned", "budget_exhausted", "no_plan_exists", "gave_up", "stopped": for
-// CSV and JSON.
+// "learned", "budget_exhausted", "no_plan_exists", "gave_up", "stopped",
+// "memory_limit": for CSV and JSON.
 std::string outcome_id(Outcome outcome);
 
 // Asks a running learn() to end after the current episode (with outcome
@@ -72,6 +73,17 @@ struct RunnerOptions {
   // When set and requested, learn() returns after the current episode with
   // outcome `stopped`. The token must outlive the run.
   const StopToken* stop = nullptr;
+  // Start episodes from a snapshot of the matched prefix when both the
+  // environment (Environment::supports_snapshots) and the agent
+  // (Agent::repeated_steps) allow it. Changes no count the paper's metric
+  // rests on (episodes, steps), only the simulator work (simulator_steps).
+  bool use_snapshots = true;
+  // The run stops with outcome `memory_limit` once the process's resident
+  // memory exceeds this (checked between episodes, at most every 50 ms; on
+  // systems without /proc/self/statm it is not checked). 0 = no limit. The
+  // whole process counts, so runs sharing a process share the limit.
+  std::uint64_t max_memory_bytes = kDefaultMaxMemoryBytes;
+  static constexpr std::uint64_t kDefaultMaxMemoryBytes = 4ull << 30;  // 4 GiB
 };
 
 struct RunReport {
@@ -82,7 +94,15 @@ struct RunReport {
   std::uint64_t max_episodes = 0;  // the budget
   std::size_t horizon = 0;
   std::uint64_t episodes = 0;   // resets
-  std::uint64_t steps = 0;      // environment steps, replays included
+  // Environment steps the episodes took, each episode counted from reset
+  // as a robot would live it: the matched prefix it repeats is counted
+  // whether it was replayed or restored from a snapshot.
+  std::uint64_t steps = 0;
+  // Steps the simulator actually executed: replays of prefixes that could
+  // not be restored from a snapshot, new steps, and the replays that verify
+  // a learned plan or confirm a "no plan" verdict. Compute, not the paper's
+  // metric.
+  std::uint64_t simulator_steps = 0;
   long long backtracks = 0;     // as reported by the agent ("backtracks")
   AgentStats agent_stats;
   double wall_seconds = 0.0;

@@ -111,8 +111,6 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
 
   const nlohmann::json& observations = detail::require(document, "observations", source);
   detail::expect_array(observations, source, "observations");
-  if (observations.empty()) throw InputError(detail::at(source, "observations") + " is empty; it must hold at least the initial observation and one more");
-  if (observations.size() < 2) throw InputError(detail::at(source, "observations") + " holds only the initial observation; a procedure needs at least one action");
 
   for (std::size_t t = 0; t < observations.size(); ++t) {
     const std::string field = detail::check_observation_row(observations, t, source);
@@ -131,7 +129,7 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
   }
 
   demo.structure = detail::parse_sketch_annotation(document, source);
-  demo.structure.validate(demo.horizon(), source);
+  check_well_formed(demo);
   return demo;
 }
 
@@ -156,7 +154,20 @@ std::string demonstration_sha256(const Demonstration& demo) {
   return demo.content_sha256.empty() ? detail::sha256_hex(demonstration_to_json(demo)) : demo.content_sha256;
 }
 
+void check_well_formed(const Demonstration& demo) {
+  if (demo.observations.empty()) {
+    throw InputError(detail::at(demo.source, "observations") +
+                     " is empty; it must hold at least the initial observation and one more");
+  }
+  if (demo.observations.size() < 2) {
+    throw InputError(detail::at(demo.source, "observations") +
+                     " holds only the initial observation; a procedure needs at least one action");
+  }
+  demo.structure.validate(demo.horizon(), demo.source);
+}
+
 void check_fits(const Demonstration& demo, Environment& environment) {
+  check_well_formed(demo);
   detail::check_observation_sizes(demo.observations, environment.observation_size(), demo.source, demo.environment);
   if (environment.reset() != demo.observations[0]) {
     throw InputError(detail::at(demo.source, "observations[0]") +

@@ -1,10 +1,15 @@
 #include "plots/episode_runner.h"
 
+#include <algorithm>
+#include <exception>
 #include <utility>
 
 #include "detail/run_bookkeeping.h"
 
 namespace plots {
+
+EnvironmentFailure::EnvironmentFailure(const std::string& message, LearnResult partial)
+    : EnvironmentContractError(message), partial_(std::make_shared<const LearnResult>(std::move(partial))) {}
 
 EpisodeRunner::EpisodeRunner(EnvironmentFactory make_environment, Demonstration demo, RunnerOptions options)
     : make_environment_(std::move(make_environment)), demo_(std::move(demo)), options_(std::move(options)) {
@@ -16,22 +21,235 @@ EpisodeRunner::EpisodeRunner(EnvironmentFactory make_environment, Demonstration 
 
 namespace {
 
+// "[3 0 2]" for a short list of actions; the first and last ten of a long
+// one, with how many were left out.
+std::string describe_actions(const std::vector<Action>& actions) {
+  constexpr std::size_t kShown = 10;
+  std::string text = "[";
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    if (actions.size() > 2 * kShown && i == kShown) {
+      text += " ... (" + std::to_string(actions.size() - 2 * kShown) + " more)";
+      i = actions.size() - kShown;
+    }
+    text += (i == 0 ? "" : " ") + std::to_string(actions[i]);
+  }
+  return text + "]";
+}
+
+std::string describe_observation(const Observation& observation) {
+  std::vector<Action> values(observation.begin(), observation.end());
+  return describe_actions(values);
+}
+
+// Where the environment stands within an episode, for messages.
+struct Position {
+  std::uint64_t episode = 0;  // 1-based
+  std::size_t step = 0;       // 0-based step being taken
+};
+
+// One environment instance driven along a path of matched actions: what
+// the learning loop, the verdict's confirmation and nothing else use to
+// reset, step, snapshot and restore. It keeps the snapshot after every
+// matched step of the current path (when snapshots are in use), so a later
+// episode that repeats the first n steps starts from snapshot n. Every call
+// into the environment is checked against the contract and the
+// demonstration; anything the environment throws comes back as an
+// EnvironmentContractError naming the position.
+class PathDriver {
+ public:
+  PathDriver(Environment& environment, const Demonstration& demo, bool use_snapshots, std::uint64_t& simulator_steps)
+      : environment_(environment),
+        demo_(demo),
+        observation_size_(environment.observation_size()),
+        snapshots_(use_snapshots && environment.supports_snapshots()),
+        simulator_steps_(simulator_steps) {
+    next_.reserve(observation_size_);
+  }
+
+  bool uses_snapshots() const { return snapshots_; }
+  const std::vector<Action>& path() const { return path_; }
+
+  // Stands the environment after the first `repeated` actions of the
+  // current path (which all matched) and drops the rest of the path.
+  void start_episode(std::size_t repeated, std::uint64_t episode) {
+    if (snapshots_ && snapshot_begin_.size() > repeated + 1) {
+      path_.resize(repeated);
+      guarded({episode, repeated}, "restore_state()", [&] {
+        environment_.restore_state(snapshot_words_.data() + snapshot_begin_[repeated],
+                                   snapshot_begin_[repeated + 1] - snapshot_begin_[repeated]);
+      });
+      snapshot_words_.resize(snapshot_begin_[repeated + 1]);
+      snapshot_begin_.resize(repeated + 2);
+      return;
+    }
+    replay_.assign(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(repeated));
+    path_.clear();
+    reset(episode);
+    for (Action action : replay_) {
+      const std::size_t step = path_.size();
+      if (!take(action, episode)) {
+        throw EnvironmentContractError("episode " + std::to_string(episode) + ": replaying the matched prefix " +
+                                       describe_actions(replay_) + " diverged at step " + std::to_string(step) +
+                                       "; the environment is not deterministic");
+      }
+    }
+  }
+
+  // Takes `action` as step path().size() of episode `episode`; returns
+  // whether it reproduced the demonstrated observation. A match extends the
+  // path. The observation is next_observation() until the next call.
+  bool take(Action action, std::uint64_t episode) {
+    const Position at{episode, path_.size()};
+    step(at, action);
+    if (next_ != demo_.observations[at.step + 1]) return false;
+    path_.push_back(action);
+    save_snapshot(at);
+    return true;
+  }
+
+  const Observation& next_observation() const { return next_; }
+
+ private:
+  template <class Call>
+  void guarded(const Position& at, const char* what, Call call) {
+    try {
+      call();
+    } catch (const std::exception& e) {
+      throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
+                                     ", after the actions " + describe_actions(path_) + ": " + what +
+                                     " threw: " + e.what());
+    }
+  }
+
+  void reset(std::uint64_t episode) {
+    guarded({episode, 0}, "reset()", [&] { next_ = environment_.reset(); });
+    if (next_ != demo_.observations[0]) {
+      throw EnvironmentContractError(
+          "episode " + std::to_string(episode) + ": reset() did not restore the initial state: it returned " +
+          describe_observation(next_) + ", the demonstration starts with " +
+          describe_observation(demo_.observations[0]));
+    }
+    snapshot_words_.clear();
+    snapshot_begin_.clear();
+    save_snapshot({episode, 0});
+  }
+
+  void step(const Position& at, Action action) {
+    path_.push_back(action);  // so that a message names the action that failed
+    guarded(at, "step()", [&] { environment_.step_into(action, next_); });
+    path_.pop_back();
+    ++simulator_steps_;
+    if (next_.size() != observation_size_) {
+      throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
+                                     ": the observation has " + std::to_string(next_.size()) +
+                                     " values, but the environment's observation_size() is " +
+                                     std::to_string(observation_size_));
+    }
+  }
+
+  // The snapshot of the state after path_ (taken after reset() or a match).
+  void save_snapshot(const Position& at) {
+    if (!snapshots_) return;
+    if (snapshot_begin_.empty()) snapshot_begin_.push_back(0);
+    guarded(at, "save_state()", [&] { environment_.save_state(snapshot_words_); });
+    snapshot_begin_.push_back(snapshot_words_.size());
+  }
+
+  Environment& environment_;
+  const Demonstration& demo_;
+  const std::size_t observation_size_;
+  const bool snapshots_;
+  std::uint64_t& simulator_steps_;
+  std::vector<Action> path_;
+  std::vector<Action> replay_;  // the prefix being replayed after a reset
+  Observation next_;
+  // Snapshot d (the state after path_[0..d)) is
+  // snapshot_words_[snapshot_begin_[d] .. snapshot_begin_[d + 1]), for every
+  // d <= path_.size(): memory O(H) times the size of a snapshot.
+  std::vector<std::int64_t> snapshot_words_;
+  std::vector<std::size_t> snapshot_begin_;
+};
+
 // Replays `plan` on a brand-new environment and compares every observation
 // with the demonstration. A failure means the environment is not
 // deterministic (or not freshly constructed the same way), which breaks the
 // contract every agent relies on.
 void verify_on_fresh_instance(const EnvironmentFactory& make_environment, const Demonstration& demo,
-                              const std::vector<Action>& plan) {
+                              const std::vector<Action>& plan, std::uint64_t& simulator_steps) {
   auto fresh = make_environment();
-  if (fresh->reset() != demo.observations[0]) {
-    throw EnvironmentContractError("verification: a fresh '" + demo.environment +
-                                   "' environment does not reset to the demonstrated initial observation");
+  PathDriver driver(*fresh, demo, /*use_snapshots=*/false, simulator_steps);
+  try {
+    driver.start_episode(0, 1);
+  } catch (const EnvironmentContractError& e) {
+    throw EnvironmentContractError(std::string("verification on a fresh '") + demo.environment +
+                                   "' environment: " + e.what());
   }
   for (std::size_t t = 0; t < plan.size(); ++t) {
-    if (fresh->step(plan[t]) != demo.observations[t + 1]) {
+    if (!driver.take(plan[t], 1)) {
       throw EnvironmentContractError("verification: replaying the learned plan on a fresh '" + demo.environment +
                                      "' environment diverges from the demonstration at step " + std::to_string(t) +
                                      "; the environment is not deterministic");
+    }
+  }
+}
+
+// Every episode of a run, compactly: how many steps it repeated from the
+// previous one and the actions it took after them (all matched but the
+// last). Enough to replay the whole run, which is how a "no plan" verdict
+// is confirmed. With agents that say what they repeat it grows by a few
+// words an episode; for one that does not (every step is new) it is capped
+// and then dropped, and such an agent's verdict goes unconfirmed.
+struct EpisodeLog {
+  static constexpr std::size_t kMostActions = std::size_t{1} << 25;  // 128 MB of actions
+
+  bool kept = true;
+  std::vector<std::size_t> repeated;
+  std::vector<std::size_t> new_begin;  // into new_actions
+  std::vector<Action> new_actions;
+
+  void begin_episode(std::size_t repeated_steps) {
+    if (!kept) return;
+    repeated.push_back(repeated_steps);
+    new_begin.push_back(new_actions.size());
+  }
+  void add(Action action) {
+    if (!kept) return;
+    if (new_actions.size() >= kMostActions) {
+      drop();
+      return;
+    }
+    new_actions.push_back(action);
+  }
+  void drop() {
+    kept = false;
+    std::vector<std::size_t>().swap(repeated);
+    std::vector<std::size_t>().swap(new_begin);
+    std::vector<Action>().swap(new_actions);
+  }
+};
+
+// Replays every logged episode on a fresh instance and checks that each
+// goes as it went: its matched steps match again and its last step fails
+// again. Returns normally if the evidence holds.
+void confirm_no_plan(const EnvironmentFactory& make_environment, const Demonstration& demo, const EpisodeLog& log,
+                     bool use_snapshots, std::uint64_t& simulator_steps) {
+  auto fresh = make_environment();
+  PathDriver driver(*fresh, demo, use_snapshots, simulator_steps);
+  for (std::size_t e = 0; e < log.repeated.size(); ++e) {
+    const std::uint64_t episode = e + 1;
+    driver.start_episode(log.repeated[e], episode);
+    const std::size_t begin = log.new_begin[e];
+    const std::size_t end = e + 1 < log.new_begin.size() ? log.new_begin[e + 1] : log.new_actions.size();
+    for (std::size_t i = begin; i < end; ++i) {
+      const bool should_match = i + 1 < end;
+      const std::size_t step = driver.path().size();
+      if (driver.take(log.new_actions[i], episode) != should_match) {
+        throw EnvironmentContractError(
+            "the verdict \"" + describe(Outcome::no_plan_exists) + "\" does not hold up: replayed on a fresh '" +
+            demo.environment + "' environment, episode " + std::to_string(episode) + " step " + std::to_string(step) +
+            (should_match ? " no longer matches" : " now matches") +
+            " the demonstration; the environment is not deterministic");
+      }
     }
   }
 }
@@ -53,46 +271,80 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
   task.demo_source = demo_.source;
   agent.start(task);
 
+  auto finish = [&] {
+    result.action_names = task.action_names;
+    result.plan_names.clear();
+    for (Action a : result.plan) result.plan_names.push_back(task.action_names[static_cast<std::size_t>(a)]);
+    bookkeeping.finish(agent.stats(), result.plan.size());
+  };
+
   Rng rng = make_rng(options_.seed, kAgentStream);
-  std::vector<Action> episode_actions;
-  episode_actions.reserve(horizon);
+  PathDriver driver(*environment, demo_, options_.use_snapshots, result.simulator_steps);
+  EpisodeLog log;
+  // result.plan agrees with the driver's path on its first `plan_agrees`
+  // actions, so keeping the longest matched prefix costs only what is new.
+  std::size_t plan_agrees = 0;
   bool finished = false;
 
-  while (!finished && result.episodes < options_.max_episodes) {
-    if (bookkeeping.stop_requested()) {
-      result.outcome = Outcome::stopped;
-      break;
-    }
-    if (!agent.begin_episode()) {
-      result.outcome = Outcome::no_plan_exists;
-      break;
-    }
-    Observation observation = environment->reset();
-    ++result.episodes;
-    episode_actions.clear();
+  try {
+    while (!finished && result.episodes < options_.max_episodes) {
+      if (bookkeeping.stop_requested()) {
+        result.outcome = Outcome::stopped;
+        break;
+      }
+      if (bookkeeping.memory_limit_reached()) {
+        result.outcome = Outcome::memory_limit;
+        break;
+      }
+      if (!agent.begin_episode()) {
+        if (log.kept) confirm_no_plan(make_environment_, demo_, log, options_.use_snapshots, result.simulator_steps);
+        result.outcome = Outcome::no_plan_exists;
+        break;
+      }
+      const std::size_t repeated = agent.repeated_steps();
+      if (repeated > driver.path().size()) {
+        throw Error("agent '" + agent_name + "' asked to repeat " + std::to_string(repeated) +
+                    " steps of the previous episode, which matched only " + std::to_string(driver.path().size()));
+      }
+      ++result.episodes;
+      driver.start_episode(repeated, result.episodes);
+      result.steps += repeated;
+      plan_agrees = std::min(plan_agrees, repeated);
+      log.begin_episode(repeated);
 
-    std::size_t step = 0;
-    for (; step < horizon; ++step) {
-      const Action action = agent.propose(step, observation, rng);
-      observation = environment->step(action);
-      ++result.steps;
-      const bool matched = observation == demo_.observations[step + 1];
-      agent.observe(step, action, observation, matched);
-      if (!matched) break;
-      episode_actions.push_back(action);
+      for (std::size_t step = repeated; step < horizon; ++step) {
+        // After reset() or a match the current observation is the demo's.
+        const Action action = agent.propose(step, demo_.observations[step], rng);
+        log.add(action);
+        const bool matched = driver.take(action, result.episodes);
+        ++result.steps;
+        agent.observe(step, action, driver.next_observation(), matched);
+        if (!matched) break;
+        if (plan_agrees == step && step < result.plan.size() && result.plan[step] == action) ++plan_agrees;
+      }
+      const std::vector<Action>& path = driver.path();
+      if (path.size() > result.plan.size()) {
+        result.plan.resize(plan_agrees);
+        result.plan.insert(result.plan.end(), path.begin() + static_cast<std::ptrdiff_t>(plan_agrees), path.end());
+        plan_agrees = path.size();
+      }
+      bookkeeping.episode_ended(path.size(), result.plan.size());
+      if (path.size() == horizon) {
+        verify_on_fresh_instance(make_environment_, demo_, result.plan, result.simulator_steps);
+        result.outcome = Outcome::learned;
+        finished = true;
+      }
     }
-    if (episode_actions.size() > result.plan.size()) result.plan = episode_actions;
-    bookkeeping.episode_ended(episode_actions.size(), result.plan.size());
-    if (step == horizon) {
-      verify_on_fresh_instance(make_environment_, demo_, result.plan);
-      result.outcome = Outcome::learned;
-      finished = true;
-    }
+  } catch (const EnvironmentContractError& e) {
+    result.outcome = Outcome::budget_exhausted;
+    finish();
+    throw EnvironmentFailure(std::string(e.what()) + " (after " + std::to_string(result.episodes) + " episodes, " +
+                                 std::to_string(result.steps) + " steps; longest matched prefix " +
+                                 std::to_string(result.plan.size()) + " of " + std::to_string(horizon) + ")",
+                             std::move(result));
   }
 
-  result.action_names = task.action_names;
-  for (Action a : result.plan) result.plan_names.push_back(task.action_names[static_cast<std::size_t>(a)]);
-  bookkeeping.finish(agent.stats(), result.plan.size());
+  finish();
   return result;
 }
 

@@ -33,12 +33,12 @@ Action PlanSearchAgent::propose(std::size_t step, const Observation& /*observati
       return *suggestion;
     }
   }
-  std::vector<Action> untried;
+  untried_.clear();
   for (Action a = 0; a < num_actions_; ++a) {
-    if (!failed[static_cast<std::size_t>(a)]) untried.push_back(a);
+    if (!failed[static_cast<std::size_t>(a)]) untried_.push_back(a);
   }
   // backtrack_exhausted_frontier() guarantees the frontier has an untried action.
-  return untried[uniform_index(rng, untried.size())];
+  return untried_[uniform_index(rng, untried_.size())];
 }
 
 void PlanSearchAgent::observe(std::size_t step, Action action, const Observation& /*next*/, bool matched) {

@@ -1,5 +1,9 @@
 #include "plots/run_report.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+
 #include "detail/run_bookkeeping.h"
 #include "plots/version.h"
 
@@ -12,6 +16,7 @@ std::string describe(Outcome outcome) {
     case Outcome::no_plan_exists: return "no plan reproduces this demonstration";
     case Outcome::gave_up: return "not learned: the agent gave up";
     case Outcome::stopped: return "stopped before it was learned";
+    case Outcome::memory_limit: return "stopped: the memory limit was reached";
   }
   return "unknown";
 }
@@ -23,6 +28,7 @@ std::string outcome_id(Outcome outcome) {
     case Outcome::no_plan_exists: return "no_plan_exists";
     case Outcome::gave_up: return "gave_up";
     case Outcome::stopped: return "stopped";
+    case Outcome::memory_limit: return "memory_limit";
   }
   return "unknown";
 }
@@ -32,7 +38,11 @@ namespace detail {
 RunBookkeeping::RunBookkeeping(RunReport& report, const RunnerOptions& options, std::string environment,
                                std::string agent, std::size_t horizon, std::string demo_source,
                                std::string demo_sha256)
-    : report_(report), options_(options), started_(std::chrono::steady_clock::now()), last_progress_(started_) {
+    : report_(report),
+      options_(options),
+      started_(std::chrono::steady_clock::now()),
+      last_progress_(started_),
+      last_memory_check_(started_) {
   report_.environment = std::move(environment);
   report_.agent = std::move(agent);
   report_.seed = options.seed;
@@ -40,6 +50,25 @@ RunBookkeeping::RunBookkeeping(RunReport& report, const RunnerOptions& options, 
   report_.horizon = horizon;
   report_.demo_source = std::move(demo_source);
   report_.demo_sha256 = std::move(demo_sha256);
+}
+
+std::uint64_t resident_memory_bytes() {
+  std::FILE* statm = std::fopen("/proc/self/statm", "r");
+  if (!statm) return 0;
+  unsigned long long total_pages = 0;
+  unsigned long long resident_pages = 0;
+  const int read = std::fscanf(statm, "%llu %llu", &total_pages, &resident_pages);
+  std::fclose(statm);
+  if (read != 2) return 0;
+  return resident_pages * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+}
+
+bool RunBookkeeping::memory_limit_reached() {
+  if (options_.max_memory_bytes == 0) return false;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_memory_check_ < std::chrono::milliseconds(50)) return false;
+  last_memory_check_ = now;
+  return resident_memory_bytes() > options_.max_memory_bytes;
 }
 
 double RunBookkeeping::elapsed() const {
@@ -94,6 +123,7 @@ nlohmann::json run_report_json(const RunReport& report, const JsonOptions& optio
   document["horizon"] = report.horizon;
   document["episodes"] = report.episodes;
   document["steps"] = report.steps;
+  document["simulator_steps"] = report.simulator_steps;
   document["backtracks"] = report.backtracks;
   document["agent_stats"] = report.agent_stats;
   document["wall_seconds"] = report.wall_seconds;

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,10 @@ class RunBookkeeping {
                  std::size_t horizon, std::string demo_source, std::string demo_sha256);
 
   bool stop_requested() const { return options_.stop && options_.stop->stop_requested(); }
+
+  // Whether the process's resident memory is above options.max_memory_bytes,
+  // read at most every 50 ms (between episodes; cheap the rest of the time).
+  bool memory_limit_reached();
 
   // An episode (already counted in report.episodes and report.steps) ended
   // having matched `matched` steps; `longest` is the longest prefix matched
@@ -39,7 +44,12 @@ class RunBookkeeping {
   const RunnerOptions& options_;
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_progress_;
+  std::chrono::steady_clock::time_point last_memory_check_;
 };
+
+// The process's resident memory in bytes (from /proc/self/statm), or 0 where
+// the system does not say.
+std::uint64_t resident_memory_bytes();
 
 // The fields every result's JSON has, whatever its kind: labels, counts,
 // provenance (with the plots version and commit), the curve if asked.

@@ -87,6 +87,10 @@ class TabularAgent final : public Agent {
   bool begin_episode() override;
   Action propose(std::size_t step, const Observation& observation, Rng& rng) override;
   void observe(std::size_t step, Action action, const Observation& next, bool matched) override;
+  // The steps from reset through states where the table leaves no choice
+  // (every action tried, exactly one matched): the last episode took them
+  // and this one would too. Amortised O(1) an episode.
+  std::size_t repeated_steps() override;
 
   // "state_key_level" (0 observation, 1 step, 2 action history),
   // "state_key_refinements", "contradictions" (outcomes that disagreed with

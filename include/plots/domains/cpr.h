@@ -100,6 +100,9 @@ class CprEnvironment final : public Environment {
   Observation reset() override;
   // What the camera sees, in words, and the last action taken.
   std::string render() const override;
+  bool supports_snapshots() const override { return true; }
+  void save_state(std::vector<std::int64_t>& words) const override;
+  void restore_state(const std::int64_t* words, std::size_t count) override;
 
  protected:
   Observation apply(Action action) override;

@@ -163,6 +163,9 @@ class CraftWorld final : public Environment {
   // The grid with one character per kind, the agent as v ^ < > (its facing),
   // then the agent's position and the inventory.
   std::string render() const override;
+  bool supports_snapshots() const override { return true; }
+  void save_state(std::vector<std::int64_t>& words) const override;
+  void restore_state(const std::int64_t* words, std::size_t count) override;
 
   const CraftState& state() const { return state_; }
   const CraftTask& task() const { return *task_; }
@@ -170,9 +173,10 @@ class CraftWorld final : public Environment {
   Observation observe() const;
 
  protected:
-  Observation apply(Action action) override;
+  void apply_into(Action action, Observation& next) override;
 
  private:
+  void observe_into(Observation& observation) const;
   void use_faced_cell();
   bool passable(CraftKind kind) const;
   std::int32_t& count(CraftKind item);

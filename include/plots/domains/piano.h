@@ -75,6 +75,9 @@ class PianoEnvironment final : public Environment {
   Observation reset() override;
   // The notes played since reset and the keyboard with the hand on it.
   std::string render() const override;
+  bool supports_snapshots() const override { return true; }
+  void save_state(std::vector<std::int64_t>& words) const override;
+  void restore_state(const std::int64_t* words, std::size_t count) override;
 
   // The hand (hidden from agents, who only hear; tests use it to show
   // aliasing).
@@ -84,7 +87,7 @@ class PianoEnvironment final : public Environment {
   static PianoHand initial_hand();
 
  protected:
-  Observation apply(Action action) override;
+  void apply_into(Action action, Observation& next) override;
 
  private:
   PianoHand hand_;

@@ -45,6 +45,9 @@ class SyntheticChain final : public Environment {
   std::size_t observation_size() const override { return 1; }
   Observation reset() override;
   std::string render() const override;
+  bool supports_snapshots() const override { return true; }
+  void save_state(std::vector<std::int64_t>& words) const override;
+  void restore_state(const std::int64_t* words, std::size_t count) override;
 
   // The generating plan and structure, used only to record the demo.
   const std::vector<Action>& expert_plan() const { return correct_; }
@@ -53,7 +56,7 @@ class SyntheticChain final : public Environment {
   Demonstration record(const std::string& environment_name);
 
  protected:
-  Observation apply(Action action) override;
+  void apply_into(Action action, Observation& next) override;
 
  private:
   static constexpr std::int32_t kOffChain = -1;

@@ -76,6 +76,22 @@ struct TabularAgent::Model {
   std::uint64_t model_version = 0;
 
   std::vector<Action> candidates;  // scratch for choose()
+  std::vector<Action> matching;    // scratch for choose()
+
+  // The last episode's matched path: the state at each depth (the root
+  // first) and the actions between them. The first `forced_depth` states of
+  // it leave no choice (forced()); a state once forced stays forced, since
+  // table entries are never revised, so the depth only grows until the
+  // tables are rebuilt. An episode repeats those steps (repeated_steps())
+  // and owes the runner's generator the draws it skipped there.
+  std::vector<std::int32_t> path_states;
+  std::vector<Action> path_actions;
+  // path_contradictions[t]: contradictions counted in the path's first t
+  // steps (a repeated step would count its contradiction again).
+  std::vector<long long> path_contradictions;
+  std::size_t forced_depth = 0;
+  std::size_t skipped_draws = 0;
+  bool path_known = false;  // false from a rebuild until the next episode's reset
 
   long long refinements = 0;
   long long contradictions = 0;
@@ -147,6 +163,8 @@ struct TabularAgent::Model {
       value_cache.clear();
       ++model_version;
       known_state_actions = 0;
+      forced_depth = 0;  // the states are new
+      path_known = false;
       root = make_root(trajectory[0]);
 
       bool contradicted = false;
@@ -209,25 +227,80 @@ struct TabularAgent::Model {
 
   // RMax+'s optimistic value of standing in `state` at `step`: the reward
   // still obtainable if every untried action paid 1 on every remaining step
-  // (H - t), otherwise the best through known matches.
+  // (H - t), otherwise the best through known matches. A depth-first search
+  // over the model with its own stack, not the call stack: a plan of
+  // 300,000 steps is 300,000 levels deep.
   long value(std::int32_t state, std::size_t step) {
-    if (step >= horizon) return 0;
-    const long most = static_cast<long>(horizon - step);
-    const StateRow& row = states[static_cast<std::size_t>(state)];
-    if (row.untried > 0) return most;
-    const std::uint64_t cache_key = static_cast<std::uint64_t>(state) * (horizon + 1) + step;
-    if (auto it = value_cache.find(cache_key);
+    long known = 0;
+    if (settled_value(state, step, known)) return known;
+    value_stack.clear();
+    value_stack.push_back(ValueFrame{state, step, 0, 0});
+    for (;;) {
+      ValueFrame& frame = value_stack.back();
+      const long most = static_cast<long>(horizon - frame.step);
+      const std::vector<std::int32_t>& successors = states[static_cast<std::size_t>(frame.state)].successor;
+      bool descended = false;
+      while (frame.next_action < successors.size() && frame.best != most) {
+        const std::int32_t successor = successors[frame.next_action++];
+        if (successor < 0) continue;
+        long successor_value = 0;
+        if (settled_value(successor, frame.step + 1, successor_value)) {
+          frame.best = std::max(frame.best, 1 + successor_value);
+          continue;
+        }
+        value_stack.push_back(ValueFrame{successor, frame.step + 1, 0, 0});  // invalidates `frame`
+        descended = true;
+        break;
+      }
+      if (descended) continue;
+      const long best = frame.best;
+      value_cache[cache_key(frame.state, frame.step)] = CachedValue{best, model_version, best < most};
+      value_stack.pop_back();
+      if (value_stack.empty()) return best;
+      value_stack.back().best = std::max(value_stack.back().best, 1 + best);
+    }
+  }
+
+  std::uint64_t cache_key(std::int32_t state, std::size_t step) const {
+    return static_cast<std::uint64_t>(state) * (horizon + 1) + step;
+  }
+
+  // The value of `state` at `step` when it needs no search (past the
+  // horizon, an untried action, a valid cached value): true and `value`.
+  bool settled_value(std::int32_t state, std::size_t step, long& value_out) const {
+    if (step >= horizon) {
+      value_out = 0;
+      return true;
+    }
+    if (states[static_cast<std::size_t>(state)].untried > 0) {
+      value_out = static_cast<long>(horizon - step);
+      return true;
+    }
+    if (auto it = value_cache.find(cache_key(state, step));
         it != value_cache.end() && (it->second.permanent || it->second.model_version == model_version)) {
-      return it->second.value;
+      value_out = it->second.value;
+      return true;
     }
-    long best = 0;
-    for (std::int32_t successor : row.successor) {
-      if (successor < 0) continue;
-      best = std::max(best, 1 + value(successor, step + 1));
-      if (best == most) break;
-    }
-    value_cache[cache_key] = CachedValue{best, model_version, best < most};
-    return best;
+    return false;
+  }
+
+  struct ValueFrame {
+    std::int32_t state;
+    std::size_t step;
+    std::size_t next_action;  // the next successor to look at
+    long best;                // the best value through the successors seen so far
+  };
+  std::vector<ValueFrame> value_stack;  // scratch for value()
+
+  // Whether `state` leaves no choice: every action tried and exactly one
+  // matched. choose() then takes that action with a single draw of
+  // uniform_index(rng, 1), which is one rng() call.
+  bool forced(std::int32_t state) const {
+    const StateRow& row = states[static_cast<std::size_t>(state)];
+    if (row.untried > 0) return false;
+    int matching = 0;
+    for (std::int32_t successor : row.successor) matching += successor >= 0 ? 1 : 0;
+    return matching == 1;
   }
 
   Action choose(std::size_t step, Rng& rng) {
@@ -252,7 +325,7 @@ struct TabularAgent::Model {
       // Only a choice between matching actions needs their values (and
       // computing them for a lone one would cost a walk down the plan).
       if (candidates.size() > 1) {
-        const std::vector<Action> matching = candidates;
+        matching.assign(candidates.begin(), candidates.end());
         candidates.clear();
         long best = -1;
         for (Action a : matching) {
@@ -325,6 +398,21 @@ bool TabularAgent::begin_episode() {
   return true;
 }
 
+std::size_t TabularAgent::repeated_steps() {
+  Model& m = *model_;
+  // While the log is kept (for a rebuild under a finer key) every step is
+  // logged as it is proposed, so nothing is repeated.
+  if (m.logging || !m.path_known) return 0;
+  m.forced_depth = std::min(m.forced_depth, m.path_actions.size());
+  while (m.forced_depth < m.path_actions.size() && m.forced(m.path_states[m.forced_depth])) ++m.forced_depth;
+  m.path_actions.resize(m.forced_depth);
+  m.path_states.resize(m.forced_depth + 1);
+  m.path_contradictions.resize(m.forced_depth + 1);
+  m.contradictions += m.path_contradictions.back();
+  m.skipped_draws = m.forced_depth;
+  return m.forced_depth;
+}
+
 Action TabularAgent::propose(std::size_t step, const Observation& observation, Rng& rng) {
   Model& m = *model_;
   if (step == 0) {
@@ -334,7 +422,17 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
     }
     if (m.root < 0) m.root = m.make_root(observation);
     m.current = m.root;
+    m.path_actions.clear();
+    m.path_states.assign(1, m.root);
+    m.path_contradictions.assign(1, 0);
+    m.path_known = true;
+  } else if (m.skipped_draws > 0) {
+    // The runner took the forced steps for us: stand where they lead and
+    // draw what choosing them would have drawn, so the run is the same.
+    m.current = m.path_states[step];
+    rng.discard(m.skipped_draws);
   }
+  m.skipped_draws = 0;
   return m.choose(step, rng);
 }
 
@@ -349,6 +447,7 @@ void TabularAgent::observe(std::size_t step, Action action, const Observation& n
     }
   }
   auto [fit, successor] = m.record(m.current, step, action, matched, next);
+  const long long contradictions_before = m.contradictions;
   if (fit == Model::Fit::contradiction) {
     ++m.contradictions;
     if (m.refinement == KeyRefinement::on_contradiction) {
@@ -360,9 +459,14 @@ void TabularAgent::observe(std::size_t step, Action action, const Observation& n
     // R-max with m = 1: the entry keeps its first outcome. The episode goes
     // on (after a match) from the state of the observation actually reached.
     if (matched) m.current = m.trajectory_state(step + 1, next);
-    return;
+  } else if (matched) {
+    m.current = successor;
   }
-  if (matched) m.current = successor;
+  if (matched && m.path_known) {
+    m.path_actions.push_back(action);
+    m.path_states.push_back(m.current);
+    m.path_contradictions.push_back(m.path_contradictions.back() + (m.contradictions - contradictions_before));
+  }
 }
 
 AgentStats TabularAgent::stats() const {

@@ -123,6 +123,31 @@ void CprEnvironment::move_face(CprFace to) {
   state_.face = to;
 }
 
+namespace {
+
+// A snapshot holds the state, then what render() shows besides it.
+struct CprSnapshotTail {
+  Action last_action;
+  std::size_t steps;
+};
+
+}  // namespace
+
+void CprEnvironment::save_state(std::vector<std::int64_t>& words) const {
+  append_state_words(state_, words);
+  append_state_words(CprSnapshotTail{last_action_, steps_}, words);
+}
+
+void CprEnvironment::restore_state(const std::int64_t* words, std::size_t count) {
+  if (count != state_word_count<State>() + state_word_count<CprSnapshotTail>()) {
+    throw Error("cpr: a snapshot of the wrong size (" + std::to_string(count) + " words)");
+  }
+  CprSnapshotTail tail{};
+  read_state_words(tail, read_state_words(state_, words));
+  last_action_ = tail.last_action;
+  steps_ = tail.steps;
+}
+
 Observation CprEnvironment::apply(Action action) {
   // Every rule keeps the state what a camera sees: an action whose
   // precondition fails changes nothing (the rescuer fumbles), so it shows as

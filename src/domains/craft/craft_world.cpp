@@ -128,12 +128,37 @@ Observation CraftWorld::reset() {
 Observation CraftWorld::observe() const {
   Observation observation;
   observation.reserve(observation_size());
+  observe_into(observation);
+  return observation;
+}
+
+void CraftWorld::observe_into(Observation& observation) const {
+  observation.clear();
   observation.insert(observation.end(), state_.cells.begin(), state_.cells.end());
   observation.push_back(state_.x);
   observation.push_back(state_.y);
   observation.push_back(state_.facing);
   observation.insert(observation.end(), state_.inventory.begin(), state_.inventory.end());
-  return observation;
+}
+
+// A snapshot: the cells, the position and facing, then the inventory.
+void CraftWorld::save_state(std::vector<std::int64_t>& words) const {
+  words.insert(words.end(), state_.cells.begin(), state_.cells.end());
+  words.push_back(state_.x);
+  words.push_back(state_.y);
+  words.push_back(state_.facing);
+  words.insert(words.end(), state_.inventory.begin(), state_.inventory.end());
+}
+
+void CraftWorld::restore_state(const std::int64_t* words, std::size_t count) {
+  if (count != kCraftCells + 3 + task_->initial.inventory.size()) {
+    throw Error("craft: a snapshot of the wrong size (" + std::to_string(count) + " words)");
+  }
+  for (std::size_t i = 0; i < kCraftCells; ++i) state_.cells[i] = static_cast<CraftKind>(words[i]);
+  state_.x = static_cast<int>(words[kCraftCells]);
+  state_.y = static_cast<int>(words[kCraftCells + 1]);
+  state_.facing = static_cast<Action>(words[kCraftCells + 2]);
+  state_.inventory.assign(words + kCraftCells + 3, words + count);
 }
 
 std::int32_t& CraftWorld::count(CraftKind item) {
@@ -150,7 +175,7 @@ bool CraftWorld::passable(CraftKind kind) const {
          state_.inventory[static_cast<std::size_t>(cookbook.inventory_slot(*raft))] > 0;
 }
 
-Observation CraftWorld::apply(Action action) {
+void CraftWorld::apply_into(Action action, Observation& next) {
   if (action == kCraftUse) {
     use_faced_cell();
   } else {
@@ -163,7 +188,7 @@ Observation CraftWorld::apply(Action action) {
       state_.y = y;
     }
   }
-  return observe();
+  observe_into(next);
 }
 
 void CraftWorld::use_faced_cell() {

@@ -105,7 +105,19 @@ Observation PianoEnvironment::reset() {
   return {kPianoSilence};
 }
 
-Observation PianoEnvironment::apply(Action action) {
+// A snapshot: the hand, then every note heard since reset (render() shows them).
+void PianoEnvironment::save_state(std::vector<std::int64_t>& words) const {
+  append_state_words(hand_, words);
+  words.insert(words.end(), heard_.begin(), heard_.end());
+}
+
+void PianoEnvironment::restore_state(const std::int64_t* words, std::size_t count) {
+  if (count < state_word_count<PianoHand>()) throw Error("piano: a snapshot too short to hold the hand");
+  const std::int64_t* notes = read_state_words(hand_, words);
+  heard_.assign(notes, words + count);
+}
+
+void PianoEnvironment::apply_into(Action action, Observation& next) {
   // Moving sounds nothing, whether or not the move is possible: a move the
   // hand cannot make (off the keyboard, thumb past its reach) leaves it where
   // it is, and the microphone cannot tell the difference.
@@ -136,7 +148,7 @@ Observation PianoEnvironment::apply(Action action) {
       break;
   }
   heard_.push_back(sound);
-  return {sound};
+  next.assign(1, sound);
 }
 
 std::string PianoEnvironment::render() const {

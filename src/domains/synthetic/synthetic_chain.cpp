@@ -58,8 +58,12 @@ Observation SyntheticChain::reset() {
   return {position_};
 }
 
-Observation SyntheticChain::apply(Action action) {
-  if (position_ == kOffChain) return {kOffChain};
+void SyntheticChain::apply_into(Action action, Observation& next) {
+  next.resize(1);
+  if (position_ == kOffChain) {
+    next[0] = kOffChain;
+    return;
+  }
   const std::size_t t = static_cast<std::size_t>(position_);
   if (t >= correct_.size() || (doomed_at_ != 0 && t == doomed_at_)) {
     position_ = kOffChain;
@@ -72,7 +76,18 @@ Observation SyntheticChain::apply(Action action) {
   } else {
     position_ = kOffChain;
   }
-  return {position_};
+  next[0] = position_;
+}
+
+void SyntheticChain::save_state(std::vector<std::int64_t>& words) const {
+  words.push_back(position_);
+  words.push_back(static_cast<std::int64_t>(doomed_at_));
+}
+
+void SyntheticChain::restore_state(const std::int64_t* words, std::size_t count) {
+  if (count != 2) throw Error("synthetic chain: a snapshot has 2 words, got " + std::to_string(count));
+  position_ = static_cast<std::int32_t>(words[0]);
+  doomed_at_ = static_cast<std::size_t>(words[1]);
 }
 
 std::string SyntheticChain::render() const {
