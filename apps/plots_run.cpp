@@ -231,6 +231,9 @@ void print_report_lines(const RunReport& report) {
   std::printf("result       %s\n", describe(report.outcome).c_str());
   std::printf("episodes     %llu\n", static_cast<unsigned long long>(report.episodes));
   std::printf("steps        %llu\n", static_cast<unsigned long long>(report.steps));
+  // The simulator's work, beside the paper's count: prefixes restored from
+  // a snapshot are not simulated again, verification replays are.
+  std::printf("simulated    %llu steps\n", static_cast<unsigned long long>(report.simulator_steps));
   std::printf("backtracks   %lld\n", report.backtracks);
   std::printf("wall time    %.3f s\n", report.wall_seconds);
 }

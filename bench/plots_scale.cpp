@@ -1,12 +1,15 @@
 // plots-scale: one learning run of one agent on a long sketched chain
-// (bench/sketch_chains.h), for the scale figures of docs/benchmarks.md and
-// docs/agents.md. Prints one JSON line: H, episodes, steps, the CPU seconds
-// of the whole run and of the agent's exploration strategy alone (the
-// tracker, the repeat table or the oracle's lookups; the rest is the
-// runner's replay of the matched prefix and BPS's bookkeeping), and the
-// process's peak RSS. Run one agent per process so peak RSS is its own:
+// (bench/sketch_chains.h), or with --plain on a plain chain of --horizon
+// steps, for the scale figures of docs/benchmarks.md and docs/agents.md.
+// Prints one JSON line: H, episodes, steps (the paper's count), the steps
+// the simulator executed, the CPU seconds of the whole run and of the
+// agent's exploration strategy alone (the tracker, the repeat table or the
+// oracle's lookups), the wall time against a bare loop of as many
+// simulator steps (how close the run is to the simulator's own cost), and
+// the process's peak RSS. Run one agent per process so peak RSS is its own:
 //
 //   /usr/bin/time -v build/bench/plots-scale --agent sketch --horizon 10000
+//   build/bench/plots-scale --plain --agent rmax --horizon 100000
 //
 // With --tracker-only the agent is not run: the strategy is fed the expert
 // plan directly, one extension and one suggestion per step, which is the
@@ -17,6 +20,7 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -35,7 +39,29 @@ std::unique_ptr<plots::ExplorationStrategy> make_strategy(const std::string& age
   if (agent == "nosketch") return std::make_unique<plots::PlotsNoSketch>();
   if (agent == "oracle") return std::make_unique<plots::OracleAlignment>();
   if (agent == "bps") return nullptr;
-  throw plots::InputError("plots-scale: --agent must be sketch, nosketch, oracle or bps, not '" + agent + "'");
+  throw plots::InputError("plots-scale: --agent must be sketch, nosketch, oracle, bps, rmax or ucb, not '" + agent + "'");
+}
+
+bool is_tabular(const std::string& agent) { return agent == "rmax" || agent == "ucb"; }
+
+// Seconds a bare loop takes to execute `steps` steps of `chain` along its
+// expert plan (reset, then step_into into one reused buffer): the least
+// any run that simulates that many steps can cost.
+double bare_step_loop_seconds(plots::SyntheticChain& chain, std::uint64_t steps) {
+  const std::vector<plots::Action>& plan = chain.expert_plan();
+  plots::Observation next;
+  std::int64_t checksum = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint64_t done = 0; done < steps;) {
+    chain.reset();
+    for (std::size_t t = 0; t < plan.size() && done < steps; ++t, ++done) {
+      chain.step_into(plan[t], next);
+      checksum += next[0];
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (checksum == -1) std::puts("");  // keeps the loop from being optimised away
+  return seconds;
 }
 
 double process_cpu_seconds() {
@@ -64,8 +90,10 @@ int main(int argc, char** argv) {
   std::size_t hypotheses = 0;
   std::uint64_t max_episodes = 1000000;
   bool tracker_only = false;
+  bool plain = false;
+  bool no_snapshots = false;
   std::size_t alias_every = 0;
-  app.add_option("--agent", agent, "sketch, nosketch, oracle or bps")->capture_default_str();
+  app.add_option("--agent", agent, "sketch, nosketch, oracle or bps; with --plain also rmax or ucb")->capture_default_str();
   app.add_option("--horizon", horizon, "about how many actions the chain has")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--labels", labels, "distinct subtasks in the sketch")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--actions", actions, "actions k")->check(CLI::Range(2, 1000))->capture_default_str();
@@ -77,6 +105,8 @@ int main(int argc, char** argv) {
                  "every N-th step gets a decoy that dooms the run 3 steps later (0 = none), to make the search backtrack")
       ->capture_default_str();
   app.add_flag("--tracker-only", tracker_only, "feed the expert plan to the strategy instead of learning");
+  app.add_flag("--plain", plain, "a plain chain of --horizon steps (no sketch), for bps, rmax and ucb");
+  app.add_flag("--no-snapshots", no_snapshots, "reset and replay the matched prefix every episode, as before snapshots");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,15 +114,24 @@ int main(int argc, char** argv) {
   }
 
   try {
-    plots::ChainSpec spec = plots::bench::sketch_chain(horizon, labels, chain_seed, actions);
+    plots::ChainSpec spec;
+    if (plain) {
+      spec.horizon = horizon;
+      spec.num_actions = actions;
+      spec.seed = chain_seed;
+    } else {
+      spec = plots::bench::sketch_chain(horizon, labels, chain_seed, actions);
+    }
+    if (is_tabular(agent) && !plain) throw plots::InputError("plots-scale: --agent " + agent + " needs --plain");
     spec.alias_every = alias_every;
     spec.alias_depth = 3;
     plots::SyntheticChain chain(spec);
     const plots::Demonstration demo = chain.record("chain-sketch");
     double strategy_seconds = 0;
     const double cpu_before = process_cpu_seconds();
-    std::unique_ptr<plots::ExplorationStrategy> strategy = make_strategy(agent, hypotheses);
-    std::uint64_t episodes = 0, steps = 0;
+    std::unique_ptr<plots::ExplorationStrategy> strategy = is_tabular(agent) ? nullptr : make_strategy(agent, hypotheses);
+    std::uint64_t episodes = 0, steps = 0, simulator_steps = 0;
+    double wall_seconds = 0;
     bool learned = true;
     plots::AgentStats stats;
     if (tracker_only) {
@@ -114,31 +153,43 @@ int main(int argc, char** argv) {
       }
       timed.add_stats(stats);
     } else {
-      plots::PlanSearchAgent search(strategy ? std::make_unique<plots::bench::TimedStrategy>(std::move(strategy), strategy_seconds)
-                                             : nullptr);
+      std::unique_ptr<plots::Agent> learner;
+      if (is_tabular(agent)) {
+        learner = plots::Registry::builtin().choose_agent(agent).make();
+      } else {
+        learner = std::make_unique<plots::PlanSearchAgent>(
+            strategy ? std::make_unique<plots::bench::TimedStrategy>(std::move(strategy), strategy_seconds) : nullptr);
+      }
       plots::RunnerOptions options;
       options.seed = seed;
       options.max_episodes = max_episodes;
       options.record_curve = false;
+      options.use_snapshots = !no_snapshots;
       plots::EpisodeRunner runner([spec] { return std::make_unique<plots::SyntheticChain>(spec); }, demo, options);
-      const plots::LearnResult result = runner.learn(search, agent);
+      const plots::LearnResult result = runner.learn(*learner, agent);
       episodes = result.episodes;
       steps = result.steps;
+      simulator_steps = result.simulator_steps;
+      wall_seconds = result.wall_seconds;
       learned = result.learned();
       stats = result.agent_stats;
     }
     const double cpu = process_cpu_seconds() - cpu_before;
+    const double bare_seconds = bare_step_loop_seconds(chain, simulator_steps);
     std::string counters;
     for (const auto& [name, value] : stats) {
       counters += (counters.empty() ? "\"" : ",\"") + name + "\":" + std::to_string(value);
     }
     std::printf(
         "{\"agent\":\"%s\",\"mode\":\"%s\",\"horizon\":%zu,\"sketch_elements\":%zu,\"labels\":%zu,\"actions\":%d,"
-        "\"alias_every\":%zu,\"seed\":%llu,\"learned\":%s,\"episodes\":%llu,\"steps\":%llu,\"cpu_seconds\":%.3f,"
-        "\"strategy_cpu_seconds\":%.3f,\"peak_rss_mb\":%.1f,\"agent_stats\":{%s}}\n",
-        agent.c_str(), tracker_only ? "tracker-only" : "learn", demo.horizon(), spec.sketch.size(), labels, actions,
-        alias_every, static_cast<unsigned long long>(seed), learned ? "true" : "false", static_cast<unsigned long long>(episodes),
-        static_cast<unsigned long long>(steps), cpu, strategy_seconds, peak_rss_megabytes(), counters.c_str());
+        "\"alias_every\":%zu,\"seed\":%llu,\"snapshots\":%s,\"learned\":%s,\"episodes\":%llu,\"steps\":%llu,"
+        "\"simulator_steps\":%llu,\"cpu_seconds\":%.3f,\"strategy_cpu_seconds\":%.3f,\"wall_seconds\":%.3f,"
+        "\"bare_step_loop_seconds\":%.4f,\"peak_rss_mb\":%.1f,\"agent_stats\":{%s}}\n",
+        agent.c_str(), tracker_only ? "tracker-only" : "learn", demo.horizon(), spec.sketch.size(), plain ? 0 : labels,
+        actions, alias_every, static_cast<unsigned long long>(seed), no_snapshots ? "false" : "true",
+        learned ? "true" : "false", static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(steps),
+        static_cast<unsigned long long>(simulator_steps), cpu, strategy_seconds, wall_seconds, bare_seconds,
+        peak_rss_megabytes(), counters.c_str());
     return learned ? 0 : 1;
   } catch (const plots::InputError& e) {
     std::cerr << "plots-scale: " << e.what() << "\n";

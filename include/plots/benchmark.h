@@ -56,6 +56,7 @@ struct RunRecord {
   Outcome outcome = Outcome::budget_exhausted;
   std::uint64_t episodes = 0;
   std::uint64_t steps = 0;
+  std::uint64_t simulator_steps = 0;  // RunReport::simulator_steps: the compute, beside the paper's count
   long long backtracks = 0;
   std::size_t plan_length = 0;
   double wall_seconds = 0.0;

@@ -4,8 +4,10 @@
 // reset() gives the same observation every time and really restores the
 // initial state, the same actions give the same observations (on one
 // instance and on a fresh one), out-of-range actions are refused with
-// ActionOutOfRange, the environment draws itself, and a demonstration, if
-// given, fits it. `plots-run --check --env NAME` runs them on a registered
+// ActionOutOfRange, the environment draws itself, a discrete environment
+// that offers snapshots restores them exactly (on itself and on a fresh
+// instance), and a demonstration, if given, fits it. `plots-run --check
+// --env NAME` runs them on a registered
 // environment. The continuous counterpart is in plots/continuous/conformance.h.
 #pragma once
 

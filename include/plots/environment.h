@@ -99,7 +99,9 @@ class Environment {
   // environment likes; the runner only stores and hands it back). It must
   // capture everything that decides future observations and render(), and
   // must not change the state. Called after reset() or step(), never before
-  // the first reset(). Only called when supports_snapshots().
+  // the first reset(). Only called when supports_snapshots(). The runner
+  // keeps one snapshot per step of the matched prefix, so its memory is H
+  // times a snapshot's size: keep snapshots small (the chain's is 2 words).
   virtual void save_state(std::vector<std::int64_t>& words) const;
 
   // Puts the simulator in the state that save_state() described in
@@ -142,7 +144,7 @@ void append_state_words(const State& state, std::vector<std::int64_t>& words) {
 template <class State>
 const std::int64_t* read_state_words(State& state, const std::int64_t* words) {
   static_assert(std::is_trivially_copyable<State>::value, "read_state_words needs a trivially copyable state");
-  std::memcpy(&state, words, sizeof(State));
+  std::memcpy(static_cast<void*>(&state), words, sizeof(State));  // trivially copyable, so its bytes are its value
   return words + state_word_count<State>();
 }
 

@@ -22,7 +22,7 @@
 
 // Bumped whenever a change to the registry, its entries or the interfaces
 // they hold would make a plugin built against older headers misbehave.
-#define PLOTS_PLUGIN_ABI_VERSION 1
+#define PLOTS_PLUGIN_ABI_VERSION 2  // 2: Environment gained apply_into() and snapshots, Agent repeated_steps()
 
 namespace plots {
 

@@ -86,6 +86,7 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
   for (std::size_t t = 0; t < actions.size(); ++t) {
     ContinuousObservation next = state.environment->step(actions[t]);
     ++result.steps;
+    ++result.simulator_steps;  // no snapshots here: every episode is simulated from reset (docs/continuous.md)
     const double distance = (next - demo.observations[t + 1]).norm();
     report.observations.push_back(std::move(next));
     report.distances.push_back(distance);
@@ -190,6 +191,7 @@ ContinuousLearnResult ContinuousEpisodeRunner::learn(ContinuousAgent& agent, con
 
   if (state.complete) {
     verify_on_fresh_instance(make_environment_, demo_, result.plan, result.observations);
+    result.simulator_steps += result.plan.size();
     result.outcome = Outcome::learned;
   } else if (state.stopped) {
     result.outcome = Outcome::stopped;

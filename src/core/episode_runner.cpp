@@ -71,8 +71,11 @@ class PathDriver {
 
   // Stands the environment after the first `repeated` actions of the
   // current path (which all matched) and drops the rest of the path.
+  // An episode that repeats nothing starts with reset() even when a
+  // snapshot of the initial state is at hand: it is as cheap, and so every
+  // such episode checks that reset() restores the initial state.
   void start_episode(std::size_t repeated, std::uint64_t episode) {
-    if (snapshots_ && snapshot_begin_.size() > repeated + 1) {
+    if (snapshots_ && repeated > 0 && snapshot_begin_.size() > repeated + 1) {
       path_.resize(repeated);
       guarded({episode, repeated}, "restore_state()", [&] {
         environment_.restore_state(snapshot_words_.data() + snapshot_begin_[repeated],
@@ -114,6 +117,8 @@ class PathDriver {
   void guarded(const Position& at, const char* what, Call call) {
     try {
       call();
+    } catch (const ActionOutOfRange&) {
+      throw;  // the agent's mistake, not the environment's: step() refused the action before applying it
     } catch (const std::exception& e) {
       throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
                                      ", after the actions " + describe_actions(path_) + ": " + what +

@@ -23,7 +23,7 @@ TEST_CASE("Every registered environment conforms") {
       const ConformanceReport report = check_environment(entry.make, &demo);
       INFO(report.text());
       CHECK(report.passed());
-      CHECK(report.checks.size() == 9);
+      CHECK(report.checks.size() == 10);  // every built-in domain offers snapshots: "snapshots restore" too
       // the committed demo is what the expert plan regenerates
       if (entry.record_demo) CHECK(demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
     }
@@ -67,7 +67,10 @@ namespace {
 // A user's environment that can break the contract in one chosen way.
 class Faulty final : public Environment {
  public:
-  enum class Fault { none, nondeterministic, leaky_reset, wrong_length, no_rendering, unnamed_action, throws };
+  enum class Fault {
+    none, nondeterministic, leaky_reset, wrong_length, no_rendering, unnamed_action, throws,
+    snapshots, forgetful_snapshots  // offers snapshots: sound ones, or ones that forget offset_
+  };
   explicit Faulty(Fault fault, int* instances = nullptr) : fault_(fault) {
     if (instances) serial_ = ++*instances;
   }
@@ -85,6 +88,18 @@ class Faulty final : public Environment {
   }
   std::string render() const override {
     return fault_ == Fault::no_rendering ? kNoRendering : "at " + std::to_string(position_) + "\n";
+  }
+  bool supports_snapshots() const override {
+    return fault_ == Fault::snapshots || fault_ == Fault::forgetful_snapshots;
+  }
+  void save_state(std::vector<std::int64_t>& words) const override {
+    words.push_back(position_);
+    words.push_back(offset_);
+  }
+  void restore_state(const std::int64_t* words, std::size_t count) override {
+    if (count != 2) throw std::runtime_error("a snapshot of the wrong size");
+    position_ = static_cast<std::int32_t>(words[0]);
+    if (fault_ != Fault::forgetful_snapshots) offset_ = static_cast<std::int32_t>(words[1]);
   }
 
  protected:
@@ -132,6 +147,12 @@ TEST_CASE("The conformance checks pass a sound environment and name the check a 
   CHECK_THAT(failed_check(check(Faulty::Fault::no_rendering)), Contains("renders") && Contains("placeholder"));
   CHECK_THAT(failed_check(check(Faulty::Fault::unnamed_action)), Contains("actions have names") && Contains("action 2"));
   CHECK_THAT(failed_check(check(Faulty::Fault::throws)), Contains("observation length") && Contains("the simulator crashed"));
+  CHECK(sound.checks.size() == 9);  // no snapshots offered, none checked
+  const ConformanceReport with_snapshots = check(Faulty::Fault::snapshots);
+  CHECK(with_snapshots.passed());
+  CHECK_THAT(with_snapshots.text(), Contains("ok    snapshots restore"));
+  CHECK_THAT(failed_check(check(Faulty::Fault::forgetful_snapshots)),
+             Contains("snapshots restore") && Contains("gives another observation than it did after the save"));
   CHECK_THAT(failed_check(check_environment(nullptr)), Contains("builds"));
   CHECK_THAT(failed_check(check_environment([] { return std::unique_ptr<Environment>(); })), Contains("builds"));
 

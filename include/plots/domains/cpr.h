@@ -105,7 +105,7 @@ class CprEnvironment final : public Environment {
   void restore_state(const std::int64_t* words, std::size_t count) override;
 
  protected:
-  Observation apply(Action action) override;
+  void apply_into(Action action, Observation& next) override;
 
  private:
   struct State {
@@ -123,6 +123,7 @@ class CprEnvironment final : public Environment {
   };
 
   Observation observe() const;
+  void observe_into(Observation& observation) const;
   // The hands go elsewhere: what they held is let go (a tilted head falls
   // back, a chest leaned on recoils).
   void move_hands(CprHands to);

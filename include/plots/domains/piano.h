@@ -75,6 +75,9 @@ class PianoEnvironment final : public Environment {
   Observation reset() override;
   // The notes played since reset and the keyboard with the hand on it.
   std::string render() const override;
+  // A snapshot holds the hand and every note heard (render() shows them), so
+  // it grows with the piece: O(H^2) words for the runner's snapshots along a
+  // piece of H notes, which pieces of a few hundred notes can afford.
   bool supports_snapshots() const override { return true; }
   void save_state(std::vector<std::int64_t>& words) const override;
   void restore_state(const std::int64_t* words, std::size_t count) override;

@@ -57,12 +57,48 @@ struct TabularAgent::Model {
   // finer key: the observation at each step of the trajectory (the same in
   // every episode that got there, since it matched the demonstration) and
   // every episode's actions, all of which matched except possibly the last.
+  // An episode is logged as how many first actions it shares with the one
+  // before it and the actions after those, so the log grows with the new
+  // actions, not with the steps (an episode that replays a matched prefix
+  // of H/2 actions adds a few words, not H/2).
+  struct LoggedEpisode {
+    std::size_t shared = 0;     // its first actions that are the previous episode's
+    std::size_t new_begin = 0;  // where its other actions start in logged_actions
+    bool last_matched = false;
+  };
   bool logging = true;
   std::vector<Observation> trajectory;
   std::vector<bool> trajectory_known;
+  std::vector<LoggedEpisode> logged_episodes;
   std::vector<Action> logged_actions;
-  std::vector<std::size_t> episode_begin;
-  std::vector<bool> episode_last_matched;
+  // The current episode's actions so far, followed by the previous
+  // episode's beyond them; `sharing` while the current one still repeats it.
+  std::vector<Action> recent_actions;
+  std::size_t previous_length = 0;
+  std::size_t current_length = 0;
+  bool sharing = true;
+  std::vector<Action> replayed_actions;  // scratch for rebuild()
+
+  void log_episode_start() {
+    logged_episodes.push_back(LoggedEpisode{0, logged_actions.size(), false});
+    previous_length = current_length;
+    current_length = 0;
+    sharing = true;
+  }
+
+  void log_step(std::size_t step, Action action, bool matched) {
+    LoggedEpisode& episode = logged_episodes.back();
+    if (sharing && step < previous_length && recent_actions[step] == action) {
+      ++episode.shared;
+    } else {
+      sharing = false;
+      recent_actions.resize(step);
+      recent_actions.push_back(action);
+      logged_actions.push_back(action);
+    }
+    current_length = step + 1;
+    episode.last_matched = matched;
+  }
 
   // RMax+ values V(state, t). A value below the most still obtainable
   // (H - t) means no untried action is reachable within the horizon, so it
@@ -169,15 +205,19 @@ struct TabularAgent::Model {
 
       bool contradicted = false;
       std::int32_t state = root;
-      for (std::size_t e = 0; e < episode_begin.size() && !contradicted; ++e) {
-        const std::size_t begin = episode_begin[e];
-        const std::size_t end = e + 1 < episode_begin.size() ? episode_begin[e + 1] : logged_actions.size();
+      for (std::size_t e = 0; e < logged_episodes.size() && !contradicted; ++e) {
+        const LoggedEpisode& episode = logged_episodes[e];
+        const std::size_t end = e + 1 < logged_episodes.size() ? logged_episodes[e + 1].new_begin : logged_actions.size();
+        replayed_actions.resize(episode.shared);  // what it shares with the episode before
+        replayed_actions.insert(replayed_actions.end(),
+                                logged_actions.begin() + static_cast<std::ptrdiff_t>(episode.new_begin),
+                                logged_actions.begin() + static_cast<std::ptrdiff_t>(end));
         state = root;
-        for (std::size_t i = begin; i < end; ++i) {
-          const std::size_t step = i - begin;
-          const bool matched = i + 1 < end || episode_last_matched[e];
+        for (std::size_t step = 0; step < replayed_actions.size(); ++step) {
+          const bool matched = step + 1 < replayed_actions.size() || episode.last_matched;
           static const Observation kNone;
-          auto [fit, successor] = record(state, step, logged_actions[i], matched, matched ? trajectory[step + 1] : kNone);
+          auto [fit, successor] =
+              record(state, step, replayed_actions[step], matched, matched ? trajectory[step + 1] : kNone);
           if (fit == Fit::contradiction) {
             contradicted = true;
             break;
@@ -218,9 +258,10 @@ struct TabularAgent::Model {
   // refinement is possible, the log is not needed.
   void stop_logging() {
     logging = false;
+    std::vector<LoggedEpisode>().swap(logged_episodes);
     std::vector<Action>().swap(logged_actions);
-    std::vector<std::size_t>().swap(episode_begin);
-    std::vector<bool>().swap(episode_last_matched);
+    std::vector<Action>().swap(recent_actions);
+    std::vector<Action>().swap(replayed_actions);
     std::vector<Observation>().swap(trajectory);
     std::vector<bool>().swap(trajectory_known);
   }
@@ -391,10 +432,7 @@ bool TabularAgent::begin_episode() {
     }
   }
   m.current = m.root;
-  if (m.logging) {
-    m.episode_begin.push_back(m.logged_actions.size());
-    m.episode_last_matched.push_back(false);
-  }
+  if (m.logging) m.log_episode_start();
   return true;
 }
 
@@ -439,8 +477,7 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
 void TabularAgent::observe(std::size_t step, Action action, const Observation& next, bool matched) {
   Model& m = *model_;
   if (m.logging) {
-    m.logged_actions.push_back(action);
-    m.episode_last_matched.back() = matched;
+    m.log_step(step, action, matched);
     if (matched && !m.trajectory_known[step + 1]) {
       m.trajectory[step + 1] = next;
       m.trajectory_known[step + 1] = true;

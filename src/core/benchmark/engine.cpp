@@ -77,6 +77,7 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
   record.outcome = result.outcome;
   record.episodes = result.episodes;
   record.steps = result.steps;
+  record.simulator_steps = result.simulator_steps;
   record.backtracks = result.backtracks;
   record.plan_length = result.plan.size();
   record.wall_seconds = result.wall_seconds;

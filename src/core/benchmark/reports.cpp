@@ -68,6 +68,7 @@ nlohmann::json run_json(const RunRecord& run) {
           {"outcome", outcome_id(run.outcome)},
           {"episodes", run.episodes},
           {"steps", run.steps},
+          {"simulator_steps", run.simulator_steps},
           {"backtracks", run.backtracks},
           {"plan_length", run.plan_length},
           {"horizon", run.horizon},

@@ -90,7 +90,13 @@ Observation CprEnvironment::reset() {
 }
 
 Observation CprEnvironment::observe() const {
-  Observation observation(kCprNumFeatures);
+  Observation observation;
+  observe_into(observation);
+  return observation;
+}
+
+void CprEnvironment::observe_into(Observation& observation) const {
+  observation.resize(kCprNumFeatures);
   observation[kCprPosture] = static_cast<std::int32_t>(state_.posture);
   observation[kCprHands] = static_cast<std::int32_t>(state_.hands);
   observation[kCprChest] = static_cast<std::int32_t>(state_.chest);
@@ -102,7 +108,6 @@ Observation CprEnvironment::observe() const {
   observation[kCprLegs] = static_cast<std::int32_t>(state_.legs);
   observation[kCprCompressions] = state_.compressions;
   observation[kCprBreaths] = state_.breaths;
-  return observation;
 }
 
 void CprEnvironment::move_hands(CprHands to) {
@@ -148,7 +153,7 @@ void CprEnvironment::restore_state(const std::int64_t* words, std::size_t count)
   steps_ = tail.steps;
 }
 
-Observation CprEnvironment::apply(Action action) {
+void CprEnvironment::apply_into(Action action, Observation& next) {
   // Every rule keeps the state what a camera sees: an action whose
   // precondition fails changes nothing (the rescuer fumbles), so it shows as
   // a repeated observation, never as a hidden change.
@@ -276,7 +281,7 @@ Observation CprEnvironment::apply(Action action) {
   }
   last_action_ = action;
   ++steps_;
-  return observe();
+  observe_into(next);
 }
 
 std::string CprEnvironment::render() const {
