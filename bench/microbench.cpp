@@ -50,9 +50,15 @@ void register_environment_steps(const plots::Registry& registry) {
     benchmark::RegisterBenchmark(("env_step/" + name).c_str(), [&entry, name, &registry](benchmark::State& state) {
       const std::vector<plots::Action> plan = matching_plan(entry, registry.default_demo(name));
       auto environment = entry.make();
+      // step_into() a reused buffer, as the runner steps: no allocation per
+      // step for an environment that overrides apply_into().
+      plots::Observation next;
       for (auto _ : state) {
         benchmark::DoNotOptimize(environment->reset());
-        for (plots::Action action : plan) benchmark::DoNotOptimize(environment->step(action));
+        for (plots::Action action : plan) {
+          environment->step_into(action, next);
+          benchmark::DoNotOptimize(next.data());
+        }
       }
       state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(plan.size()));
       state.counters["H"] = static_cast<double>(plan.size());

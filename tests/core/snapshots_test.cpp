@@ -103,9 +103,11 @@ TEST_CASE("With snapshots, BPS on a chain simulates one new step an episode (and
   const LearnResult replayed = learn(make, demo, std::make_unique<PlanSearchAgent>(), 3, 1000000, false);
   REQUIRE(restored.learned());
   check_same_run(restored, replayed);
-  // Each episode restores its matched prefix and tries one action at the
-  // frontier; the learned plan is then replayed from a fresh instance.
-  CHECK(restored.simulator_steps == restored.episodes + spec.horizon);
+  // Each episode restores its matched prefix and simulates only what is
+  // new: every failed try once (all episodes but the last end in one) and
+  // every step of the plan once; the learned plan is then replayed from a
+  // fresh instance.
+  CHECK(restored.simulator_steps == (restored.episodes - 1) + spec.horizon + spec.horizon);
   CHECK(replayed.simulator_steps == replayed.steps + spec.horizon);
   // About k/2 + 1/2 tries a step, each replaying the prefix: k H^2 / 4 steps.
   CHECK(replayed.steps > 10 * restored.simulator_steps);
@@ -160,6 +162,7 @@ class FlawedChain final : public Environment {
  public:
   explicit FlawedChain(Flaws flaws) : flaws_(std::move(flaws)) {}
   int num_actions() const override { return 3; }
+  std::string action_name(Action action) const override { return "a" + std::to_string(action); }
   std::size_t observation_size() const override { return 1; }
   Observation reset() override {
     if (!flaws_.reset_keeps_position) position_ = 0;
@@ -326,7 +329,7 @@ struct DeepRun {
 void* learn_deep_chain(void* argument) {
   auto* run = static_cast<DeepRun*>(argument);
   ChainSpec spec;
-  spec.num_actions = 1;
+  spec.num_actions = 2;  // the fewest a chain takes
   spec.horizon = run->horizon;
   const Demonstration demo = SyntheticChain(spec).record("chain");
   RunnerOptions options;
