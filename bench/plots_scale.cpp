@@ -20,6 +20,7 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -46,22 +47,24 @@ bool is_tabular(const std::string& agent) { return agent == "rmax" || agent == "
 
 // Seconds a bare loop takes to execute `steps` steps of `chain` along its
 // expert plan (reset, then step_into into one reused buffer): the least
-// any run that simulates that many steps can cost.
+// any run that simulates that many steps can cost. Timed over at least
+// 10^6 steps and scaled, so that short runs get a stable figure.
 double bare_step_loop_seconds(plots::SyntheticChain& chain, std::uint64_t steps) {
   const std::vector<plots::Action>& plan = chain.expert_plan();
+  const std::uint64_t timed = std::max<std::uint64_t>(steps, 1000000);
   plots::Observation next;
   std::int64_t checksum = 0;
   const auto start = std::chrono::steady_clock::now();
-  for (std::uint64_t done = 0; done < steps;) {
+  for (std::uint64_t done = 0; done < timed;) {
     chain.reset();
-    for (std::size_t t = 0; t < plan.size() && done < steps; ++t, ++done) {
+    for (std::size_t t = 0; t < plan.size() && done < timed; ++t, ++done) {
       chain.step_into(plan[t], next);
       checksum += next[0];
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (checksum == -1) std::puts("");  // keeps the loop from being optimised away
-  return seconds;
+  return seconds * static_cast<double>(steps) / static_cast<double>(timed);
 }
 
 double process_cpu_seconds() {
@@ -184,7 +187,7 @@ int main(int argc, char** argv) {
         "{\"agent\":\"%s\",\"mode\":\"%s\",\"horizon\":%zu,\"sketch_elements\":%zu,\"labels\":%zu,\"actions\":%d,"
         "\"alias_every\":%zu,\"seed\":%llu,\"snapshots\":%s,\"learned\":%s,\"episodes\":%llu,\"steps\":%llu,"
         "\"simulator_steps\":%llu,\"cpu_seconds\":%.3f,\"strategy_cpu_seconds\":%.3f,\"wall_seconds\":%.3f,"
-        "\"bare_step_loop_seconds\":%.4f,\"peak_rss_mb\":%.1f,\"agent_stats\":{%s}}\n",
+        "\"bare_step_loop_seconds\":%.7f,\"peak_rss_mb\":%.1f,\"agent_stats\":{%s}}\n",
         agent.c_str(), tracker_only ? "tracker-only" : "learn", demo.horizon(), spec.sketch.size(), plain ? 0 : labels,
         actions, alias_every, static_cast<unsigned long long>(seed), no_snapshots ? "false" : "true",
         learned ? "true" : "false", static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(steps),

@@ -239,17 +239,18 @@ TEST_CASE("plots-run --plugin adds a plugin's entries; a bad plugin is a usage e
 }
 
 TEST_CASE("plots-run shows progress on a terminal, and Ctrl-C stops learning with exit 1") {
-  // `script` gives plots-run a terminal; a 20000-step chain takes BPS far
-  // longer than the second after which one SIGINT arrives (timeout
-  // --foreground sends it to plots-run alone, as one Ctrl-C would).
+  // `script` gives plots-run a terminal; a 100000-step chain takes RMax+
+  // (which draws for every repeated step) far longer than the second after
+  // which one SIGINT arrives (timeout --foreground sends it to plots-run
+  // alone, as one Ctrl-C would). BPS, with snapshots, would be done first.
   const std::string interrupt = "timeout --foreground --preserve-status -s INT 1 ";
-  const std::string long_chain = " --env 'chain(horizon=20000)' --agent bps";
+  const std::string long_chain = " --env 'chain(horizon=100000)' --agent rmax";
   const auto stopped = run_command("script -qec \"" + interrupt + kRun + long_chain + "\" /dev/null");
   CHECK(stopped.exit_code == 1);
-  CHECK_THAT(stopped.output, Contains("episodes, ") && Contains("longest match ") && Contains("of 20000 steps,"));
+  CHECK_THAT(stopped.output, Contains("episodes, ") && Contains("longest match ") && Contains("of 100000 steps,"));
   CHECK_THAT(stopped.output, Contains("result       stopped before it was learned"));
   // Without a terminal there is no progress line.
   const auto quiet = run_command(interrupt + kRun + long_chain);
   CHECK(quiet.exit_code == 1);
-  CHECK(!Contains("of 20000 steps,").match(quiet.output));
+  CHECK(!Contains("of 100000 steps,").match(quiet.output));
 }

@@ -224,8 +224,12 @@ TEST_CASE("A non-deterministic environment is caught where the key is exact, not
   // other action at step 0 and fails; episode 3 trusts the action that
   // matched, which now fails: under the action history that can only be the
   // environment's fault, and a refining agent gets there. The paper's
-  // observation-keyed agent cannot tell non-determinism from aliasing: it
-  // counts the contradiction and plays on until the budget ends the run.
+  // observation-keyed agent cannot tell non-determinism from aliasing, but
+  // its first episode (a at step 0 back to observation {0}, then b failing
+  // there) leaves its table no choice at step 0, so in episode 2 it asks the
+  // runner to repeat that step (Agent::repeated_steps); this environment
+  // has no snapshots, so the runner replays it from reset and sees the
+  // outcome change.
   Demonstration demo;
   demo.environment = "flaky";
   demo.observations = {{0}, {0}, {0}};
@@ -236,9 +240,13 @@ TEST_CASE("A non-deterministic environment is caught where the key is exact, not
     CHECK_THROWS_AS(
         learn_tabular(rule, StateKey::observation, make, demo, 1, 100000, KeyRefinement::on_contradiction),
         EnvironmentContractError);
-    const LearnResult paper = learn_tabular(rule, StateKey::observation, make, demo, 1, 20);
-    CHECK(paper.outcome == Outcome::budget_exhausted);
-    CHECK(paper.agent_stats.at("contradictions") > 0);
+    try {
+      learn_tabular(rule, StateKey::observation, make, demo, 1, 20);
+      FAIL("the paper's agent learned around a non-deterministic environment");
+    } catch (const EnvironmentFailure& e) {
+      CHECK_THAT(e.what(), Catch::Contains("episode 2") && Catch::Contains("not deterministic"));
+      CHECK(e.partial().episodes == 2);
+    }
   }
 }
 
