@@ -29,10 +29,16 @@ def run(binary, agent, horizon, seed, snapshots):
         command.append("--plain")
     if not snapshots:
         command.append("--no-snapshots")
-    finished = subprocess.run(command, capture_output=True, text=True)
+    # Peak RSS from /usr/bin/time: a child of Python would report Python's
+    # own peak in its getrusage() (Linux keeps ru_maxrss across execve).
+    finished = subprocess.run(["/usr/bin/time", "-f", "peak_rss_kb=%M"] + command, capture_output=True, text=True)
     if finished.returncode not in (0, 1):
         sys.exit(f"{' '.join(command)} failed ({finished.returncode}): {finished.stderr.strip()}")
-    return json.loads(finished.stdout)
+    result = json.loads(finished.stdout)
+    for line in finished.stderr.splitlines():
+        if line.startswith("peak_rss_kb="):
+            result["peak_rss_mb"] = int(line.split("=")[1]) / 1024.0
+    return result
 
 
 def exponent(points):
