@@ -77,11 +77,12 @@ struct RunnerOptions {
   // environment (Environment::supports_snapshots) and the agent
   // (Agent::repeated_steps) allow it. Changes no count the paper's metric
   // rests on (episodes, steps), only the simulator work (simulator_steps).
+  // The continuous runner has no snapshots (docs/continuous.md).
   bool use_snapshots = true;
-  // The run stops with outcome `memory_limit` once the process's resident
-  // memory exceeds this (checked between episodes, at most every 50 ms; on
-  // systems without /proc/self/statm it is not checked). 0 = no limit. The
-  // whole process counts, so runs sharing a process share the limit.
+  // The discrete run stops with outcome `memory_limit` once the process's
+  // resident memory exceeds this (checked between episodes, at most every
+  // 50 ms; on systems without /proc/self/statm it is not checked). 0 = no
+  // limit. The whole process counts, so runs sharing a process share it.
   std::uint64_t max_memory_bytes = kDefaultMaxMemoryBytes;
   static constexpr std::uint64_t kDefaultMaxMemoryBytes = 4ull << 30;  // 4 GiB
 };
