@@ -86,7 +86,6 @@ EpisodeReport EpisodeOracle::run_episode(const std::vector<ContinuousAction>& ac
   for (std::size_t t = 0; t < actions.size(); ++t) {
     ContinuousObservation next = state.environment->step(actions[t]);
     ++result.steps;
-    ++result.simulator_steps;  // no snapshots here: every episode is simulated from reset (docs/continuous.md)
     const double distance = (next - demo.observations[t + 1]).norm();
     report.observations.push_back(std::move(next));
     report.distances.push_back(distance);
@@ -189,6 +188,9 @@ ContinuousLearnResult ContinuousEpisodeRunner::learn(ContinuousAgent& agent, con
   result.observations.insert(result.observations.end(), state.best_observations.begin(), state.best_observations.end());
   result.distances = state.best_distances;
 
+  // No snapshots here: every counted step was simulated from reset
+  // (docs/continuous.md), and so is the verification.
+  result.simulator_steps = result.steps;
   if (state.complete) {
     verify_on_fresh_instance(make_environment_, demo_, result.plan, result.observations);
     result.simulator_steps += result.plan.size();
