@@ -189,8 +189,12 @@ ContinuousLearnResult ContinuousEpisodeRunner::learn(ContinuousAgent& agent, con
   result.observations.insert(result.observations.end(), state.best_observations.begin(), state.best_observations.end());
   result.distances = state.best_distances;
 
+  // No snapshots here: every counted step was simulated from reset
+  // (docs/continuous.md), and so is the verification.
+  result.simulator_steps = result.steps;
   if (state.complete) {
     verify_on_fresh_instance(make_environment_, demo_, result.plan, result.observations);
+    result.simulator_steps += result.plan.size();
     result.outcome = Outcome::learned;
   } else if (state.stopped) {
     result.outcome = Outcome::stopped;

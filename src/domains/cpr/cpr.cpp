@@ -90,7 +90,13 @@ Observation CprEnvironment::reset() {
 }
 
 Observation CprEnvironment::observe() const {
-  Observation observation(kCprNumFeatures);
+  Observation observation;
+  observe_into(observation);
+  return observation;
+}
+
+void CprEnvironment::observe_into(Observation& observation) const {
+  observation.resize(kCprNumFeatures);
   observation[kCprPosture] = static_cast<std::int32_t>(state_.posture);
   observation[kCprHands] = static_cast<std::int32_t>(state_.hands);
   observation[kCprChest] = static_cast<std::int32_t>(state_.chest);
@@ -102,7 +108,6 @@ Observation CprEnvironment::observe() const {
   observation[kCprLegs] = static_cast<std::int32_t>(state_.legs);
   observation[kCprCompressions] = state_.compressions;
   observation[kCprBreaths] = state_.breaths;
-  return observation;
 }
 
 void CprEnvironment::move_hands(CprHands to) {
@@ -123,7 +128,32 @@ void CprEnvironment::move_face(CprFace to) {
   state_.face = to;
 }
 
-Observation CprEnvironment::apply(Action action) {
+namespace {
+
+// A snapshot holds the state, then what render() shows besides it.
+struct CprSnapshotTail {
+  Action last_action;
+  std::size_t steps;
+};
+
+}  // namespace
+
+void CprEnvironment::save_state(std::vector<std::int64_t>& words) const {
+  append_state_words(state_, words);
+  append_state_words(CprSnapshotTail{last_action_, steps_}, words);
+}
+
+void CprEnvironment::restore_state(const std::int64_t* words, std::size_t count) {
+  if (count != state_word_count<State>() + state_word_count<CprSnapshotTail>()) {
+    throw Error("cpr: a snapshot of the wrong size (" + std::to_string(count) + " words)");
+  }
+  CprSnapshotTail tail{};
+  read_state_words(tail, read_state_words(state_, words));
+  last_action_ = tail.last_action;
+  steps_ = tail.steps;
+}
+
+void CprEnvironment::apply_into(Action action, Observation& next) {
   // Every rule keeps the state what a camera sees: an action whose
   // precondition fails changes nothing (the rescuer fumbles), so it shows as
   // a repeated observation, never as a hidden change.
@@ -251,7 +281,7 @@ Observation CprEnvironment::apply(Action action) {
   }
   last_action_ = action;
   ++steps_;
-  return observe();
+  observe_into(next);
 }
 
 std::string CprEnvironment::render() const {
