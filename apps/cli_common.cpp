@@ -122,9 +122,9 @@ void add_memory_option(CLI::App& app, std::uint64_t& mebibytes) {
     mebibytes = static_cast<std::uint64_t>(pages) / 4 * 3 * static_cast<std::uint64_t>(page_size) >> 20;
   }
   app.add_option("--max-memory", mebibytes,
-                 "stop with 'out of memory' (exit 1) rather than use more than this many MiB of address space (half "
-                 "of it is held back so that stopping always has room); 0: no limit (default: 3/4 of the physical "
-                 "memory)")
+                 "stop with 'out of memory' (exit 1) rather than use more than this many MiB of address space, and "
+                 "stop a learning run whose resident memory passes it (exit 1, its partial result reported); 0: no "
+                 "limit (default: 3/4 of the physical memory)")
       ->capture_default_str()
       ->check(whole_number(false));
 }
@@ -137,18 +137,22 @@ void apply_memory_limit(std::uint64_t mebibytes) {
   rlimit limit{};
   if (getrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("getrlimit: ") + std::strerror(errno));
   const rlim_t wanted = static_cast<rlim_t>(mebibytes) << 20;
+  // A reserve of half the limit (at least 32 MiB) on top of it: address
+  // space only, never touched, so it costs no memory, and freed at the first
+  // failed allocation so that stopping has room. Half, because nlohmann's
+  // destructor needs a work list as long as the largest array it frees,
+  // while unwinding. The run itself gets `mebibytes`, as the flag says.
+  const rlim_t reserve = std::max<rlim_t>(rlim_t{32} << 20, wanted / 2);
+  const rlim_t with_reserve = wanted + reserve;
   // Never raise a limit set from outside (ulimit -v); only lower it.
-  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur <= wanted) {
-    memory_limit_mebibytes = static_cast<std::uint64_t>(limit.rlim_cur >> 20);
+  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur <= with_reserve) {
+    memory_limit_mebibytes = std::min<std::uint64_t>(mebibytes, static_cast<std::uint64_t>(limit.rlim_cur >> 20));
     return;
   }
-  limit.rlim_cur = wanted;
+  limit.rlim_cur = with_reserve;
   if (setrlimit(RLIMIT_AS, &limit) != 0) throw Error(std::string("setrlimit: ") + std::strerror(errno));
   memory_limit_mebibytes = mebibytes;
-  // Half the limit (at least 32 MiB): address space only, never touched,
-  // so it costs no memory. Half, because nlohmann's destructor needs a work
-  // list as long as the largest array it frees, while unwinding.
-  memory_reserve = std::malloc(std::max<std::size_t>(std::size_t{32} << 20, static_cast<std::size_t>(wanted / 2)));
+  memory_reserve = std::malloc(static_cast<std::size_t>(reserve));
   std::set_new_handler(release_reserve_and_fail);
 }
 

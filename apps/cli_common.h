@@ -54,11 +54,14 @@ CLI::Validator whole_number(bool positive);
 void add_memory_option(CLI::App& app, std::uint64_t& mebibytes);
 
 // Caps the process's address space at `mebibytes` MiB (setrlimit
-// RLIMIT_AS; 0 leaves it alone), so a run that would need more fails with
-// std::bad_alloc (half the limit is held as a reserve that the first failed
-// allocation releases, so unwinding and the message have room), which run_guarded reports as "out of memory" with exit
-// code kNotLearned, instead of eating the machine. Not applied in a
-// sanitizer build, whose shadow memory needs the whole address space.
+// RLIMIT_AS, plus a reserve of half as much that the first failed
+// allocation releases, so unwinding and the message have room; 0 leaves it
+// alone), so a run that would need more fails with std::bad_alloc, which
+// run_guarded reports as "out of memory" with exit code kNotLearned, instead
+// of eating the machine. The tools also pass the same figure to
+// RunnerOptions::max_memory_bytes, the runner's own stop between episodes.
+// Not applied in a sanitizer build, whose shadow memory needs the whole
+// address space.
 void apply_memory_limit(std::uint64_t mebibytes);
 
 // Adds the repeatable --plugin option.

@@ -156,6 +156,7 @@ int run(int argc, char** argv) {
   BenchmarkOptions benchmark;
   benchmark.max_episodes = options.max_episodes;
   benchmark.record_curves = plotter.has_value();
+  benchmark.max_memory_bytes = max_memory << 20;
   TerminalProgress progress;
   StopToken stop;
   StopOnInterrupt interrupt(stop);

@@ -211,15 +211,14 @@ int run(int argc, char** argv) {
   app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)");
   app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit");
   add_plugin_option(app, plugins);
-  std::uint64_t max_memory = 0;
-  add_memory_option(app, max_memory);
+  add_memory_option(app, options.max_memory_mebibytes);
   app.add_option("--tolerance", options.tolerance,
                  "continuous environments: l2 distance within which a step matches (default: the demo's)");
   app.add_option("--plot", options.plot_file,
                  "continuous environments: draw the demonstrated and learned paths into this PNG file");
 
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
-  apply_memory_limit(max_memory);
+  apply_memory_limit(options.max_memory_mebibytes);
   options.agent_given = app.count("--agent") > 0;
   options.tolerance_given = app.count("--tolerance") > 0;
   if (app.count("--hypotheses")) options.agent_arguments.emplace_back("hypotheses", std::to_string(hypotheses));
@@ -281,6 +280,7 @@ RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progre
   RunnerOptions runner;
   runner.seed = options.seed;
   runner.max_episodes = options.max_episodes;
+  runner.max_memory_bytes = options.max_memory_mebibytes << 20;
   runner.record_curve = false;
   runner.stop = &stop;
   if (progress.enabled() && !options.quiet) {

@@ -24,6 +24,7 @@ struct RunOptions {
   bool agent_given = false;
   std::uint64_t seed = 1;
   std::uint64_t max_episodes = 100000;
+  std::uint64_t max_memory_mebibytes = 0;  // --max-memory (0: no limit)
   std::string demo_file;
   std::vector<std::pair<std::string, std::string>> agent_arguments;  // from --hypotheses
   bool json = false;

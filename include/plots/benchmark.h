@@ -36,6 +36,8 @@ struct BenchmarkOptions {
   std::uint64_t max_episodes = kPaperBudget;
   // Sample each run's learning curve at curve_grid(max_episodes).
   bool record_curves = false;
+  // Passed to every run's RunnerOptions::max_memory_bytes (0: no limit).
+  std::uint64_t max_memory_bytes = RunnerOptions::kDefaultMaxMemoryBytes;
 };
 
 // What one job gave. `ran` is false when the agent does not apply to the

@@ -69,6 +69,7 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
   RunnerOptions runner_options;
   runner_options.seed = job.seed;
   runner_options.max_episodes = options.max_episodes;
+  runner_options.max_memory_bytes = options.max_memory_bytes;
   runner_options.record_curve = options.record_curves;
   EpisodeRunner runner(environment.choice.make, environment.demo, runner_options);
   auto made = agent.make();
