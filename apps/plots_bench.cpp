@@ -79,8 +79,9 @@ constexpr const char* kDescription =
     "Reproduce the paper's Table 1: learn every chosen environment's committed demonstration with every\n"
     "chosen agent for many seeds, in parallel, and compare episodes to learn with the paper's figures.\n\n"
     "Defaults: every registered environment except the synthetic chains (chain, chain-*: test and scaling\n"
-    "fixtures with no Table 1 row; '--envs all' includes them), every registered agent, 100 seeds (1..100),\n"
-    "the paper's budget of 30000 episodes per run, one thread per core.\n\n"
+    "fixtures with no Table 1 row; '--envs all' includes them), every registered agent but the\n"
+    "policy-gradient baselines (thousands of episodes a run: name them with --agents),\n"
+    "100 seeds (1..100), the paper's budget of 30000 episodes per run, one thread per core.\n\n"
     "Examples:\n"
     "  plots-bench --jobs 2\n"
     "  plots-bench --envs island,gem --agents sketch,bps,rmax --seeds 20 --csv runs.csv\n"
@@ -171,7 +172,13 @@ std::vector<std::string> choose_environments(const plots::Registry& registry, co
 }
 
 std::vector<std::string> choose_agents(const plots::Registry& registry, const std::string& flag_value) {
-  if (flag_value.empty()) return paper_order(registry.agent_names(), kPaperAgents);
+  if (flag_value.empty()) {
+    std::vector<std::string> names;
+    for (const std::string& name : registry.agent_names()) {
+      if (!registry.agent(name).policy_gradient) names.push_back(name);
+    }
+    return paper_order(names, kPaperAgents);
+  }
   std::vector<std::string> names = split_list(flag_value, "--agents");
   for (const std::string& name : names) registry.agent(name);
   return names;
@@ -439,7 +446,8 @@ int run(int argc, char** argv) {
   Options options;
   app.add_option("--envs", options.environments,
                  "comma-separated environments, or 'all' (default: every registered one but the synthetic chains)");
-  app.add_option("--agents", options.agents, "comma-separated agents (default: every registered agent)");
+  app.add_option("--agents", options.agents,
+                 "comma-separated agents (default: every registered agent but the policy-gradient ones)");
   app.add_option("--seeds", options.seeds, "number of seeds per environment and agent")
       ->capture_default_str()
       ->check(whole_number(true));

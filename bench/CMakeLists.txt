@@ -5,3 +5,4 @@ find_package(benchmark REQUIRED)
 add_executable(plots-microbench microbench.cpp)
 plots_warnings(plots-microbench)
 target_link_libraries(plots-microbench PRIVATE plots::plots benchmark::benchmark)
+target_sources(plots-microbench PRIVATE neural.cpp)  # the policy-gradient baselines' speed

@@ -8,6 +8,7 @@
 //                           30000 episodes), seeds 1..10 in turn
 //   chain_scaling/AGENT/H/k one learning run on a synthetic chain of H
 //                           steps and k actions
+//   neural/...              the policy-gradient baselines (neural.cpp)
 //
 // Counters: steps and episodes per run, and the rate of environment steps.
 #include <benchmark/benchmark.h>
@@ -79,6 +80,7 @@ void register_learning(const plots::Registry& registry) {
     for (const std::string& agent : registry.agent_names()) {
       const plots::EnvironmentEntry& entry = registry.environment(environment);
       const plots::AgentEntry& agent_entry = registry.agent(agent);
+      if (agent_entry.policy_gradient) continue;  // hours per domain; neural.cpp times them on a chain
       benchmark::RegisterBenchmark(("learn/" + environment + "/" + agent).c_str(),
                                    [&entry, &agent_entry, environment, &registry](benchmark::State& state) {
                                      const plots::Demonstration demo = registry.default_demo(environment);

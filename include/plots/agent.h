@@ -17,14 +17,22 @@
 
 namespace plots {
 
-// What an agent is told about the task before learning. The demonstrated
-// observations themselves stay with the runner, which judges every step.
+// What an agent is told about the task before learning. The runner keeps
+// its own copy of the demonstration and judges every step against it.
 struct Task {
   int num_actions = 0;
   std::vector<std::string> action_names;
   std::size_t horizon = 0;        // number of actions in the procedure
   SketchAnnotation structure;     // the demo's sketch and alignment, if any
   std::string demo_source;        // for error messages ("needs a sketch: FILE has none")
+  std::string environment;        // the registered name, for per-domain defaults
+  // The demonstrated observations (demonstration[0] is the reset
+  // observation): the training data of an imitation learner, GAIL's
+  // discriminator. Learning from observation means an agent is shown them,
+  // but the plan-search agents and the other baselines are defined by
+  // what they learn from the runner's verdicts alone, so they must not read
+  // this (tests/core/baselines/demonstration_use_test.cpp checks it).
+  std::vector<Observation> demonstration;
 };
 
 // Counters an agent reports about its own work, e.g. "backtracks" or

@@ -5,8 +5,10 @@
 
 #include "plots/agent.h"
 #include "plots/agents/baselines.h"
+#include "plots/agents/modular.h"
 #include "plots/agents/nosketch.h"
 #include "plots/agents/oracle.h"
+#include "plots/agents/policy_gradient.h"
 #include "plots/agents/sketch_hypotheses.h"
 #include "plots/data_files.h"
 #include "plots/demonstration.h"

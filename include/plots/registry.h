@@ -38,6 +38,11 @@ struct AgentEntry {
   std::string name;
   std::string description;
   AgentFactory make;
+  // A policy-gradient learner (gail, pg, modular): it needs thousands of
+  // episodes where the others need hundreds, and it may repeat an action
+  // that failed, so no 1 + H(k-1) bound holds. Tools that run every agent by
+  // default leave these out unless they are named.
+  bool policy_gradient = false;
 };
 
 // Continuous environments and learners (src/continuous/) have entries of

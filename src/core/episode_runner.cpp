@@ -58,6 +58,8 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
   task.horizon = horizon;
   task.structure = demo_.structure;
   task.demo_source = demo_.source;
+  task.environment = demo_.environment;
+  task.demonstration = demo_.observations;
   agent.start(task);
 
   LearnResult result;

@@ -15,6 +15,7 @@ TEST_CASE("CPR: every registered agent learns the demo within its budget and the
   const std::uint64_t budget = 2 * (1 + 197 * 22);
   const Demonstration demo = Registry::builtin().default_demo("cpr");
   for (const std::string& agent : Registry::builtin().agent_names()) {
+    if (Registry::builtin().agent(agent).policy_gradient) continue;  // no such bound; tests/core/baselines
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("cpr", agent, seed, budget);

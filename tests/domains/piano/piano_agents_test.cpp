@@ -19,6 +19,7 @@ TEST_CASE("Piano: every registered agent learns the demo within its budget and t
     // too). RMax+ plans through its model once its state key is the action
     // history and learns in 1244 +- 36 episodes, well inside the budget.
     if (agent == "ucb") continue;
+    if (Registry::builtin().agent(agent).policy_gradient) continue;  // thousands of episodes; tests/core/baselines
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("piano", agent, seed, budget);

@@ -1,0 +1,186 @@
+#include "plots/agents/policy_gradient.h"
+
+#include <algorithm>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "plots/errors.h"
+#include "plots/neural/actor_critic.h"
+#include "plots/neural/discriminator.h"
+#include "plots/registry.h"
+
+namespace plots {
+
+namespace {
+
+const char* agent_name(PolicyReward reward) { return reward == PolicyReward::discriminator ? "gail" : "pg"; }
+
+// The per-domain defaults: the best setting of the sweep in
+// docs/baselines.md for each domain it covered.
+const std::vector<DomainDefaults>& domain_defaults(PolicyReward reward) {
+  static const std::vector<DomainDefaults> pg = {
+      {"cpr", {{"step_input", 1}}},
+      {"piano", {{"step_input", 1}}},
+  };
+  static const std::vector<DomainDefaults> gail = {
+      {"cpr", {{"step_input", 1}}},
+      {"piano", {{"step_input", 1}}},
+  };
+  return reward == PolicyReward::discriminator ? gail : pg;
+}
+
+}  // namespace
+
+const neural::HyperparameterTable<PolicyGradientParameters>& PolicyGradientParameters::table() {
+  static const neural::HyperparameterTable<PolicyGradientParameters> table = [] {
+    using P = PolicyGradientParameters;
+    auto entries = policy_learner_entries<P>();
+    entries.push_back({"discriminator_learning_rate", "gail: Adam's step size for the discriminator",
+                       &P::discriminator_learning_rate, 1e-7, 1.0});
+    entries.push_back(
+        {"discriminator_width", "gail: units per hidden layer of the discriminator", &P::discriminator_width, 1, 4096});
+    entries.push_back({"discriminator_epochs", "gail: discriminator passes over the policy's pairs per update",
+                       &P::discriminator_epochs, 1, 1000});
+    entries.push_back({"discriminator_minibatch_size", "gail: policy pairs per discriminator step (0: all at once)",
+                       &P::discriminator_minibatch_size, 0, 1000000});
+    return neural::HyperparameterTable<P>(std::move(entries));
+  }();
+  return table;
+}
+
+PolicyGradientParameters PolicyGradientParameters::for_environment(PolicyReward reward,
+                                                                   const std::string& environment) {
+  return defaults_for_environment(table(), PolicyGradientParameters{}, domain_defaults(reward), environment);
+}
+
+struct PolicyGradientAgent::Learner {
+  PolicyReward reward = PolicyReward::demonstration_match;
+  neural::HyperparameterValues overrides;
+  PolicyGradientParameters parameters;
+  int num_actions = 0;
+  std::size_t horizon = 0;
+  std::vector<Observation> demonstration;  // gail only
+
+  PolicyInput input;
+  std::optional<neural::ActorCritic> actor_critic;  // built at the first step, when the observation size is known
+  std::optional<neural::Discriminator> discriminator;
+  std::vector<std::int32_t> pair;  // gail: the current (observation, next observation)
+
+  std::string where() const { return std::string("agent '") + agent_name(reward) + "'"; }
+
+  void build(const Observation& observation, Rng& rng) {
+    actor_critic.emplace(actor_critic_settings(parameters, 1, num_actions, input.features()), rng);
+    if (reward != PolicyReward::discriminator) return;
+    const std::size_t size = observation.size();
+    neural::DiscriminatorSettings settings;
+    settings.features = 2 * size;
+    settings.hidden.assign(static_cast<std::size_t>(parameters.hidden_layers), parameters.discriminator_width);
+    settings.optimiser.learning_rate = parameters.discriminator_learning_rate;
+    settings.epochs = parameters.discriminator_epochs;
+    settings.minibatch_size = parameters.discriminator_minibatch_size;
+    discriminator.emplace(settings, rng);
+    pair.assign(2 * size, 0);
+    for (std::size_t t = 0; t + 1 < demonstration.size(); ++t) {
+      std::copy(demonstration[t].begin(), demonstration[t].end(), pair.begin());
+      std::copy(demonstration[t + 1].begin(), demonstration[t + 1].end(), pair.begin() + static_cast<long>(size));
+      discriminator->add_expert_pair(pair.data());
+    }
+  }
+
+  void train(Rng& rng) {
+    if (discriminator) {
+      discriminator->train(rng);
+      discriminator->policy_rewards(actor_critic->rewards().data(), rng);
+      discriminator->clear_policy_pairs();
+    }
+    actor_critic->update(rng);
+  }
+};
+
+PolicyGradientAgent::PolicyGradientAgent(PolicyReward reward, neural::HyperparameterValues overrides)
+    : learner_(std::make_unique<Learner>()) {
+  learner_->reward = reward;
+  PolicyGradientParameters::table().check_all(overrides, learner_->where());
+  learner_->overrides = std::move(overrides);
+}
+
+PolicyGradientAgent::~PolicyGradientAgent() = default;
+
+void PolicyGradientAgent::start(const Task& task) {
+  Learner& l = *learner_;
+  if (task.num_actions <= 0) throw InputError(l.where() + ": the environment has no actions");
+  if (l.reward == PolicyReward::discriminator && task.demonstration.size() != task.horizon + 1) {
+    throw InputError(l.where() + " (GAIL) trains its discriminator on the demonstrated observations of " +
+                     task.demo_source + ", but the task does not carry them");
+  }
+  l.parameters = PolicyGradientParameters::for_environment(l.reward, task.environment);
+  PolicyGradientParameters::table().set_all(l.parameters, l.overrides, l.where());
+  l.num_actions = task.num_actions;
+  l.horizon = task.horizon;
+  l.demonstration = l.reward == PolicyReward::discriminator ? task.demonstration : std::vector<Observation>{};
+  l.input = PolicyInput(l.parameters.step_input ? 1 : 0);
+  l.actor_critic.reset();
+  l.discriminator.reset();
+}
+
+bool PolicyGradientAgent::begin_episode() { return true; }
+
+Action PolicyGradientAgent::propose(std::size_t step, const Observation& observation, Rng& rng) {
+  Learner& l = *learner_;
+  const auto step_index = static_cast<std::int32_t>(step);
+  const std::int32_t* features =
+      l.parameters.step_input ? l.input.build(observation, {step_index}) : l.input.build(observation, {});
+  if (!l.actor_critic) l.build(observation, rng);
+  // Updates fall between episodes, where the runner hands us its generator.
+  if (step == 0 && l.actor_critic->episodes() >= static_cast<std::size_t>(l.parameters.batch_episodes)) l.train(rng);
+  if (l.discriminator) std::copy(observation.begin(), observation.end(), l.pair.begin());
+  return l.actor_critic->decide(0, features, l.num_actions, rng);
+}
+
+void PolicyGradientAgent::observe(std::size_t step, Action /*action*/, const Observation& next, bool matched) {
+  Learner& l = *learner_;
+  if (l.discriminator) {
+    if (2 * next.size() != l.pair.size()) {
+      throw EnvironmentContractError(l.where() + ": the observation after step " + std::to_string(step) +
+                                     " has " + std::to_string(next.size()) + " values, the first had " +
+                                     std::to_string(l.pair.size() / 2));
+    }
+    std::copy(next.begin(), next.end(), l.pair.begin() + static_cast<long>(next.size()));
+    l.discriminator->add_policy_pair(l.pair.data());
+  } else {
+    l.actor_critic->reward(matched ? 1.0 : 0.0);
+  }
+  if (!matched || step + 1 == l.horizon) l.actor_critic->end_episode();
+}
+
+AgentStats PolicyGradientAgent::stats() const {
+  const Learner& l = *learner_;
+  AgentStats stats = actor_critic_stats(l.actor_critic ? &*l.actor_critic : nullptr);
+  if (l.discriminator) stats["discriminator_loss_milli"] = static_cast<long long>(1000 * l.discriminator->last_loss());
+  return stats;
+}
+
+const PolicyGradientParameters& PolicyGradientAgent::parameters() const { return learner_->parameters; }
+
+namespace registrars {
+
+void register_policy_gradient_baselines(Registry& registry) {
+  registry.add(AgentEntry{"pg",
+                          "Policy Gradient (paper baseline): PPO with a GAE critic on the dense per-step reward "
+                          "(1 for a reproduced step); no sketch",
+                          [](const AgentConfig&) {
+                            return std::make_unique<PolicyGradientAgent>(PolicyReward::demonstration_match);
+                          },
+                          /*policy_gradient=*/true});
+  registry.add(AgentEntry{"gail",
+                          "GAIL (paper baseline): PPO on the reward of a discriminator of demonstrated vs own "
+                          "(observation, next observation) pairs; no sketch, no actions",
+                          [](const AgentConfig&) {
+                            return std::make_unique<PolicyGradientAgent>(PolicyReward::discriminator);
+                          },
+                          /*policy_gradient=*/true});
+}
+
+}  // namespace registrars
+}  // namespace plots
