@@ -16,11 +16,11 @@
 #include <memory>
 #include <string>
 
-#include "plots/agents/modular.h"
 #include "plots/agents/policy_gradient.h"
 #include "plots/domains/synthetic_chain.h"
 #include "plots/episode_runner.h"
 #include "plots/neural/actor_critic.h"
+#include "plots/registry.h"
 
 namespace {
 
@@ -41,12 +41,6 @@ plots::ChainSpec benchmark_chain(bool sketched) {
   return spec;
 }
 
-std::unique_ptr<plots::Agent> make_agent(const std::string& name) {
-  if (name == "pg") return std::make_unique<plots::PolicyGradientAgent>(plots::PolicyReward::demonstration_match);
-  if (name == "gail") return std::make_unique<plots::PolicyGradientAgent>(plots::PolicyReward::discriminator);
-  return std::make_unique<plots::ModularAgent>();
-}
-
 void learn(benchmark::State& state, const std::string& agent_name) {
   const plots::ChainSpec spec = benchmark_chain(agent_name == "modular");
   const plots::Demonstration demo = plots::SyntheticChain(spec).record("chain");
@@ -57,7 +51,7 @@ void learn(benchmark::State& state, const std::string& agent_name) {
     options.max_episodes = 30000;
     options.record_curve = false;
     plots::EpisodeRunner runner([spec] { return std::make_unique<plots::SyntheticChain>(spec); }, demo, options);
-    auto agent = make_agent(agent_name);
+    auto agent = plots::Registry::builtin().agent(agent_name).make({});
     const plots::LearnResult result = runner.learn(*agent, agent_name);
     episodes += result.episodes;
     steps += result.steps;

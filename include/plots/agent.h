@@ -27,11 +27,12 @@ struct Task {
   std::string demo_source;        // for error messages ("needs a sketch: FILE has none")
   std::string environment;        // the registered name, for per-domain defaults
   // The demonstrated observations (demonstration[0] is the reset
-  // observation): the training data of an imitation learner, GAIL's
-  // discriminator. Learning from observation means an agent is shown them,
-  // but the plan-search agents and the other baselines are defined by
-  // what they learn from the runner's verdicts alone, so they must not read
-  // this (tests/core/baselines/demonstration_use_test.cpp checks it).
+  // observation). Learning from observation shows them to every agent, but
+  // only an imitation learner trains on them directly (GAIL's
+  // discriminator). The plan-search agents and the other baselines learn
+  // from the runner's verdicts alone and must not read them:
+  // tests/core/baselines/demonstration_use_test.cpp checks that every
+  // registered agent either refuses to run without them or runs the same.
   std::vector<Observation> demonstration;
 };
 
