@@ -51,7 +51,7 @@ void learn(benchmark::State& state, const std::string& agent_name) {
     options.max_episodes = 30000;
     options.record_curve = false;
     plots::EpisodeRunner runner([spec] { return std::make_unique<plots::SyntheticChain>(spec); }, demo, options);
-    auto agent = plots::Registry::builtin().agent(agent_name).make({});
+    auto agent = plots::Registry::builtin().agent(agent_name).make_default();
     const plots::LearnResult result = runner.learn(*agent, agent_name);
     episodes += result.episodes;
     steps += result.steps;

@@ -1,15 +1,22 @@
 #include "plots/demonstration.h"
 
-#include <cstdio>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
-#include "demonstration_json.h"
-#include "json_fields.h"
+#include "detail/demonstration_json.h"
+#include "detail/json_fields.h"
+#include "detail/sha256.h"
 #include "plots/data_files.h"
 
 namespace plots {
+
+std::string describe(DemoOrigin origin) {
+  switch (origin) {
+    case DemoOrigin::committed: return "committed";
+    case DemoOrigin::file: return "file";
+    case DemoOrigin::recorded: return "recorded";
+  }
+  return "unknown";
+}
 
 void SketchAnnotation::validate(std::size_t horizon, const std::string& where) const {
   if (sketch) {
@@ -72,26 +79,23 @@ SketchAnnotation parse_sketch_annotation(const nlohmann::json& document, const s
   return structure;
 }
 
+std::string check_observation_row(const nlohmann::json& observations, std::size_t t, const std::string& source) {
+  const std::string field = indexed("observations", t);
+  const nlohmann::json& row = observations[t];
+  expect_array(row, source, field);
+  if (row.empty()) throw InputError(at(source, field) + " is an empty observation");
+  if (t > 0 && row.size() != observations[0].size()) {
+    throw InputError(at(source, field) + " has " + std::to_string(row.size()) + " values but observations[0] has " +
+                     std::to_string(observations[0].size()));
+  }
+  return field;
+}
+
 std::string sketch_annotation_lines(const SketchAnnotation& structure) {
   std::string text;
   if (structure.sketch) text += "  \"sketch\": " + nlohmann::json(*structure.sketch).dump() + ",\n";
   if (structure.alignment) text += "  \"alignment\": " + nlohmann::json(*structure.alignment).dump() + ",\n";
   return text;
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot open '" + temporary + "' for writing");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path + ": writing '" + temporary + "' failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw InputError(path + ": cannot move the new file into place");
-  }
 }
 
 }  // namespace detail
@@ -102,6 +106,7 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
 
   Demonstration demo;
   demo.source = source;
+  demo.content_sha256 = detail::sha256_hex(json_text);
   demo.environment = detail::expect_string(detail::require(document, "environment", source), source, "environment");
 
   const nlohmann::json& observations = detail::require(document, "observations", source);
@@ -110,14 +115,8 @@ Demonstration parse_demonstration(const std::string& json_text, const std::strin
   if (observations.size() < 2) throw InputError(detail::at(source, "observations") + " holds only the initial observation; a procedure needs at least one action");
 
   for (std::size_t t = 0; t < observations.size(); ++t) {
-    const std::string field = detail::indexed("observations", t);
+    const std::string field = detail::check_observation_row(observations, t, source);
     const nlohmann::json& row = observations[t];
-    detail::expect_array(row, source, field);
-    if (row.empty()) throw InputError(detail::at(source, field) + " is an empty observation");
-    if (t > 0 && row.size() != observations[0].size()) {
-      throw InputError(detail::at(source, field) + " has " + std::to_string(row.size()) +
-                       " values but observations[0] has " + std::to_string(observations[0].size()));
-    }
     Observation observation;
     observation.reserve(row.size());
     for (std::size_t i = 0; i < row.size(); ++i) {
@@ -144,28 +143,21 @@ std::string demonstration_to_json(const Demonstration& demo) {
   std::string text = "{\n";
   text += "  \"environment\": " + nlohmann::json(demo.environment).dump() + ",\n";
   text += detail::sketch_annotation_lines(demo.structure);
-  text += "  \"observations\": [\n";
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    text += "    " + nlohmann::json(demo.observations[t]).dump();
-    text += (t + 1 < demo.observations.size()) ? ",\n" : "\n";
-  }
-  text += "  ]\n}\n";
-  return text;
+  text += detail::observation_lines(demo.observations,
+                                    [](const Observation& observation) { return nlohmann::json(observation).dump(); });
+  return text + "}\n";
 }
 
 void save_demonstration(const Demonstration& demo, const std::string& path) {
-  detail::write_file_atomically(path, demonstration_to_json(demo));
+  write_text_file_atomically(path, demonstration_to_json(demo));
+}
+
+std::string demonstration_sha256(const Demonstration& demo) {
+  return demo.content_sha256.empty() ? detail::sha256_hex(demonstration_to_json(demo)) : demo.content_sha256;
 }
 
 void check_fits(const Demonstration& demo, Environment& environment) {
-  const std::size_t size = environment.observation_size();
-  for (std::size_t t = 0; t < demo.observations.size(); ++t) {
-    if (demo.observations[t].size() != size) {
-      throw InputError(detail::at(demo.source, detail::indexed("observations", t)) + " has " +
-                       std::to_string(demo.observations[t].size()) + " values but environment '" +
-                       demo.environment + "' observes " + std::to_string(size));
-    }
-  }
+  detail::check_observation_sizes(demo.observations, environment.observation_size(), demo.source, demo.environment);
   if (environment.reset() != demo.observations[0]) {
     throw InputError(detail::at(demo.source, "observations[0]") +
                      " is not the initial observation of environment '" + demo.environment +
@@ -182,6 +174,27 @@ Demonstration record_demonstration(const std::string& environment_name, Environm
   demo.structure = std::move(structure);
   demo.structure.validate(demo.horizon(), demo.source);
   return demo;
+}
+
+void check_expert_block(const std::string& label, std::size_t actions, std::size_t index, const std::string& who) {
+  const std::string block = who + ": expert block " + std::to_string(index);
+  if (label.empty()) throw InputError(block + " has an empty label");
+  if (actions == 0) throw InputError(block + " ('" + label + "') has no actions; every sketch element needs one");
+}
+
+Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
+                                   const std::vector<ExpertBlock>& blocks) {
+  SketchAnnotation structure;
+  const std::vector<Action> plan = concatenate_blocks(blocks, structure, "recording '" + environment_name + "'");
+  return record_demonstration(environment_name, environment, plan, std::move(structure));
+}
+
+std::vector<std::size_t> unchanged_observation_steps(const Demonstration& demo) {
+  std::vector<std::size_t> steps;
+  for (std::size_t t = 0; t + 1 < demo.observations.size(); ++t) {
+    if (demo.observations[t + 1] == demo.observations[t]) steps.push_back(t);
+  }
+  return steps;
 }
 
 }  // namespace plots

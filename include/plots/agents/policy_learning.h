@@ -29,12 +29,14 @@
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "plots/agent.h"
 #include "plots/environment.h"
 #include "plots/neural/actor_critic.h"
 #include "plots/neural/hyperparameters.h"
+#include "plots/parameters.h"
 
 namespace plots {
 
@@ -94,6 +96,44 @@ Parameters defaults_for_environment(const neural::HyperparameterTable<Parameters
     if (domain.environment == environment) table.set_all(parameters, domain.values, "defaults for " + environment);
   }
   return parameters;
+}
+
+// The fields of `table` as registry parameters (plots/parameters.h) with
+// the values of `defaults`, so that a spec such as
+// `gail(learning_rate=0.003)` sets one; the table still checks its range.
+template <typename Settings>
+ParameterSpecs registry_parameters(const neural::HyperparameterTable<Settings>& table, const Settings& defaults) {
+  ParameterSpecs specs;
+  for (const auto& entry : table.entries()) {
+    const double value = table.get(defaults, entry);
+    if (std::holds_alternative<double Settings::*>(entry.field)) {
+      specs.push_back(real_parameter(entry.name, value, entry.description));
+    } else if (std::holds_alternative<int Settings::*>(entry.field)) {
+      specs.push_back(integer_parameter(entry.name, static_cast<std::int64_t>(value), entry.description));
+    } else {
+      specs.push_back(boolean_parameter(entry.name, value != 0, entry.description));
+    }
+  }
+  return specs;
+}
+
+// The parameters a spec gave (Parameters::given), as assignments by name:
+// what an agent applies over its domain's defaults.
+template <typename Settings>
+neural::HyperparameterValues given_hyperparameters(const neural::HyperparameterTable<Settings>& table,
+                                                   const Parameters& parameters) {
+  neural::HyperparameterValues values;
+  for (const auto& entry : table.entries()) {
+    if (!parameters.given(entry.name)) continue;
+    if (std::holds_alternative<double Settings::*>(entry.field)) {
+      values.emplace_back(entry.name, parameters.real(entry.name));
+    } else if (std::holds_alternative<int Settings::*>(entry.field)) {
+      values.emplace_back(entry.name, static_cast<double>(parameters.integer(entry.name)));
+    } else {
+      values.emplace_back(entry.name, parameters.boolean(entry.name) ? 1.0 : 0.0);
+    }
+  }
+  return values;
 }
 
 // The learner's settings for `policies` policies of `choices` choices each

@@ -168,11 +168,16 @@ const ModularParameters& ModularAgent::parameters() const { return learner_->par
 namespace registrars {
 
 void register_modular_baseline(Registry& registry) {
+  const auto& table = ModularParameters::table();
   registry.add(AgentEntry{"modular",
                           "Modular (paper baseline, Andreas et al.'s policy sketches): one actor-critic module per "
                           "sketch label plus a stop action, run in the sketch's order, dense per-step reward",
-                          [](const AgentConfig&) { return std::make_unique<ModularAgent>(); },
-                          /*policy_gradient=*/true});
+                          [&table](const Parameters& parameters) {
+                            return std::make_unique<ModularAgent>(given_hyperparameters(table, parameters));
+                          },
+                          registry_parameters(table, ModularParameters{}), AgentNeeds{/*sketch=*/true},
+                          /*table1_column=*/std::nullopt, /*benchmarked_by_default=*/false,
+                          AgentFamily::policy_gradient});
 }
 
 }  // namespace registrars

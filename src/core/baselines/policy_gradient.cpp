@@ -166,20 +166,24 @@ const PolicyGradientParameters& PolicyGradientAgent::parameters() const { return
 namespace registrars {
 
 void register_policy_gradient_baselines(Registry& registry) {
-  registry.add(AgentEntry{"pg",
-                          "Policy Gradient (paper baseline): PPO with a GAE critic on the dense per-step reward "
-                          "(1 for a reproduced step); no sketch",
-                          [](const AgentConfig&) {
-                            return std::make_unique<PolicyGradientAgent>(PolicyReward::demonstration_match);
-                          },
-                          /*policy_gradient=*/true});
-  registry.add(AgentEntry{"gail",
-                          "GAIL (paper baseline): PPO on the reward of a discriminator of demonstrated vs own "
-                          "(observation, next observation) pairs; no sketch, no actions",
-                          [](const AgentConfig&) {
-                            return std::make_unique<PolicyGradientAgent>(PolicyReward::discriminator);
-                          },
-                          /*policy_gradient=*/true});
+  const auto& table = PolicyGradientParameters::table();
+  for (const PolicyReward reward : {PolicyReward::demonstration_match, PolicyReward::discriminator}) {
+    const bool gail = reward == PolicyReward::discriminator;
+    registry.add(AgentEntry{
+        agent_name(reward),
+        gail ? "GAIL (paper baseline): PPO on the reward of a discriminator of demonstrated vs own (observation, next "
+               "observation) pairs; no sketch, no actions"
+             : "Policy Gradient (paper baseline): PPO with a GAE critic on the dense per-step reward (1 for a "
+               "reproduced step); no sketch",
+        [reward, &table](const Parameters& parameters) {
+          return std::make_unique<PolicyGradientAgent>(reward, given_hyperparameters(table, parameters));
+        },
+        registry_parameters(table, PolicyGradientParameters{}), /*needs=*/{},
+        // GAIL is Table 1's last column; the paper reports PG only in Figure 3.
+        gail ? std::optional<int>(7) : std::nullopt,
+        // Minutes a run, where the other agents take milliseconds.
+        /*benchmarked_by_default=*/false, AgentFamily::policy_gradient});
+  }
 }
 
 }  // namespace registrars

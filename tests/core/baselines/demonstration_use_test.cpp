@@ -57,9 +57,9 @@ TEST_CASE("Only agents that refuse to run without them read the demonstrated obs
   for (const std::string& name : registry.agent_names()) {
     INFO("agent " << name);
     EpisodeRunner runner(make, demo, options);
-    auto as_given = registry.agent(name).make(AgentConfig{});
+    auto as_given = registry.agent(name).make_default();
     const LearnResult with = runner.learn(*as_given, name);
-    WithoutDemonstration without_agent(registry.agent(name).make(AgentConfig{}));
+    WithoutDemonstration without_agent(registry.agent(name).make_default());
     try {
       const LearnResult without = runner.learn(without_agent, name);
       CHECK(without.episodes == with.episodes);

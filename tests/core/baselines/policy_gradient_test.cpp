@@ -9,6 +9,7 @@
 #include "plots/agents/modular.h"
 #include "plots/agents/policy_gradient.h"
 #include "plots/domains/synthetic_chain.h"
+#include "plots/registry.h"
 #include "support/test_support.h"
 
 using namespace plots;
@@ -185,4 +186,36 @@ TEST_CASE("Hyperparameters are set by name over the per-domain defaults, and bad
   }
   CHECK(table.entries().size() == 17);
   CHECK(ModularParameters::table().entries().size() == 14);
+}
+
+TEST_CASE("A registry spec sets hyperparameters by name; the table still checks their range") {
+  const Registry& registry = Registry::builtin();
+  const AgentChoice choice = registry.choose_agent("pg(learning_rate=0.02,batch_episodes=3,step_input=false)");
+  const auto agent = choice.make();
+  Task task;
+  task.num_actions = 5;
+  task.horizon = 5;
+  task.environment = "cpr";
+  agent->start(task);
+  const auto& parameters = dynamic_cast<const PolicyGradientAgent&>(*agent).parameters();
+  CHECK(parameters.learning_rate == 0.02);
+  CHECK(parameters.batch_episodes == 3);
+  CHECK(!parameters.step_input);
+  // Not given: the domain's default.
+  CHECK(parameters.entropy_bonus ==
+        PolicyGradientParameters::for_environment(PolicyReward::demonstration_match, "cpr").entropy_bonus);
+  CHECK_THROWS_WITH(registry.choose_agent("gail(learning_rat=0.1)"), Catch::Contains("learning_rate"));
+  CHECK_THROWS_WITH(registry.choose_agent("gail(discount=1.5)").make(),
+                    Catch::Contains("agent 'gail'") && Catch::Contains("'discount' = 1.5 is outside [0, 1]"));
+  // Every field of the table is a registry parameter, and the entries say
+  // what the agents are.
+  for (const char* name : {"pg", "gail", "modular"}) {
+    const AgentEntry& entry = registry.agent(name);
+    CHECK(entry.family == AgentFamily::policy_gradient);
+    CHECK(!entry.benchmarked_by_default);
+  }
+  CHECK(registry.agent("pg").parameters.size() == PolicyGradientParameters::table().entries().size());
+  CHECK(registry.agent("modular").parameters.size() == ModularParameters::table().entries().size());
+  CHECK(registry.agent("modular").needs.sketch);
+  CHECK(registry.agent("gail").table1_column == 7);
 }
