@@ -13,12 +13,14 @@ namespace plots {
 
 namespace {
 
-// The per-domain defaults: the best setting of the sweep in
-// docs/baselines.md for each domain it covered.
+// The per-domain defaults: the setting of the sweep (docs/baselines.md,
+// docs/baselines-sweep.csv) with the fewest mean episodes among those that
+// learned on every seed, for each domain it covered (gem, piano). Island
+// and CPR were not swept and keep psketch's settings.
 const std::vector<DomainDefaults>& domain_defaults() {
   static const std::vector<DomainDefaults> modular = {
-      {"cpr", {{"step_input", 1}}},
-      {"piano", {{"step_input", 1}}},
+      {"gem", {{"learning_rate", 0.003}, {"entropy_bonus", 0.1}}},
+      {"piano", {{"learning_rate", 0.003}, {"entropy_bonus", 0.1}}},
   };
   return modular;
 }

@@ -16,16 +16,18 @@ namespace {
 
 const char* agent_name(PolicyReward reward) { return reward == PolicyReward::discriminator ? "gail" : "pg"; }
 
-// The per-domain defaults: the best setting of the sweep in
-// docs/baselines.md for each domain it covered.
+// The per-domain defaults: the setting of the sweep (docs/baselines.md,
+// docs/baselines-sweep.csv) with the fewest mean episodes among those that
+// learned on every seed, for each domain it covered (gem, piano). Island
+// and CPR were not swept and keep the generic defaults.
 const std::vector<DomainDefaults>& domain_defaults(PolicyReward reward) {
   static const std::vector<DomainDefaults> pg = {
-      {"cpr", {{"step_input", 1}}},
-      {"piano", {{"step_input", 1}}},
+      {"gem", {{"width", 128}}},
+      {"piano", {{"learning_rate", 0.003}, {"batch_episodes", 16}}},
   };
   static const std::vector<DomainDefaults> gail = {
-      {"cpr", {{"step_input", 1}}},
-      {"piano", {{"step_input", 1}}},
+      {"gem", {{"learning_rate", 0.003}, {"width", 128}}},
+      {"piano", {{"learning_rate", 0.003}, {"batch_episodes", 16}}},
   };
   return reward == PolicyReward::discriminator ? gail : pg;
 }
