@@ -16,9 +16,9 @@
 // information: the runner ends an episode at the first mismatch, so a
 // policy only ever acts on demonstrated observations, and there each one
 // names its step. It changes how the network generalises, though: on the
-// observation alone, Island and Gem are not learned within 30,000 episodes
-// (docs/baselines.md), because a never-reached step looks like the steps
-// around it and inherits their choices.
+// observation alone, pg and gail learned Gem on none of 3 seeds within
+// 30,000 episodes (docs/baselines.md), we think because a never-reached
+// step looks like the steps around it and inherits their choices.
 //
 // The defaults a learner starts from are the generic ones below, then the
 // per-domain choices its agent registers for the Task's environment, then

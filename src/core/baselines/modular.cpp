@@ -13,10 +13,10 @@ namespace plots {
 
 namespace {
 
-// The per-domain defaults: the setting of the sweep (docs/baselines.md,
-// docs/baselines-sweep.csv) with the fewest mean episodes among those that
-// learned on every seed, for each domain it covered (gem, piano). Island
-// and CPR were not swept and keep psketch's settings.
+// The per-domain defaults (docs/baselines.md, "The sweep"): the sweep's
+// best setting on 3 seeds (docs/baselines-sweep.csv), kept where it also
+// beat the generic defaults over seeds 1..10, as it did on both domains
+// swept. Island and CPR were not swept and keep psketch's settings.
 const std::vector<DomainDefaults>& domain_defaults() {
   static const std::vector<DomainDefaults> modular = {
       {"gem", {{"learning_rate", 0.003}, {"entropy_bonus", 0.1}}},

@@ -16,18 +16,17 @@ namespace {
 
 const char* agent_name(PolicyReward reward) { return reward == PolicyReward::discriminator ? "gail" : "pg"; }
 
-// The per-domain defaults: the setting of the sweep (docs/baselines.md,
-// docs/baselines-sweep.csv) with the fewest mean episodes among those that
-// learned on every seed, for each domain it covered (gem, piano). Island
-// and CPR were not swept and keep the generic defaults.
+// The per-domain defaults (docs/baselines.md, "The sweep"): the sweep's
+// best setting on 3 seeds (docs/baselines-sweep.csv), kept where it also
+// beat the generic defaults over seeds 1..10. On piano it did not, for
+// either agent, so piano keeps the generic ones, as do Island and CPR,
+// which were not swept.
 const std::vector<DomainDefaults>& domain_defaults(PolicyReward reward) {
   static const std::vector<DomainDefaults> pg = {
       {"gem", {{"width", 128}}},
-      {"piano", {{"learning_rate", 0.003}, {"batch_episodes", 16}}},
   };
   static const std::vector<DomainDefaults> gail = {
       {"gem", {{"learning_rate", 0.003}, {"width", 128}}},
-      {"piano", {{"learning_rate", 0.003}, {"batch_episodes", 16}}},
   };
   return reward == PolicyReward::discriminator ? gail : pg;
 }

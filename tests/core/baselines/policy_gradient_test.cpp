@@ -152,27 +152,27 @@ TEST_CASE("modular needs a sketch, gail the demonstrated observations, and both 
 }
 
 TEST_CASE("Hyperparameters are set by name over the per-domain defaults, and bad ones are refused at once") {
-  // Piano's defaults (the sweep's choice) set learning_rate and
-  // batch_episodes over the generic ones; the named values go over those.
+  // Gem's defaults (the sweep's choice) set gail's learning_rate and width
+  // over the generic ones; the named values go over those.
   const PolicyGradientParameters generic;
-  const PolicyGradientParameters piano =
-      PolicyGradientParameters::for_environment(PolicyReward::demonstration_match, "piano");
-  REQUIRE(piano.batch_episodes != generic.batch_episodes);
-  REQUIRE(piano.learning_rate != generic.learning_rate);
-  PolicyGradientAgent agent(PolicyReward::demonstration_match, {{"learning_rate", 0.02}, {"entropy_bonus", 0.05}});
+  const PolicyGradientParameters gem = PolicyGradientParameters::for_environment(PolicyReward::discriminator, "gem");
+  REQUIRE(gem.width != generic.width);
+  REQUIRE(gem.learning_rate != generic.learning_rate);
+  PolicyGradientAgent agent(PolicyReward::discriminator, {{"learning_rate", 0.02}, {"entropy_bonus", 0.05}});
   Task task;
   task.num_actions = 5;
-  task.horizon = 5;
-  task.environment = "piano";
+  task.horizon = 1;
+  task.environment = "gem";
+  task.demonstration = {{0}, {1}};  // gail refuses to start without the demonstrated observations
   agent.start(task);
   CHECK(agent.parameters().learning_rate == 0.02);
   CHECK(agent.parameters().entropy_bonus == 0.05);
-  CHECK(agent.parameters().batch_episodes == piano.batch_episodes);  // the domain's default where not named
-  CHECK(agent.parameters().width == generic.width);                  // the generic one where the domain sets none
+  CHECK(agent.parameters().width == gem.width);                        // the domain's default where not named
+  CHECK(agent.parameters().batch_episodes == generic.batch_episodes);  // the generic one where the domain sets none
   // Another domain's defaults do not leak into a later start.
   task.environment = "cpr";
   agent.start(task);
-  CHECK(agent.parameters().batch_episodes == generic.batch_episodes);
+  CHECK(agent.parameters().width == generic.width);
 
   CHECK_THROWS_WITH(PolicyGradientAgent(PolicyReward::discriminator, {{"learning_rat", 0.1}}),
                     Catch::Contains("agent 'gail'") && Catch::Contains("no hyperparameter 'learning_rat'") &&
