@@ -45,10 +45,12 @@ TEST_CASE("Registry metadata replaces name tests: fixtures, Table 1 rows and col
     const auto& table1 = registry.environment(name).table1;
     REQUIRE(table1);
     CHECK(table1->row == row);
-    CHECK(table1->episodes.size() == 6);
+    CHECK(table1->episodes.size() == 7);  // sketch, nosketch, bps, oracle, rmax, ucb, gail
     CHECK(!registry.environment(name).is_fixture);
   }
   CHECK(registry.environment("island").table1->episodes.at("sketch").episodes == 92);
+  CHECK(registry.environment("gem").table1->episodes.at("gail").episodes == 9892);
+  CHECK(registry.environment("cpr").table1->episodes.at("gail").episodes == 25653);
   CHECK(registry.environment("piano").table1->episodes.at("rmax").at_least);
   CHECK(!registry.environment("cpr").table1->episodes.at("rmax").at_least);
 
