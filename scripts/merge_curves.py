@@ -61,7 +61,7 @@ def main(argv):
             fail(f"{path}: no agent {', '.join(sorted(wanted - found))}")
     merged["environments"] = list(panels.values())
     with open(argv[1], "w", encoding="utf-8") as stream:
-        json.dump(merged, stream, indent=1)
+        json.dump(merged, stream, separators=(",", ":"))  # one line, as plots-bench writes it
     return 0
 
 
