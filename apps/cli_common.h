@@ -4,6 +4,7 @@
 // --plugin libraries), progress on a terminal, and Ctrl-C as a stop request.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -22,19 +23,24 @@ namespace plots::cli {
 // Exit codes, documented in README.md and each tool's --help.
 enum ExitCode : int {
   kLearned = 0,         // success (for plots-run: the procedure was learned)
-  kNotLearned = 1,      // not learned within budget, no plan exists, or stopped
+  kNotLearned = 1,      // not learned within budget (episodes or memory), no plan exists, or stopped
   kUsageError = 2,      // bad flags, unknown names, bad input files
   kInternalError = 3,   // an environment broke its contract, or a bug
 };
 
 // Runs `body`, turning plots::InputError and CLI parse errors into a message
-// on stderr and kUsageError, and other failures into kInternalError.
+// on stderr and kUsageError, running out of memory (the --max-memory limit)
+// into kNotLearned, and other failures into kInternalError.
 int run_guarded(const std::string& tool, const std::function<int()>& body);
 
 // Parses the command line. Returns the exit code to stop with (0 after
 // --help, kUsageError after a bad flag, with CLI11's message printed), or
 // nullopt to go on.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
+
+// A string from a file or the command line as messages show it: quoted,
+// control characters escaped (the library's own rule, detail::quoted).
+std::string quote_input(const std::string& text);
 
 // Names joined for messages.
 std::string join(const std::vector<std::string>& names, const std::string& separator = ", ");
@@ -43,6 +49,18 @@ std::string join(const std::vector<std::string>& names, const std::string& separ
 // reports its range as 0 to DBL_MAX).
 CLI::Validator whole_number(bool positive);
 
+// Adds --max-memory MiB to `app`, defaulting to 3/4 of the machine's
+// physical memory (0: no limit). Call apply_memory_limit() with it after parsing.
+void add_memory_option(CLI::App& app, std::uint64_t& mebibytes);
+
+// Caps the process's address space at `mebibytes` MiB (setrlimit
+// RLIMIT_AS; 0 leaves it alone), so a run that would need more fails with
+// std::bad_alloc (half the limit is held as a reserve that the first failed
+// allocation releases, so unwinding and the message have room), which run_guarded reports as "out of memory" with exit
+// code kNotLearned, instead of eating the machine. Not applied in a
+// sanitizer build, whose shadow memory needs the whole address space.
+void apply_memory_limit(std::uint64_t mebibytes);
+
 // Adds the repeatable --plugin option.
 void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
 
@@ -50,9 +68,13 @@ void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
 // built-in entries, then every plugin's, in order (plots/plugin.h).
 Registry tool_registry(const std::vector<std::string>& plugins);
 
-// Throws InputError naming `flag` unless `path` can be written: its folder
-// exists and it is not a folder. Checked before a long run, not after.
+// Throws InputError naming `flag` unless `path` is empty or can be written
+// (plots::check_output_file). Checked before a long run, not after.
 void check_writable(const std::string& path, const std::string& flag);
+
+// As check_writable, and `path` must end in .png: the plot scripts draw
+// PNGs, and matplotlib would pick another format (or fail) from the name.
+void check_png_output(const std::string& path, const std::string& flag);
 
 // One line of progress on stderr, redrawn in place, only when stderr is a
 // terminal.

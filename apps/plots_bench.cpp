@@ -3,10 +3,8 @@
 // library's (plots/benchmark.h), so its results are the same from any
 // caller.
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -42,7 +40,8 @@ constexpr const char* kDescription =
     "installed share/plots/scripts/, else the source tree's scripts/) with Python 3 and matplotlib:\n"
     "$PLOTS_PYTHON if set, else /usr/bin/python3, else python3.\n\n"
     "Exit codes: 0 the benchmark ran (whether or not every run learned); 1 interrupted (finished runs are\n"
-    "            written); 2 usage or input error; 3 an environment broke its contract, the plot script\n"
+    "            written) or out of memory (--max-memory); 2 usage or input error, or an output that cannot\n"
+    "            be written; 3 an environment broke its contract, the plot script\n"
     "            failed, or an internal error.";
 
 struct Options {
@@ -123,7 +122,10 @@ int run(int argc, char** argv) {
   app.add_option("--curves", options.curves_file,
                  "where --plot keeps the curve data it plots (default: the plot's name with .curves.json)");
   add_plugin_option(app, options.plugins);
+  std::uint64_t max_memory = 0;
+  add_memory_option(app, max_memory);
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
+  apply_memory_limit(max_memory);
 
   const Registry registry = tool_registry(options.plugins);
   const std::vector<std::string> environments = choose_environments(registry, options.environments);
@@ -133,11 +135,8 @@ int run(int argc, char** argv) {
   std::optional<PlotScript> plotter;
   if (!options.plot_file.empty()) {
     const std::string& plot = options.plot_file;
-    std::string extension = std::filesystem::path(plot).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (extension != ".png") throw InputError("--plot: '" + plot + "' must name a .png file");
+    check_png_output(plot, "--plot");
     if (options.curves_file.empty()) options.curves_file = plot.substr(0, plot.size() - 4) + ".curves.json";
-    check_writable(plot, "--plot");
     check_writable(options.curves_file, "--curves");
     plotter.emplace("plot_curves.py");
   } else if (!options.curves_file.empty()) {

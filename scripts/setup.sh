@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the distribution packages plots builds against, skipping those
 # already present, so it is safe to run again. Debian/Ubuntu (apt-get) only.
+# The Python package's virtual environment is scripts/setup_python.sh's.
 set -euo pipefail
 
 packages=(
@@ -8,7 +9,15 @@ packages=(
   libeigen3-dev catch2 libcli11-dev nlohmann-json3-dev
   libbox2d-dev libnlopt-cxx-dev libbenchmark-dev
   python3 python3-matplotlib
+  # --- Python package (issue 13): .venv and the headers its module builds with
+  python3-venv python3-dev
+  # --- end Python package
 )
+
+# --- fuzzing (tests/fuzzing/run.sh, .ci/run): clang and its compiler-rt,
+# which holds libFuzzer and the sanitizer runtimes; the distribution's own.
+packages+=(clang libclang-rt-dev)
+# --- end fuzzing
 
 missing=()
 for p in "${packages[@]}"; do
