@@ -319,7 +319,7 @@ void register_auto_agent(Registry& registry) {
       /*needs=*/{}, /*table1_column=*/std::nullopt,
       // Not in the default benchmark: it misses issue 15's targets on CPR and
       // the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.
-      /*benchmarked_by_default=*/false};
+      /*benchmarked_by_default=*/false, AgentFamily::plan_search};
   registry.add(std::move(entry));
 }
 
