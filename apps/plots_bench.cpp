@@ -181,6 +181,7 @@ int run(int argc, char** argv) {
 
   const std::vector<PairSummary> summaries = summarize(records);
   std::cout << benchmark_table(summaries);
+  std::cout << headline_lines(registry, summaries);
   std::cout << "total wall time " << format_seconds(setting.total_wall_seconds) << " s (" << threads
             << (threads == 1 ? " thread" : " threads") << ")\n";
   if (!setting.complete) {

@@ -5,6 +5,7 @@ find_package(benchmark REQUIRED)
 add_executable(plots-microbench microbench.cpp)
 plots_warnings(plots-microbench)
 target_link_libraries(plots-microbench PRIVATE plots::plots benchmark::benchmark)
+target_sources(plots-microbench PRIVATE neural.cpp)  # the policy-gradient baselines' speed
 
 # One learning run on a long sketched chain, for CPU time and peak RSS
 # (/usr/bin/time -v): the scale figures of docs/benchmarks.md.

@@ -15,6 +15,7 @@
 //   nosketch_table/H        the same for PLOTS-NoSketch's table of repeats
 //   sketch_chain/AGENT/H    one learning run of sketch, nosketch or oracle on
 //                           that chain (the runner's replay included)
+//   neural/...              the policy-gradient baselines (neural.cpp)
 //
 // Counters: steps and episodes per run, and the rate of environment steps.
 #include <benchmark/benchmark.h>
@@ -93,6 +94,8 @@ void register_learning(const plots::Registry& registry) {
     for (const std::string& agent : registry.agent_names()) {
       const plots::EnvironmentEntry& entry = registry.environment(environment);
       const plots::AgentEntry& agent_entry = registry.agent(agent);
+      // Minutes per domain; neural.cpp times them on a chain.
+      if (agent_entry.family == plots::AgentFamily::policy_gradient) continue;
       benchmark::RegisterBenchmark(("learn/" + environment + "/" + agent).c_str(),
                                    [&entry, &agent_entry, environment, &registry](benchmark::State& state) {
                                      const plots::Demonstration demo = registry.default_demo(environment);

@@ -18,14 +18,23 @@
 
 namespace plots {
 
-// What an agent is told about the task before learning. The demonstrated
-// observations themselves stay with the runner, which judges every step.
+// What an agent is told about the task before learning. The runner keeps
+// its own copy of the demonstration and judges every step against it.
 struct Task {
   int num_actions = 0;
   std::vector<std::string> action_names;
   std::size_t horizon = 0;        // number of actions in the procedure
   SketchAnnotation structure;     // the demo's sketch and alignment, if any
   std::string demo_source;        // for error messages ("needs a sketch: FILE has none")
+  std::string environment;        // the registered name, for per-domain defaults
+  // The demonstrated observations (demonstration[0] is the reset
+  // observation). Learning from observation shows them to every agent, but
+  // only an imitation learner trains on them directly (GAIL's
+  // discriminator). The plan-search agents and the other baselines learn
+  // from the runner's verdicts alone and must not read them:
+  // tests/core/baselines/demonstration_use_test.cpp checks that every
+  // registered agent either refuses to run without them or runs the same.
+  std::vector<Observation> demonstration;
 };
 
 // Counters an agent reports about its own work, e.g. "backtracks" or

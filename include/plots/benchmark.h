@@ -137,6 +137,12 @@ std::vector<std::string> split_specs(const std::string& text, const std::string&
 // The table plots-bench prints, with the footnotes (censoring, n/a reasons).
 std::string benchmark_table(const std::vector<PairSummary>& summaries);
 
+// The paper's headline, one line per environment where the summaries hold
+// both a plan-search agent and a policy-gradient one (AgentFamily, read from
+// `registry`): the best of each by mean episodes, and how many times fewer
+// episodes the plan search needed. Empty when no environment has both.
+std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries);
+
 // One CSV row per run that ran; every column but the last (wall_seconds)
 // depends only on the job.
 std::string runs_csv(const std::vector<RunRecord>& records);

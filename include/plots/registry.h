@@ -89,6 +89,14 @@ struct EnvironmentEntry {
   std::function<ConfiguredEnvironment(const Parameters&)> configure;
 };
 
+// The families of learners the paper compares.
+enum class AgentFamily {
+  other,
+  plan_search,      // PLOTS and its BPS core: sketch, nosketch, bps, oracle
+  model_based,      // tabular RMax+ and UCB+
+  policy_gradient,  // a stochastic policy trained by policy gradient: gail, pg, modular
+};
+
 // An agent of either kind (plots::Agent, or plots::ContinuousAgent in the
 // continuous section) as its registry entry describes it.
 template <class AgentType>
@@ -110,6 +118,10 @@ struct BasicAgentEntry {
   // are variants of ours beside the paper's table or too slow for the
   // default run; they run when named.
   bool benchmarked_by_default = true;
+  // The kind of learner it is, for reports that compare kinds (plots-bench's
+  // headline: the best plan-search agent against the best policy-gradient
+  // one) and for tests that hold one kind to its bound.
+  AgentFamily family = AgentFamily::other;
 
   // The agent with every parameter at its default. (Calling `make` with an
   // empty Parameters fails for an agent that declares some.)

@@ -9,7 +9,8 @@ void register_bps_agent(Registry& registry) {
   registry.add(AgentEntry{"bps",
                           "Backtracking Procedure Search: uniform among untried actions, backtracks at dead ends",
                           [](const Parameters&) { return std::make_unique<PlanSearchAgent>(); },
-                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/3});
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/3,
+                          /*benchmarked_by_default=*/true, AgentFamily::plan_search});
 }
 
 }  // namespace plots::registrars

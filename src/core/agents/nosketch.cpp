@@ -248,7 +248,8 @@ void register_nosketch_agent(Registry& registry) {
                           [](const Parameters&) {
                             return std::make_unique<PlanSearchAgent>(std::make_unique<PlotsNoSketch>());
                           },
-                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/2});
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/2,
+                          /*benchmarked_by_default=*/true, AgentFamily::plan_search});
 }
 
 }  // namespace registrars

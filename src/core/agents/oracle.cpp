@@ -67,7 +67,8 @@ void register_oracle_agent(Registry& registry) {
                           [](const Parameters&) {
                             return std::make_unique<PlanSearchAgent>(std::make_unique<OracleAlignment>());
                           },
-                          /*parameters=*/{}, AgentNeeds{/*sketch=*/true, /*alignment=*/true}, /*table1_column=*/4});
+                          /*parameters=*/{}, AgentNeeds{/*sketch=*/true, /*alignment=*/true}, /*table1_column=*/4,
+                          /*benchmarked_by_default=*/true, AgentFamily::plan_search});
 }
 
 }  // namespace registrars

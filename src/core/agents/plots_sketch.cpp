@@ -79,7 +79,8 @@ void register_sketch_agent(Registry& registry) {
       },
       {unsigned_parameter("hypotheses", SketchHypothesisTracker::kDefaultActiveHypotheses,
                           "active hypotheses N1 (also --hypotheses)")},
-      AgentNeeds{/*sketch=*/true, /*alignment=*/false}, /*table1_column=*/1});
+      AgentNeeds{/*sketch=*/true, /*alignment=*/false}, /*table1_column=*/1,
+      /*benchmarked_by_default=*/true, AgentFamily::plan_search});
 }
 
 }  // namespace registrars

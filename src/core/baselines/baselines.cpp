@@ -526,11 +526,13 @@ void register_tabular_baselines(Registry& registry) {
                           "RMax+ (paper baseline): tabular model-based, optimistic untried actions, plans through its "
                           "model; states are observations",
                           [](const Parameters&) { return std::make_unique<TabularAgent>(TabularRule::rmax); },
-                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/5});
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/5,
+                          /*benchmarked_by_default=*/true, AgentFamily::model_based});
   registry.add(AgentEntry{"ucb",
                           "UCB+ (paper baseline): one bandit per observed state, every arm once, then the best",
                           [](const Parameters&) { return std::make_unique<TabularAgent>(TabularRule::ucb); },
-                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/6});
+                          /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/6,
+                          /*benchmarked_by_default=*/true, AgentFamily::model_based});
   // Ours, not a Table 1 column: benchmarks run it only when named, so the
   // default run stays the paper's table.
   registry.add(AgentEntry{"rmax-history",
@@ -541,7 +543,7 @@ void register_tabular_baselines(Registry& registry) {
                                                                   KeyRefinement::on_contradiction);
                           },
                           /*parameters=*/{}, /*needs=*/{}, /*table1_column=*/std::nullopt,
-                          /*benchmarked_by_default=*/false});
+                          /*benchmarked_by_default=*/false, AgentFamily::model_based});
 }
 
 }  // namespace registrars

@@ -121,6 +121,49 @@ std::string benchmark_table(const std::vector<PairSummary>& summaries) {
   return table;
 }
 
+std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries) {
+  // The best pair of each family per environment, environments in the
+  // order they first appear.
+  struct Best {
+    const PairSummary* plan_search = nullptr;
+    const PairSummary* policy_gradient = nullptr;
+  };
+  std::vector<std::string> order;
+  std::map<std::string, Best> best;
+  for (const PairSummary& pair : summaries) {
+    if (pair.not_applicable || pair.runs == 0) continue;
+    const AgentFamily family = registry.agent(parse_spec(pair.agent, "agent").name).family;
+    if (family != AgentFamily::plan_search && family != AgentFamily::policy_gradient) continue;
+    if (!best.count(pair.environment)) order.push_back(pair.environment);
+    const PairSummary*& slot =
+        family == AgentFamily::plan_search ? best[pair.environment].plan_search : best[pair.environment].policy_gradient;
+    if (!slot || pair.episodes_mean < slot->episodes_mean) slot = &pair;
+  }
+  std::string lines;
+  for (const std::string& environment : order) {
+    const Best& b = best[environment];
+    if (!b.plan_search || !b.policy_gradient) continue;
+    const PairSummary& plan = *b.plan_search;
+    const PairSummary& gradient = *b.policy_gradient;
+    auto episodes = [](const PairSummary& pair) {
+      return format_fixed(pair.episodes_mean, 1) + (pair.censored ? "+" : "");
+    };
+    const double ratio = gradient.episodes_mean / std::max(plan.episodes_mean, 1.0);
+    // A censored mean is a lower bound: on the policy-gradient side it makes
+    // the ratio one too; on the plan-search side the ratio is only an estimate.
+    std::string verdict = format_fixed(ratio, ratio < 10 ? 1 : 0) + "x fewer episodes";
+    if (plan.censored) {
+      verdict += " (the plan-search mean is a lower bound)";
+    } else if (gradient.censored) {
+      verdict = "at least " + verdict;
+    }
+    lines += "headline " + environment + ": best plan-search agent " + plan.agent + " " + episodes(plan) +
+             " episodes, best policy-gradient baseline " + gradient.agent + " " + episodes(gradient) + ": " + verdict +
+             "\n";
+  }
+  return lines;
+}
+
 std::string runs_csv(const std::vector<RunRecord>& records) {
   std::string text = "environment,agent,seed,outcome,episodes,steps,backtracks,plan_length,horizon,wall_seconds\n";
   for (const RunRecord& run : records) {

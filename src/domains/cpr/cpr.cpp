@@ -338,7 +338,7 @@ void register_cpr(Registry& registry) {
   entry.demo_file = "cpr.json";
   entry.record_demo = [] { return record_cpr_demonstration(); };
   entry.table1 = PaperTableRow{4, {{"sketch", {319}}, {"nosketch", {286}}, {"bps", {2005}}, {"oracle", {455}},
-                                   {"rmax", {4230}}, {"ucb", {4302}}}};
+                                   {"rmax", {4230}}, {"ucb", {4302}}, {"gail", {25653}}}};
   registry.add(std::move(entry));
 }
 

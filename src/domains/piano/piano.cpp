@@ -225,7 +225,8 @@ void register_piano(Registry& registry) {
   entry.record_demo = [] { return record_piano_demonstration(); };
   // RMax+ and UCB+ did not learn Piano within the paper's 30,000 episodes.
   entry.table1 = PaperTableRow{3, {{"sketch", {405}}, {"nosketch", {392}}, {"bps", {539}}, {"oracle", {206}},
-                                   {"rmax", {30000, true}}, {"ucb", {30000, true}}}};
+                                   {"rmax", {30000, true}}, {"ucb", {30000, true}},
+                                   {"gail", {18526}}}};
   registry.add(std::move(entry));
 }
 

@@ -135,6 +135,31 @@ TEST_CASE("plots-bench: 1 and 4 jobs give the same CSV, wall time aside") {
   CHECK(deterministic_part(one) == deterministic_part(four));
 }
 
+TEST_CASE("plots-bench: the policy-gradient baselines give the same CSV on 1 and 2 jobs") {
+  // Their randomness (weights, sampling, minibatches, GAIL's expert draws)
+  // comes only from each run's seeded generator, so the thread a run lands
+  // on changes nothing. Short budgets: the runs need not learn to compare.
+  const std::string one = scratch_path("bench_neural_jobs1.csv");
+  const std::string two = scratch_path("bench_neural_jobs2.csv");
+  const std::string configuration =
+      " --envs 'chain(horizon=6)',chain-sketch --agents gail,pg,modular --seeds 3 --max-episodes 150 --csv ";
+  REQUIRE(run_command(kBench + configuration + one + " --jobs 1").exit_code == 0);
+  REQUIRE(run_command(kBench + configuration + two + " --jobs 2").exit_code == 0);
+  // modular needs a sketch: not run on the plain chain.
+  CHECK(read_csv(one).size() == 1 + 3 * 3 + 2 * 3);
+  CHECK(deterministic_part(one) == deterministic_part(two));
+}
+
+TEST_CASE("plots-bench prints the headline when a run holds plan-search and policy-gradient agents") {
+  const auto both = run_command(kBench + " --envs 'chain(horizon=5)' --agents bps,pg --seeds 2 --max-episodes 2000");
+  REQUIRE(both.exit_code == 0);
+  CHECK_THAT(both.output, Contains("headline chain(horizon=5): best plan-search agent bps ") &&
+                              Contains("best policy-gradient baseline pg ") && Contains("x fewer episodes"));
+  const auto one_family = run_command(kBench + " --envs 'chain(horizon=5)' --agents bps,rmax --seeds 1");
+  REQUIRE(one_family.exit_code == 0);
+  CHECK_THAT(one_family.output, !Contains("headline"));
+}
+
 TEST_CASE("plots-bench: the paper's figure is shown beside ours and budgets are reported honestly") {
   // One episode cannot learn a 60-step chain: every run is censored, shown
   // as a lower bound with '+'.

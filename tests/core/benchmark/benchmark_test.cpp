@@ -167,3 +167,33 @@ TEST_CASE("A stop request leaves unstarted jobs unrun and returns the finished o
   }
   CHECK(summarize(records)[0].runs == 0);
 }
+
+TEST_CASE("The headline compares the best plan-search and the best policy-gradient agent per environment") {
+  const Registry& registry = Registry::builtin();
+  auto pair = [](const std::string& environment, const std::string& agent, double mean, bool censored) {
+    PairSummary summary;
+    summary.environment = environment;
+    summary.agent = agent;
+    summary.runs = 10;
+    summary.learned = censored ? 5 : 10;
+    summary.censored = censored;
+    summary.episodes_mean = mean;
+    return summary;
+  };
+  PairSummary not_run = pair("gem", "sketch", 1, false);
+  not_run.not_applicable = "no sketch";
+  const std::vector<PairSummary> summaries = {
+      pair("island", "sketch", 90, false),     pair("island", "bps", 140, false),
+      pair("island", "rmax", 60, false),       // model-based: in neither family
+      pair("island", "gail", 18000, false),    pair("island", "pg(learning_rate=0.003)", 27000, true),
+      pair("gem", "bps", 44, false),           pair("gem", "pg", 30000, true),
+      not_run,                                 pair("cpr", "sketch", 300, false),  // no policy-gradient agent
+  };
+  const std::string lines = headline_lines(registry, summaries);
+  CHECK(lines ==
+        "headline island: best plan-search agent sketch 90.0 episodes, best policy-gradient baseline gail 18000.0: "
+        "200x fewer episodes\n"
+        "headline gem: best plan-search agent bps 44.0 episodes, best policy-gradient baseline pg 30000.0+: at least "
+        "682x fewer episodes\n");
+  CHECK(headline_lines(registry, {pair("island", "sketch", 90, false)}).empty());
+}

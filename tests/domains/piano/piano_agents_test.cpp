@@ -32,6 +32,7 @@ TEST_CASE("Piano: every plan-search agent learns the demo within its budget and 
   const Demonstration demo = Registry::builtin().default_demo("piano");
   for (const std::string& agent : Registry::builtin().agent_names()) {
     if (tabular_refinement(agent)) continue;  // the next test
+    if (Registry::builtin().agent(agent).family == AgentFamily::policy_gradient) continue;  // tests/core/baselines
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       INFO("agent " << agent << ", seed " << seed);
       const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
