@@ -1,6 +1,7 @@
 // plots-run: learn one registered environment's demonstration with one agent
 // and report the result; or list the registry (--list), check an
 // environment's contract (--check), or replay a saved plan (--replay).
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -97,7 +98,14 @@ void print_summary(const LearnResult& result) {
   print_report_lines(result);
   const char* label = result.learned() ? "plan" : "longest matched prefix";
   std::printf("%s (%zu actions):\n ", label, result.plan.size());
-  for (const auto& name : result.plan_names) std::printf(" %s", name.c_str());
+  // A long procedure's plan (10^5 actions) would flood the terminal; the
+  // whole plan is in --json and --save-plan.
+  constexpr std::size_t kMostActionsPrinted = 500;
+  const std::size_t printed = std::min(result.plan_names.size(), kMostActionsPrinted);
+  for (std::size_t i = 0; i < printed; ++i) std::printf(" %s", result.plan_names[i].c_str());
+  if (printed < result.plan_names.size()) {
+    std::printf(" ... and %zu more (--save-plan FILE or --json prints them all)", result.plan_names.size() - printed);
+  }
   std::printf("\n");
 }
 

@@ -29,6 +29,15 @@ TEST_CASE("plots-run learns a registered demo and prints a summary") {
                                 Contains("result       learned") && Contains("episodes") && Contains("plan (60 actions)"));
 }
 
+TEST_CASE("plots-run prints at most 500 actions of a long plan and says how many more there are") {
+  const auto result = run_command(kRun + " --env 'chain(horizon=2000,actions=2)' --agent bps --seed 1");
+  CHECK(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("plan (2000 actions)") &&
+                                Contains("... and 1500 more (--save-plan FILE or --json prints them all)"));
+  const auto short_plan = run_command(kRun + " --env chain --agent bps --seed 1");
+  CHECK_THAT(short_plan.output, !Contains("more (--save-plan"));
+}
+
 TEST_CASE("plots-run --json prints the LearnResult") {
   const auto result = run_command(kRun + " --env chain --agent bps --json");
   CHECK(result.exit_code == 0);
