@@ -302,12 +302,29 @@ auto run_without_gil(RunnerOptions& options, StopToken* user_stop, const nb::obj
       stop->request_stop();
     }
   };
-  auto result = [&] {
-    nb::gil_scoped_release release;
-    return learn(options);
-  }();
-  if (raised) throw std::move(*raised);
-  return result;
+  take_raised_python_error();  // nothing from an earlier call may be mistaken for this one's
+  try {
+    auto result = [&] {
+      nb::gil_scoped_release release;
+      return learn(options);
+    }();
+    if (raised) throw std::move(*raised);
+    return result;
+  } catch (const EnvironmentContractError& error) {
+    // A Python environment raised: the caller gets their own exception, the
+    // runner's context (episode, step, actions) as a note on it.
+    std::optional<nb::python_error> own = take_raised_python_error();
+    if (!own) throw;
+    nb::handle exception = own->value();
+    // The runner's message ends with the exception's own text (here the
+    // whole traceback): the note keeps the context before it.
+    std::string context = error.what();
+    if (const auto threw = context.find(" threw: "); threw != std::string::npos) {
+      context = context.substr(0, threw) + " raised this exception";
+    }
+    if (nb::hasattr(exception, "add_note")) exception.attr("add_note")("plots: " + context);
+    throw *own;
+  }
 }
 
 RunnerOptions runner_options(std::uint64_t seed, std::uint64_t max_episodes, bool record_curve) {

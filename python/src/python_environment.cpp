@@ -27,7 +27,30 @@ long long integer_attribute(const nb::handle& object, const char* name, const st
   return nb::cast<long long>(value);
 }
 
+// What take_raised_python_error() hands over: a copy of the exception a
+// Python call raised, kept while the original travels through the runner.
+thread_local std::optional<nb::python_error> raised_python_error;
+
+// Calls `call` (which calls into Python), keeping a copy of the exception
+// it raises before letting it go on.
+template <class Call>
+auto keeping_python_error(Call call) {
+  try {
+    return call();
+  } catch (nb::python_error& error) {
+    raised_python_error.emplace(error);
+    throw;
+  }
+}
+
 }  // namespace
+
+std::optional<nb::python_error> take_raised_python_error() {
+  if (!raised_python_error) return std::nullopt;
+  std::optional<nb::python_error> raised(std::move(*raised_python_error));
+  raised_python_error.reset();
+  return raised;
+}
 
 Observation observation_from_python(const nb::handle& sequence, std::size_t expected_size, const std::string& what) {
   if (!PySequence_Check(sequence.ptr()) || PyUnicode_Check(sequence.ptr()) || PyBytes_Check(sequence.ptr())) {
@@ -143,16 +166,20 @@ std::string PythonEnvironment::action_name(Action action) const {
 Observation PythonEnvironment::reset() {
   nb::gil_scoped_acquire gil;
   steps_since_reset_ = 0;
-  return observation_from_python(instance_.attr("reset")(), observation_size(),
-                                 "python environment " + source_->label() + ": reset()");
+  return keeping_python_error([&] {
+    return observation_from_python(instance_.attr("reset")(), observation_size(),
+                                   "python environment " + source_->label() + ": reset()");
+  });
 }
 
 Observation PythonEnvironment::apply(Action action) {
   nb::gil_scoped_acquire gil;
   const std::size_t step = steps_since_reset_++;
-  return observation_from_python(instance_.attr("step")(action), observation_size(),
-                                 "python environment " + source_->label() + ": step(" + std::to_string(action) +
-                                     ") at step " + std::to_string(step) + " after reset()");
+  return keeping_python_error([&] {
+    return observation_from_python(instance_.attr("step")(action), observation_size(),
+                                   "python environment " + source_->label() + ": step(" + std::to_string(action) +
+                                       ") at step " + std::to_string(step) + " after reset()");
+  });
 }
 
 std::string PythonEnvironment::render() const {

@@ -8,8 +8,10 @@
 // is known: a non-integer element, a value outside int32, or an observation
 // whose length is not observation_size is an EnvironmentContractError
 // naming the method, the step and the position. An exception the Python
-// code raises travels through the runner as nanobind::python_error and
-// reaches the caller as itself.
+// code raises is kept (take_raised_python_error) while the runner reports
+// it as an environment failure with its episode, step and actions; the
+// binding then raises the Python exception itself, that context added as a
+// note, so the caller sees their own ZeroDivisionError, not a ContractError.
 #pragma once
 
 #include <nanobind/nanobind.h>
@@ -21,6 +23,10 @@
 #include "plots/environment.h"
 
 namespace plots::python {
+
+// The exception the last Python environment call on this thread raised, if
+// any, handed over (and forgotten) once. Needs the GIL.
+std::optional<nanobind::python_error> take_raised_python_error();
 
 // How a Python environment is made. A class (or any callable that is not an
 // environment itself) is called for each fresh instance, as the runner's

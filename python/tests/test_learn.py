@@ -196,8 +196,11 @@ def test_an_exception_in_python_code_reaches_the_caller_as_itself():
         def step(self, action):
             raise ZeroDivisionError("the simulator divided by zero")
 
-    with pytest.raises(ZeroDivisionError, match="divided by zero"):
+    with pytest.raises(ZeroDivisionError, match="divided by zero") as raised:
         plots.learn(Broken, agent="bps", demo=corridor_demo(), check=False)
+    # The runner's context travels as a note: where in learning it happened.
+    notes = getattr(raised.value, "__notes__", [])
+    assert any("episode 1, step 0" in note and "step() raised this exception" in note for note in notes), notes
 
 
 def test_bad_input_raises_input_error_which_is_a_value_error():
@@ -246,7 +249,9 @@ def test_learning_releases_the_gil_so_another_thread_can_stop_it():
             running.set()
 
     def run():
-        results.append(plots.learn("chain(horizon=20000,actions=5)", agent="bps", seed=1,
+        # rmax: its CPU grows as H^2 (about 20 s at this H), where bps,
+        # linear since snapshots, would learn before the stop arrives.
+        results.append(plots.learn("chain(horizon=50000,actions=5)", agent="rmax", seed=1,
                                    max_episodes=10**12, stop=stop, progress=on_progress))
 
     thread = threading.Thread(target=run)
