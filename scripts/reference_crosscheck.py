@@ -260,11 +260,13 @@ def summary(rows):
     for implementation in sorted({r["implementation"] for r in rows}, key=lambda i: (i not in OURS, i)):
         own = [r for r in rows if r["implementation"] == implementation]
         learned = [r["episodes"] for r in own if r["episodes"] is not None]
-        # A capped run counts as the cap (a lower bound), as docs/baselines.md's tables do.
-        counted = [r["episodes"] if r["episodes"] is not None else r["cap"] for r in own]
+        # A capped run counts as the training episodes it ran without learning
+        # (a lower bound): the cap, or fewer if its CPU time ran out, or a few
+        # more where a reference's rollout batch ran past the cap.
+        counted = [r["episodes"] if r["episodes"] is not None else r["training_episodes"] for r in own]
         deterministic = [r.get("deterministic_episodes") for r in own]
         det = ("-" if implementation in OURS else
-               f"{statistics.median([d if d is not None else r['cap'] for d, r in zip(deterministic, own)]):.0f}"
+               f"{statistics.median([d if d is not None else r['training_episodes'] for d, r in zip(deterministic, own)]):.0f}"
                + ("+" if None in deterministic else ""))
         plus = "+" if len(learned) < len(own) else ""
         print(f"{implementation:<16} {statistics.median(counted):>7.0f}{plus:1} {min(counted):>7} {max(counted):>7}"
