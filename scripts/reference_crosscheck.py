@@ -4,12 +4,15 @@ and `gail` against Stable-Baselines3's PPO, sb3-contrib's TRPO and
 `imitation`'s GAIL, on the same environment and seeds.
 
     reference_crosscheck.py [--env SPEC] [--seeds N] [--first-seed S]
-                            [--cap EPISODES] [--implementations LIST]
-                            [--plots-run PATH] [--jsonl FILE]
+                            [--cap EPISODES] [--max-cpu-seconds S]
+                            [--implementations LIST] [--plots-run PATH]
+                            [--jsonl FILE]
+    reference_crosscheck.py [--env SPEC] --summarise FILE...
 
 Every run prints one JSON line (and appends it to --jsonl); the end prints a
 table per implementation: median, min and max episodes over the seeds, the
-capped runs, and CPU time.
+capped runs (counted as the episodes they ran, a lower bound), and CPU
+time; --summarise prints that table of recorded runs of SPEC.
 
 The environment is the plots Python package's Gymnasium environment of SPEC
 (default the 20-step, 5-action chain `chain(horizon=20,actions=5)`): reward 1
@@ -49,8 +52,9 @@ The implementations:
   GAIL example (PPO batch_size=64, ent_coef=0, learning_rate=4e-4,
   gamma=0.95, n_epochs=5; demo_batch_size=1024, gen_replay_buffer_capacity=512,
   n_disc_updates_per_round=8). The demonstration is the environment's
-  (the one plots' runs use); the trajectory's actions are placeholders
-  (zeros) that nothing reads: the reward net sees no actions.
+  (the one plots' runs use); the trajectory's actions, which imitation's
+  data format requires, are placeholders (zeros) the reward net does not
+  use (use_action=False): it sees no actions.
 
 torch runs on one thread (our learner is single-threaded too). The stack, in
 a venv of its own over the distribution's CPU-only torch (docs/baselines.md):
