@@ -59,12 +59,12 @@ The implementations:
 torch runs on one thread (our learner is single-threaded too). The stack, in
 a venv of its own over the distribution's CPU-only torch (docs/baselines.md):
 
-    /usr/bin/python3 -m venv --system-site-packages /work/venv-ref
-    /work/venv-ref/bin/pip install --no-deps stable-baselines3==2.2.1 \\
+    /usr/bin/python3 -m venv --system-site-packages .venv-ref
+    .venv-ref/bin/pip install --no-deps stable-baselines3==2.2.1 \\
         gymnasium==0.29.1 cloudpickle farama-notifications \\
         sb3-contrib==2.2.1 imitation==1.0.1 tqdm==4.66.1 tensorboard==2.15.1 \\
         tensorboard-data-server==0.7.2 protobuf==4.25.3 absl-py==2.1.0
-    /work/venv-ref/bin/pip install --no-deps <the plots wheel, cp311>
+    .venv-ref/bin/pip install --no-deps <the plots wheel, cp311>
 
 (tensorboard, protobuf and absl because imitation imports
 torch.utils.tensorboard; nothing is logged there.)

@@ -12,8 +12,8 @@ This is the reference side of docs/baselines.md's "Speed" (a benchmark, not a
 test). It needs SB3 2.2.1 and Gymnasium 0.29 over the distribution's CPU-only
 torch, in a venv of their own (PyPI's torch pulls CUDA wheels):
 
-    /usr/bin/python3 -m venv --system-site-packages /work/venv-ref
-    /work/venv-ref/bin/pip install --no-deps stable-baselines3==2.2.1 \
+    /usr/bin/python3 -m venv --system-site-packages .venv-ref
+    .venv-ref/bin/pip install --no-deps stable-baselines3==2.2.1 \
         gymnasium==0.29.1 cloudpickle farama-notifications
 
 --no-deps because the distribution's torch reports its version as
