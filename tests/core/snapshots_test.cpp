@@ -14,25 +14,9 @@ using namespace plots;
 
 namespace {
 
-// Forwards everything to `inner` but never asks the runner to repeat steps:
-// every step of every episode is proposed and observed, as before
-// Agent::repeated_steps existed. The reference the shortcut must equal.
-class EveryStepAgent final : public Agent {
- public:
-  explicit EveryStepAgent(std::unique_ptr<Agent> inner) : inner_(std::move(inner)) {}
-  void start(const Task& task) override { inner_->start(task); }
-  bool begin_episode() override { return inner_->begin_episode(); }
-  Action propose(std::size_t step, const Observation& observation, Rng& rng) override {
-    return inner_->propose(step, observation, rng);
-  }
-  void observe(std::size_t step, Action action, const Observation& next, bool matched) override {
-    inner_->observe(step, action, next, matched);
-  }
-  AgentStats stats() const override { return inner_->stats(); }
-
- private:
-  std::unique_ptr<Agent> inner_;
-};
+// Every step of every episode is proposed and observed, as before
+// Agent::repeated_steps existed: the reference the shortcut must equal.
+using EveryStepAgent = plots::testing::ForwardingAgent;
 
 LearnResult learn(const EnvironmentFactory& make, const Demonstration& demo, std::unique_ptr<Agent> agent,
                   std::uint64_t seed, std::uint64_t budget, bool snapshots) {

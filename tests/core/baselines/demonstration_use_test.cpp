@@ -16,25 +16,14 @@ namespace {
 
 // Forwards everything to `inner`, but starts it without the demonstrated
 // observations.
-class WithoutDemonstration final : public Agent {
+class WithoutDemonstration final : public plots::testing::ForwardingAgent {
  public:
-  explicit WithoutDemonstration(std::unique_ptr<Agent> inner) : inner_(std::move(inner)) {}
+  using ForwardingAgent::ForwardingAgent;
   void start(const Task& task) override {
     Task stripped = task;
     stripped.demonstration.clear();
-    inner_->start(stripped);
+    inner().start(stripped);
   }
-  bool begin_episode() override { return inner_->begin_episode(); }
-  Action propose(std::size_t step, const Observation& observation, Rng& rng) override {
-    return inner_->propose(step, observation, rng);
-  }
-  void observe(std::size_t step, Action action, const Observation& next, bool matched) override {
-    inner_->observe(step, action, next, matched);
-  }
-  AgentStats stats() const override { return inner_->stats(); }
-
- private:
-  std::unique_ptr<Agent> inner_;
 };
 
 }  // namespace
