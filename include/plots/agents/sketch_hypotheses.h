@@ -30,7 +30,12 @@ enum class SuggestionKind {
   from_assignment,  // the current step lies inside a subtask it has assigned
   optimistic,       // it assumes the next known subtask (an assigned one, or the
                     // second instance of the first repeating unassigned one)
-                    // starts as soon as possible and is as long as possible
+                    // starts as soon as possible and is as long as possible,
+                    // where that alignment can still cover the whole demo with
+                    // one length per label (exact cover)
+  inexact,          // the same guess where no lengths let it cover the demo:
+                    // it rests on the plan repeating itself, not on the sketch
+                    // (only while exact cover is on, see docs/agents.md)
 };
 
 // A snapshot of one live hypothesis, for inspection and tests.
@@ -140,8 +145,9 @@ class PlotsSketch final : public ExplorationStrategy {
   void on_extend(const std::vector<Action>& plan) override;
   void on_backtrack(const std::vector<Action>& plan) override;
   // hypotheses_created, _frozen, _unfrozen, _dropped, _merged, _peak_live;
-  // suggestions_from_assignment and suggestions_optimistic (actions tried
-  // on each kind of suggestion) with their _matched counts.
+  // suggestions_from_assignment, suggestions_optimistic and
+  // suggestions_inexact (actions tried on each kind of suggestion) with
+  // their _matched counts.
   void add_stats(AgentStats& stats) const override;
 
   // The tracker of the current task; requires start() to have been called.
@@ -153,8 +159,8 @@ class PlotsSketch final : public ExplorationStrategy {
   // The suggestion last made, to tell whether the plan then grew by it.
   std::optional<SketchSuggestion> last_suggestion_;
   std::size_t last_suggestion_step_ = 0;
-  long long tried_[2] = {0, 0};    // by kind: from_assignment, optimistic
-  long long matched_[2] = {0, 0};
+  long long tried_[3] = {0, 0, 0};  // by kind: from_assignment, optimistic, inexact
+  long long matched_[3] = {0, 0, 0};
 };
 
 }  // namespace plots

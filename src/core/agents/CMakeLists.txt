@@ -7,6 +7,7 @@ plots_add_registrar(register_bps_agent)
 target_sources(plots PRIVATE
   plan_repeats.cpp
   sketch_alignment.cpp
+  sketch_lengths.cpp
   sketch_evidence.cpp
   sketch_hypotheses.cpp
   plots_sketch.cpp

@@ -13,6 +13,18 @@ namespace plots {
 
 PlotsSketch::PlotsSketch(std::size_t active_hypotheses) : active_hypotheses_(active_hypotheses) {}
 
+namespace {
+std::size_t kind_index(SuggestionKind kind) {
+  switch (kind) {
+    case SuggestionKind::from_assignment: return 0;
+    case SuggestionKind::optimistic: return 1;
+    case SuggestionKind::inexact: return 2;
+    case SuggestionKind::none: break;
+  }
+  return 1;
+}
+}  // namespace
+
 void PlotsSketch::start(const Task& task) {
   if (!task.structure.sketch || task.structure.sketch->empty()) {
     throw InputError("agent 'sketch' (PLOTS-Sketch) needs the demonstration's sketch, but " + task.demo_source +
@@ -29,13 +41,13 @@ std::optional<Action> PlotsSketch::suggest(const std::vector<Action>& plan, cons
   last_suggestion_ = tracker_->best_suggestion(failed);
   last_suggestion_step_ = plan.size();
   if (!last_suggestion_) return std::nullopt;
-  ++tried_[last_suggestion_->kind == SuggestionKind::from_assignment ? 0 : 1];
+  ++tried_[kind_index(last_suggestion_->kind)];
   return last_suggestion_->action;
 }
 
 void PlotsSketch::on_extend(const std::vector<Action>& plan) {
   if (last_suggestion_ && last_suggestion_step_ + 1 == plan.size() && last_suggestion_->action == plan.back()) {
-    ++matched_[last_suggestion_->kind == SuggestionKind::from_assignment ? 0 : 1];
+    ++matched_[kind_index(last_suggestion_->kind)];
   }
   last_suggestion_.reset();
   tracker_->extend(plan.back());
@@ -60,6 +72,8 @@ void PlotsSketch::add_stats(AgentStats& stats) const {
   stats["suggestions_from_assignment_matched"] = matched_[0];
   stats["suggestions_optimistic"] = tried_[1];
   stats["suggestions_optimistic_matched"] = matched_[1];
+  stats["suggestions_inexact"] = tried_[2];
+  stats["suggestions_inexact_matched"] = matched_[2];
 }
 
 const SketchHypothesisTracker& PlotsSketch::tracker() const {

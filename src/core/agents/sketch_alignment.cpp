@@ -44,6 +44,9 @@ namespace {
 // Stretches of elements up to this long are summed or searched directly;
 // longer ones through the label occurrence lists.
 constexpr std::uint32_t kDirectElements = 16;
+// Exact cover searches for lengths only when the rest of the sketch has at
+// most this many elements (see covers_exactly).
+constexpr std::uint32_t kExactSearchElements = 64;
 }  // namespace
 
 AlignmentFitter::AlignmentFitter(const SketchLabels& sketch, const PlanRepeatIndex& plan,
@@ -362,6 +365,52 @@ void AlignmentFitter::advance(const std::vector<Span>& assignment, std::uint32_t
   }
   walk.computed_at = static_cast<std::uint32_t>(n);
   walk.stamp = n > 0 ? position_stamp_[n - 1] : 0;
+}
+
+bool AlignmentFitter::covers_exactly(const std::vector<Span>& assignment, const std::vector<Gap>& gaps,
+                                     std::initializer_list<Gap> stretches, std::uint32_t element, std::size_t start,
+                                     LengthAtLeast bound) const {
+  if (!exact_cover_) return true;
+  if (start > horizon_) return false;
+  // One unknown per unassigned label that occurs in some stretch.
+  LengthSystem& system = lengths_.system;
+  std::vector<std::uint32_t>& unknown_of = lengths_.unknown_of;
+  std::vector<std::int64_t>& count = lengths_.count;
+  system.clear();
+  unknown_of.assign(assignment.size(), kNone);
+  count.assign(assignment.size(), 0);
+  auto add = [&](std::uint32_t first, std::uint32_t end, std::size_t width) {
+    system.add_equation(static_cast<std::int64_t>(width) - static_cast<std::int64_t>(assigned_length(assignment, first, end)));
+    if (end - first <= kDirectElements) {
+      for (std::uint32_t i = first; i < end; ++i) {
+        if (!span_of(assignment, i).assigned()) ++count[sketch_.of_element[i]];
+      }
+    } else {
+      for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+        if (!assignment[label].assigned()) count[label] = static_cast<std::int64_t>(sketch_.count(label, first, end));
+      }
+    }
+    for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+      if (count[label] == 0) continue;
+      if (unknown_of[label] == kNone) {
+        unknown_of[label] = system.add_unknown(label == bound.label ? static_cast<std::int64_t>(bound.length) : 1);
+      }
+      system.add_term(unknown_of[label], count[label]);
+      count[label] = 0;
+    }
+  };
+  add(element, sketch_.length(), horizon_ - start);
+  for (const Gap& gap : gaps) add(gap.first, gap.end, gap.stop - gap.start);
+  for (const Gap& stretch : stretches) {
+    if (stretch.stop < stretch.start) return false;
+    add(stretch.first, stretch.end, stretch.stop - stretch.start);
+  }
+  // Near the sketch's end few elements share the remaining actions and the
+  // lengths pin alignments down; far from it almost every total is
+  // reachable, a search would mostly run out of budget (H = 10^5: five times
+  // the tracker's time), so there only the signs and gcds are checked.
+  const std::size_t budget = sketch_.length() - std::min(element, sketch_.length()) <= kExactSearchElements ? 4096 : 0;
+  return system.solve(budget) != LengthAnswer::unsolvable;
 }
 
 }  // namespace plots::detail

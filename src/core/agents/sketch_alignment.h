@@ -9,11 +9,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "plots/agents/plan_repeats.h"
+#include "sketch_lengths.h"
 
 namespace plots::detail {
 
@@ -38,6 +40,13 @@ struct Gap {
   std::uint32_t end = 0;
   std::uint32_t start = 0;
   std::uint32_t stop = 0;
+};
+
+// A candidate alignment's claim that one label's instances are at least
+// `length` long (label kNone: no claim).
+struct LengthAtLeast {
+  std::uint32_t label = kNone;
+  std::size_t length = 0;
 };
 
 // How a run of sketch elements can cover a stretch of the plan.
@@ -148,6 +157,23 @@ class AlignmentFitter {
   bool fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start, std::size_t n,
                     HorizonWalk& walk) const;
 
+  // Exact cover (docs/agents.md, "Exact cover"): whether one length per
+  // unassigned label, the same for all its instances, lets elements
+  // [element, L) cover plan positions [start, H) exactly and every gap in
+  // `gaps` and `stretches` (each: elements [first, end) exactly covering
+  // plan positions [start, stop)) be covered exactly, with `bound` held.
+  // Lengths only: where assigned elements fall is the other checks' job.
+  // Always true while exact cover is off; a system too hard to settle
+  // within the solver's budget counts as coverable.
+  bool covers_exactly(const std::vector<Span>& assignment, const std::vector<Gap>& gaps,
+                      std::initializer_list<Gap> stretches, std::uint32_t element, std::size_t start,
+                      LengthAtLeast bound = {}) const;
+  // Exact cover is on unless the sketch cannot cover the demonstration with
+  // one length per label at all (a loose sketch: then no hypothesis could
+  // pass, and the tracker keeps to the horizon check alone).
+  void set_exact_cover(bool on) { exact_cover_ = on; }
+  bool exact_cover() const { return exact_cover_; }
+
  private:
   const Span& span_of(const std::vector<Span>& assignment, std::uint32_t element) const {
     return assignment[sketch_.of_element[element]];
@@ -171,6 +197,15 @@ class AlignmentFitter {
   const PlanRepeatIndex& plan_;
   const std::vector<std::uint64_t>& position_stamp_;
   std::size_t horizon_;
+  bool exact_cover_ = true;
+  // covers_exactly's working storage, kept to avoid allocating per call (a
+  // fitter belongs to one tracker, used by one thread).
+  struct LengthScratch {
+    LengthSystem system;
+    std::vector<std::uint32_t> unknown_of;  // by label
+    std::vector<std::int64_t> count;        // by label
+  };
+  mutable LengthScratch lengths_;
 };
 
 }  // namespace plots::detail

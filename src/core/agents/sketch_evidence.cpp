@@ -4,13 +4,16 @@
 
 namespace plots::detail {
 
+namespace {
+// Elements [first, end) exactly covering plan positions [start, stop).
+Gap stretch(std::uint32_t first, std::uint32_t end, std::size_t start, std::size_t stop) {
+  return Gap{first, end, static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(stop)};
+}
+}  // namespace
+
 SketchEvidence::SketchEvidence(const SketchLabels& sketch, const PlanRepeatIndex& plan, const AlignmentFitter& fitter)
     : sketch_(sketch), plan_(plan), fitter_(fitter) {}
 
-// The main subtask of a hypothesis anchored at element j: the first element
-// at or after j whose label is unassigned and recurs later in the sketch.
-// Its earlier instances, if any, lie in gaps, against which an assignment is
-// checked.
 // The main subtask of a hypothesis anchored at element j: the first element
 // at or after j whose label is unassigned and recurs later in the sketch.
 // Its earlier instances, if any, lie in gaps, against which an assignment is
@@ -277,7 +280,8 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
 // The current element j repeats a label seen in a gap: assume this instance
 // is the earlier one again, and as long as possible (it starts as early as
 // the gap allows if only its end is fixed; later starts come next).
-bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const {
+bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take,
+                                        bool exact) const {
   const std::uint32_t j = record.element;
   const std::size_t s = record.start;
   const std::uint32_t e = sketch_.previous_occurrence[j];
@@ -287,6 +291,9 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
   if (!(earlier.start_fixed || earlier.end_fixed)) return false;
   const std::size_t done = n - s;
   if (s + done + 1 + fitter_.min_length(record.assignment, j + 1, sketch_.length()) > fitter_.horizon()) return false;
+  if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, j, s, {sketch_.of_element[j], done + 1})) {
+    return false;
+  }
   // Starts q of an earlier instance that repeats what this one has done so
   // far and goes on past it, earliest first.
   for (std::size_t q = earlier.earliest_start; q + done + 1 <= earlier.latest_stop;) {
@@ -309,11 +316,11 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
 // can stretch), the target must end exactly that far before the horizon.
 // Without this the last repeating subtask (Island's get_gold, get_gold) is
 // guessed to start at every step from the moment it could first fit.
-bool SketchEvidence::optimistic_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const {
+bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, const Take& take, bool exact) const {
   const std::uint32_t j = record.element;
   const std::size_t s = record.start;
   const std::size_t horizon = fitter_.horizon();
-  if (gap_repeat_guesses(record, n, take)) return true;
+  if (gap_repeat_guesses(record, n, take, exact)) return true;
   const std::uint32_t assigned = first_assigned_after(record, j);
   const std::uint32_t f = main_subtask(record, j);
   const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
@@ -336,7 +343,12 @@ bool SketchEvidence::optimistic_guesses(const HypothesisRecord& record, std::siz
     for (std::size_t m = m_max + 1; m-- > 0;) {
       const std::size_t end = n - m + span.length;
       if (end > end_limit || (!rest_stretches && end != end_limit)) continue;
-      if ((m == 0 || plan_.same(span.start, n - m, m)) && take(plan_[span.start + m])) return true;
+      if (!(m == 0 || plan_.same(span.start, n - m, m))) continue;
+      if (exact &&
+          !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, assigned, s, n - m)}, assigned, n - m)) {
+        continue;
+      }
+      if (take(plan_[span.start + m])) return true;
     }
     return false;
   }
@@ -362,12 +374,23 @@ bool SketchEvidence::optimistic_guesses(const HypothesisRecord& record, std::siz
       q_high = r - gap - horizon_length;  // l is exactly horizon_length
     }
     if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
+    // Exact cover's tail alone, the same for every q: a necessary condition
+    // that spares the full check on most r.
+    const LengthAtLeast longer_than_done{sketch_.of_element[f], m + 1};
+    if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, g, r, longer_than_done)) continue;
     // The q whose m actions are the ones the plan ends with, first first.
     for (std::size_t q = q_low; q <= q_high; ++q) {
       if (m > 0) {
         const std::size_t x = plan_.next_suffix_occurrence(m, q + m, q_high + m + 1);
         if (x == PlanRepeatIndex::npos) break;
         q = x - m;
+      }
+      // Exact cover: elements j..f-1 fill [s, q), f's first instance and
+      // the elements after it fill [q, r), the rest fills [r, H), and f's
+      // instances are longer than m.
+      if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, f, s, q), stretch(f, g, q, r)},
+                                           g, r, longer_than_done)) {
+        continue;
       }
       if (take(plan_[q + m])) return true;
     }
@@ -376,15 +399,18 @@ bool SketchEvidence::optimistic_guesses(const HypothesisRecord& record, std::siz
 }
 
 std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record, std::size_t n,
-                                                  const std::vector<bool>& failed) const {
-  if (record.kind != SuggestionKind::optimistic) return std::nullopt;
+                                                  const std::vector<bool>& failed, bool exact) const {
+  // An inexact record has no exact guess here (evaluate tried those first);
+  // without exact cover every guess counts as exact.
+  if (record.kind == SuggestionKind::inexact ? exact : record.kind != SuggestionKind::optimistic) return std::nullopt;
+  if (!exact && !fitter_.exact_cover()) return std::nullopt;
   std::optional<Action> found;
-  optimistic_guesses(record, n, [&](Action action) {
+  guesses(record, n, [&](Action action) {
     const auto a = static_cast<std::size_t>(action);
     if (a < failed.size() && failed[a]) return false;
     found = action;
     return true;
-  });
+  }, exact && fitter_.exact_cover());
   return found;
 }
 
@@ -408,11 +434,18 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     record.kind = SuggestionKind::from_assignment;
     return;
   }
-  optimistic_guesses(record, n, [&](Action action) {
-    record.suggestion = action;
-    record.kind = SuggestionKind::optimistic;
-    return true;
-  });
+  // Exact guesses first; without exact cover (a loose sketch) every guess
+  // counts as exact, as none could be.
+  const bool exact_cover = fitter_.exact_cover();
+  for (const bool exact : {true, false}) {
+    if (exact && !exact_cover) continue;
+    const bool taken = guesses(record, n, [&](Action action) {
+      record.suggestion = action;
+      record.kind = exact || !exact_cover ? SuggestionKind::optimistic : SuggestionKind::inexact;
+      return true;
+    }, exact);
+    if (taken) return;
+  }
 }
 
 }  // namespace plots::detail

@@ -51,7 +51,9 @@ class SketchEvidence {
   // its next most optimistic guess whose action is not marked in `failed`
   // (the guesses come in the order the suggestion was chosen from), or
   // nullopt. Requires evaluate() at plan length n.
-  std::optional<Action> alternative(const HypothesisRecord& record, std::size_t n, const std::vector<bool>& failed) const;
+  // With `exact`, only exact guesses (see SuggestionKind); otherwise any.
+  std::optional<Action> alternative(const HypothesisRecord& record, std::size_t n, const std::vector<bool>& failed,
+                                    bool exact) const;
 
  private:
   const Span& span_of(const HypothesisRecord& record, std::uint32_t element) const {
@@ -69,8 +71,11 @@ class SketchEvidence {
   // Optimistic guesses for step n, most optimistic first, offered to
   // `take` until it accepts one; whether one was accepted.
   using Take = std::function<bool(Action)>;
-  bool gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const;
-  bool optimistic_guesses(const HypothesisRecord& record, std::size_t n, const Take& take) const;
+  // The guesses of one kind: with `exact`, only those whose alignment
+  // covers the demonstration exactly (AlignmentFitter::covers_exactly),
+  // otherwise every one.
+  bool guesses(const HypothesisRecord& record, std::size_t n, const Take& take, bool exact) const;
+  bool gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take, bool exact) const;
 
   const SketchLabels& sketch_;
   const PlanRepeatIndex& plan_;

@@ -52,6 +52,7 @@ int kind_rank(SuggestionKind kind) {
   switch (kind) {
     case SuggestionKind::from_assignment: return 0;
     case SuggestionKind::optimistic: return 1;
+    case SuggestionKind::inexact: return 1;  // ranked as optimistic: see docs/agents.md, "Exact cover"
     case SuggestionKind::none: return 2;
   }
   return 2;
@@ -236,6 +237,9 @@ SketchHypothesisTracker::SketchHypothesisTracker(std::vector<std::string> sketch
   st.records.push_back(std::move(root));
   st.live = 1;
   st.stats.created = 1;
+  // A sketch that no lengths can make cover the demonstration is loose (its
+  // instances of a label differ): exact cover would refuse every hypothesis.
+  st.fitter.set_exact_cover(st.fitter.covers_exactly(st.records[0].assignment, {}, {}, 0, 0));
   if (st.fits_horizon(st.records[0], 0)) {
     log.active.push_back(0);
   } else {
@@ -356,18 +360,25 @@ const std::vector<Action>& SketchHypothesisTracker::plan() const { return state_
 
 std::optional<SketchSuggestion> SketchHypothesisTracker::best_suggestion(const std::vector<bool>& failed) const {
   const State& st = *state_;
-  for (std::uint32_t index : st.active) {  // already in rank order
-    const HypothesisRecord& record = st.evaluate(index);
-    if (!record.suggestion) continue;
-    const auto action = static_cast<std::size_t>(*record.suggestion);
-    if (action < failed.size() && failed[action]) continue;
-    return SketchSuggestion{*record.suggestion, record.kind, index};
-  }
-  // Every hypothesis's suggestion has failed here: the optimistic ones'
-  // next guesses, in the same order, before guessing uniformly.
-  for (std::uint32_t index : st.active) {
-    const std::optional<Action> action = st.evidence.alternative(st.evaluate(index), st.plan.size(), failed);
-    if (action) return SketchSuggestion{*action, SuggestionKind::optimistic, index};
+  auto open = [&](Action action) {
+    const auto a = static_cast<std::size_t>(action);
+    return a >= failed.size() || !failed[a];
+  };
+  // Suggestions resting on the sketch (from an assignment, or exact) come
+  // before inexact ones, whatever their hypotheses' rank; within each, the
+  // hypotheses' suggestions in rank order, then the optimistic ones' next
+  // guesses in the same order, before guessing uniformly.
+  for (const bool exact : {true, false}) {
+    for (std::uint32_t index : st.active) {  // already in rank order
+      const HypothesisRecord& record = st.evaluate(index);
+      if (!record.suggestion || (record.kind == SuggestionKind::inexact) == exact || !open(*record.suggestion)) continue;
+      return SketchSuggestion{*record.suggestion, record.kind, index};
+    }
+    for (std::uint32_t index : st.active) {
+      if (const std::optional<Action> action = st.evidence.alternative(st.evaluate(index), st.plan.size(), failed, exact)) {
+        return SketchSuggestion{*action, exact ? SuggestionKind::optimistic : SuggestionKind::inexact, index};
+      }
+    }
   }
   return std::nullopt;
 }

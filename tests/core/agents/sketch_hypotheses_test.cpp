@@ -136,6 +136,48 @@ TEST_CASE("The empty hypothesis expects its main subtask to repeat where the hor
   CHECK_FALSE(find(twelve.hypotheses(), {})->suggestion.has_value());
 }
 
+TEST_CASE("Exact cover: a guess whose alignment can cover the whole demo comes before one that cannot") {
+  // Sketch (u a b a b) over 8 actions, plan (h h e f g): a's second
+  // instance could start now with a's first at q = 1 (u = h), the earliest,
+  // which the horizon check alone allows: a = h e f or shorter, b = g...
+  // But one length per label must give u + 2 (a + b) = 8 with a + b = 5 - q,
+  // so only q = 2 (u = h h, a + b = 3) covers the demo exactly: guess e.
+  const SketchHypothesisTracker tracker = tracker_after({"u", "a", "b", "a", "b"}, 8, {h, h, e, f, g});
+  const std::optional<SketchSuggestion> best = tracker.best_suggestion({});
+  REQUIRE(best.has_value());
+  CHECK(best->action == e);
+  CHECK(best->kind == SuggestionKind::optimistic);
+  // Without the horizon's help (a loose end: a unique last element takes
+  // any length) q = 1 is exact too, and the earliest start comes first.
+  const SketchHypothesisTracker open_end = tracker_after({"u", "a", "b", "a", "b", "z"}, 20, {h, h, e, f, g});
+  CHECK(find(open_end.hypotheses(), {})->suggestion == h);
+  // Once e fails, the inexact guess h is still offered, after every exact one.
+  std::vector<bool> failed(5, false);
+  failed[static_cast<std::size_t>(e)] = true;
+  const std::optional<SketchSuggestion> next = tracker.best_suggestion(failed);
+  REQUIRE(next.has_value());
+  CHECK(next->action == h);
+  CHECK(next->kind == SuggestionKind::inexact);
+}
+
+TEST_CASE("Exact cover is off for a sketch no lengths can fit, so its guesses stay optimistic") {
+  // Sketch (a b a b), plan (e f g): guess that a's second instance starts
+  // now, e. Then a b fills the 3 actions so far and a b the rest, so over 8
+  // actions that guess is inexact (3 + 3 != 8, though a b a b itself fits
+  // 8); over 7 no lengths fit a b a b at all (a loose sketch), exact cover
+  // is off, and the guess is the plain optimistic one, as before exact cover.
+  const SketchHypothesisTracker eight = tracker_after({"a", "b", "a", "b"}, 8, {e, f, g});
+  const std::optional<SketchSuggestion> over_eight = eight.best_suggestion({});
+  REQUIRE(over_eight.has_value());
+  CHECK(over_eight->action == e);
+  CHECK(over_eight->kind == SuggestionKind::inexact);
+  const SketchHypothesisTracker seven = tracker_after({"a", "b", "a", "b"}, 7, {e, f, g});
+  const std::optional<SketchSuggestion> over_seven = seven.best_suggestion({});
+  REQUIRE(over_seven.has_value());
+  CHECK(over_seven->action == e);
+  CHECK(over_seven->kind == SuggestionKind::optimistic);
+}
+
 TEST_CASE("Worked example 2: three assignments of b1 arise from the empty hypothesis at plan length 8") {
   // Sketch (b3, b1, b2, b1, ...), plan (e, f, g, h, i, f, g, h). The repeats
   // of b1 ending at the plan's end are h, g h and f g h; each forces b3 (the
@@ -309,33 +351,57 @@ TEST_CASE("The gap rule takes an earlier instance only where the hypothesis fixe
   }
 }
 
-TEST_CASE("With the gap rule the sketch agent comes within 5% of the oracle on (b1 b2 b3 b4) x 3 procedures") {
-  // Three subtasks lie between the first two instances of b1, so their
-  // first instances are in a gap of every hypothesis that assigns b1; before
-  // the gap rule they could be assigned only from their third instances
-  // (sketch needed 71% more episodes than the oracle here). Averaged over
-  // 100 procedures (their subtasks drawn by the chain's seed) x 10 learning
-  // seeds: a run's standard deviation is about 7 episodes, so each mean's
-  // standard error is about 0.22 and their difference's (paired by
-  // procedure, positively correlated) below 0.3, while 5% of the oracle's
-  // ~29.5 is 1.5, and the measured gap (about 0.7) leaves 2.5 standard
-  // errors on either side.
-  double sketch = 0, oracle = 0;
+namespace {
+
+// Mean episodes of `agent` over 100 procedures of one sketch shape (their
+// subtasks drawn by the chain's seed) x 10 learning seeds.
+double mean_over_procedures(const std::vector<std::string>& sketch, const std::string& agent) {
+  double total = 0;
   for (std::uint64_t procedure = 1; procedure <= 100; ++procedure) {
     ChainSpec spec;
     spec.seed = procedure;
-    for (int block = 0; block < 3; ++block) spec.sketch.insert(spec.sketch.end(), {"b1", "b2", "b3", "b4"});
-    const Demonstration demo = SyntheticChain(spec).record("chain-sketch-gap");
+    spec.sketch = sketch;
+    const Demonstration demo = SyntheticChain(spec).record("shape");
     const EnvironmentFactory factory = [spec] { return std::make_unique<SyntheticChain>(spec); };
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      sketch += static_cast<double>(plots::testing::learn_with(factory, demo, "sketch", seed).episodes);
-      oracle += static_cast<double>(plots::testing::learn_with(factory, demo, "oracle", seed).episodes);
+      total += static_cast<double>(plots::testing::learn_with(factory, demo, agent, seed).episodes);
     }
   }
-  sketch /= 1000;
-  oracle /= 1000;
-  INFO("sketch " << sketch << ", oracle " << oracle);
-  CHECK(sketch <= 1.05 * oracle);
+  return total / 1000;
+}
+
+}  // namespace
+
+TEST_CASE("With the gap rule and exact cover the sketch agent comes within 5% of the oracle on gapped procedures") {
+  // Averaged over 100 procedures x 10 learning seeds: a run's standard
+  // deviation is about 7 episodes, so each mean's standard error is about
+  // 0.22 and their difference's (paired by procedure, positively
+  // correlated) below 0.3, while 5% of the oracle's ~30-37 is 1.5-1.8.
+  std::vector<std::string> gapped;
+  for (int block = 0; block < 3; ++block) gapped.insert(gapped.end(), {"b1", "b2", "b3", "b4"});
+  SECTION("(b1 b2 b3 b4) x 3") {
+    // Three subtasks lie between the first two instances of b1, so their
+    // first instances are in a gap of every hypothesis that assigns b1;
+    // before the gap rule they could be assigned only from their third
+    // instances (sketch needed 71% more episodes than the oracle here).
+    // Measured gap about 0.5, more than 3 standard errors on either side.
+    const double sketch = mean_over_procedures(gapped, "sketch");
+    const double oracle = mean_over_procedures(gapped, "oracle");
+    INFO("sketch " << sketch << ", oracle " << oracle);
+    CHECK(sketch <= 1.05 * oracle);
+  }
+  SECTION("u (b1 b2 b3 b4) x 3") {
+    // After the unique u only the horizon says where b1's first instance
+    // starts (u + 3 (b1 + b2 + b3 + b4) = H): without exact cover the
+    // earliest start was guessed first, 7.7% above the oracle (about 2.8
+    // episodes); with it the gap is about 0.1.
+    std::vector<std::string> unique = gapped;
+    unique.insert(unique.begin(), "u");
+    const double sketch = mean_over_procedures(unique, "sketch");
+    const double oracle = mean_over_procedures(unique, "oracle");
+    INFO("sketch " << sketch << ", oracle " << oracle);
+    CHECK(sketch <= 1.05 * oracle);
+  }
 }
 
 namespace {
