@@ -276,10 +276,14 @@ def test_an_exception_in_the_progress_callback_stops_the_run_and_is_raised():
 
 
 def test_ctrl_c_stops_learning_with_keyboard_interrupt():
+    # rmax never learns Piano (docs/piano.md), so with this budget the run is
+    # still going when the signal arrives, however fast the machine (bps on
+    # a 20000-step chain could finish in the moment between "running" and
+    # the signal).
     script = ("import sys, plots\n"
               "def ready(counts):\n"
               "    if counts['episodes'] > 0: print('running', flush=True)\n"
-              "plots.learn('chain(horizon=20000,actions=5)', agent='bps', max_episodes=10**12, progress=ready)\n")
+              "plots.learn('piano', agent='rmax', max_episodes=10**12, progress=ready)\n")
     child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert child.stdout.readline().strip() == "running"

@@ -64,7 +64,8 @@ void ContinuousDemonstration::validate() const {
 }
 
 ContinuousDemonstration parse_continuous_demonstration(const std::string& json_text, const std::string& source) {
-  const nlohmann::json document = detail::parse_json(json_text, source);
+  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
+  const nlohmann::json& document = parsed.value();
   detail::expect_object(document, source, "(top level)");
   detail::expect_known_fields(document, {"environment", "tolerance", "observations", "sketch", "alignment"}, source, "");
 

@@ -101,7 +101,8 @@ std::string sketch_annotation_lines(const SketchAnnotation& structure) {
 }  // namespace detail
 
 Demonstration parse_demonstration(const std::string& json_text, const std::string& source) {
-  const nlohmann::json document = detail::parse_json(json_text, source);
+  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
+  const nlohmann::json& document = parsed.value();
   detail::expect_object(document, source, "(top level)");
   detail::expect_known_fields(document, {"environment", "observations", "sketch", "alignment"}, source, "");
 

@@ -76,7 +76,8 @@ std::string plan_file_json(const PlanFile& plan) {
 PlanFile parse_plan_file(const std::string& json_text, const std::string& source) {
   using detail::at;
   using detail::require;
-  const nlohmann::json document = detail::parse_json(json_text, source);
+  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
+  const nlohmann::json& document = parsed.value();
   detail::expect_object(document, source, "(top level)");
   detail::expect_known_fields(document,
                               {"format", "format_version", "environment", "environment_parameters", "action_names",

@@ -154,11 +154,31 @@ bool whole_number_beyond_64_bits(const json& value) {
 
 }  // namespace
 
-json parse_json(const std::string& text, const std::string& source) {
+namespace {
+
+// Empties `value` bottom-up: a swapped-out container holds only emptied
+// children and scalars, whose destruction allocates nothing.
+void empty_without_allocating(json& value) noexcept {
+  if (value.is_array()) {
+    json::array_t& items = value.get_ref<json::array_t&>();
+    for (json& item : items) empty_without_allocating(item);
+    json::array_t().swap(items);
+  } else if (value.is_object()) {
+    json::object_t& fields = value.get_ref<json::object_t&>();
+    for (auto& field : fields) empty_without_allocating(field.second);
+    json::object_t().swap(fields);
+  }
+}
+
+}  // namespace
+
+JsonDocument::~JsonDocument() { empty_without_allocating(value_); }
+
+JsonDocument parse_json(const std::string& text, const std::string& source) {
   CheckingHandler checker(source);
   json::sax_parse(text, &checker);  // throws InputError on every problem it finds
   try {
-    return json::parse(text);
+    return JsonDocument(json::parse(text));
   } catch (const json::exception& e) {
     // The checking pass accepted the text, so the parser cannot refuse it.
     throw Error(source + ": JSON accepted by the check but refused by the parser: " + escaped(e.what()));

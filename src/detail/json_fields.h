@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -21,11 +22,33 @@ namespace plots::detail {
 // nests more than four levels, and deep nesting only costs stack later.
 inline constexpr std::size_t kMaxJsonDepth = 64;
 
+// A parsed file that frees itself without allocating. nlohmann's destructor
+// first reserves a work list as long as the array or object it frees; near
+// the --max-memory limit that allocation fails inside a destructor, and the
+// program ends in std::terminate instead of reporting "out of memory" (a
+// million-observation demo at 150-170 MiB did). A JsonDocument empties its
+// tree bottom-up first (the depth is at most kMaxJsonDepth), so what is left
+// for nlohmann to free is empty arrays, empty objects and scalars.
+class JsonDocument {
+ public:
+  explicit JsonDocument(nlohmann::json value) : value_(std::move(value)) {}
+  JsonDocument(JsonDocument&&) noexcept = default;
+  JsonDocument& operator=(JsonDocument&&) = delete;
+  JsonDocument(const JsonDocument&) = delete;
+  JsonDocument& operator=(const JsonDocument&) = delete;
+  ~JsonDocument();
+
+  const nlohmann::json& value() const { return value_; }
+
+ private:
+  nlohmann::json value_;
+};
+
 // Parses `text`; throws InputError naming `source` and, where it can, the
 // field: "FILE: malformed JSON at byte N (in field 'F'): ...", a field given
 // twice in one object, a number beyond double's range (1e400) with its field
 // and byte, nesting deeper than kMaxJsonDepth.
-nlohmann::json parse_json(const std::string& text, const std::string& source);
+JsonDocument parse_json(const std::string& text, const std::string& source);
 
 // `text` as a message may show it: in single quotes, with control
 // characters (escape sequences, NUL) written as JSON escapes (\u001b),

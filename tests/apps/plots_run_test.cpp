@@ -344,6 +344,16 @@ TEST_CASE("plots-run --max-memory: a run that needs more stops with 'out of memo
   const auto result = run_command(kRun + " --env chain --demo " + demo + " --max-memory 120 --quiet");
   CHECK(result.exit_code == 1);
   CHECK_THAT(result.output, Contains("out of memory") && Contains("120 MiB (--max-memory)") && !Contains("terminate"));
+  // Limits at which the parsed document is freed with the limit reached:
+  // nlohmann's destructor used to fail to allocate its work list there and
+  // end in std::terminate (150-170 MiB for this demo); JsonDocument frees
+  // it without allocating.
+  for (const char* limit : {"140", "150", "160", "170", "180"}) {
+    INFO("--max-memory " << limit);
+    const auto near = run_command(kRun + " --env chain --demo " + demo + " --max-memory " + limit + " --quiet");
+    CHECK(near.exit_code == 1);
+    CHECK_THAT(near.output, Contains("out of memory") && !Contains("terminate"));
+  }
   const auto refused = run_command(kRun + " --env chain --max-memory -5");
   CHECK(refused.exit_code == 2);
   CHECK_THAT(refused.output, Contains("--max-memory"));

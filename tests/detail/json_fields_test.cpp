@@ -74,9 +74,10 @@ TEST_CASE("quoted() escapes control characters, NUL, quotes and C1 controls") {
 }
 
 TEST_CASE("Integers are checked against their range as the file wrote them, never wrapped") {
-  const auto document = detail::parse_json(R"({"big": 18446744073709551615, "huge": 99999999999999999999,
+  const auto parsed = detail::parse_json(R"({"big": 18446744073709551615, "huge": 99999999999999999999,
                                                "negative": -5, "fraction": 2.5, "whole": 7})",
                                            "f.json");
+  const nlohmann::json& document = parsed.value();
   const std::string big = read_error([&] { detail::expect_integer(document["big"], "f.json", "big", -10, 10); });
   CHECK_THAT(big, Contains("field 'big' is 18446744073709551615, outside the range -10 .. 10"));
   CHECK_THAT(read_error([&] { detail::expect_integer(document["huge"], "f.json", "huge", 0, 10); }),
@@ -95,7 +96,8 @@ TEST_CASE("Integers are checked against their range as the file wrote them, neve
 }
 
 TEST_CASE("Unknown fields are refused, naming the field and the known ones") {
-  const auto document = detail::parse_json(R"({"start": {"x": 1, "z": 2}})", "f.json");
+  const auto parsed = detail::parse_json(R"({"start": {"x": 1, "z": 2}})", "f.json");
+  const nlohmann::json& document = parsed.value();
   CHECK(read_error([&] { detail::expect_known_fields(document, {"start"}, "f.json", ""); }).empty());
   CHECK_THAT(read_error([&] { detail::expect_known_fields(document["start"], {"x", "y"}, "f.json", "start"); }),
              Contains("field 'start.z' is not a known field here; known fields: x, y"));

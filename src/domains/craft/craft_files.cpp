@@ -69,7 +69,8 @@ PaperTableRow parse_paper_row(const nlohmann::json& value, const std::string& so
 }  // namespace
 
 CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::string& source) {
-  const nlohmann::json document = detail::parse_json(json_text, source);
+  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
+  const nlohmann::json& document = parsed.value();
   detail::expect_object(document, source, "(top level)");
   detail::expect_known_fields(document, {"environment", "primitives", "recipes"}, source, "");
 
@@ -131,7 +132,8 @@ CraftCookbook load_craft_cookbook(const std::string& path) { return parse_craft_
 CraftTask parse_craft_task(const std::string& json_text, const std::string& source, const std::string& name,
                            std::shared_ptr<const CraftCookbook> cookbook) {
   if (!cookbook) throw Error("parse_craft_task: no cookbook given");
-  const nlohmann::json document = detail::parse_json(json_text, source);
+  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
+  const nlohmann::json& document = parsed.value();
   detail::expect_object(document, source, "(top level)");
   detail::expect_known_fields(document, {"description", "recipes", "map", "start", "inventory", "expert", "paper_table1"}, source,
                         "");
@@ -247,7 +249,8 @@ CraftTask parse_craft_task(const std::string& json_text, const std::string& sour
 CraftTask load_craft_task(const std::string& path) {
   namespace fs = std::filesystem;
   const std::string text = read_text_file(path);
-  const nlohmann::json document = detail::parse_json(text, path);
+  const detail::JsonDocument parsed = detail::parse_json(text, path);
+  const nlohmann::json& document = parsed.value();
   std::string recipes = "../recipes.json";
   if (document.is_object()) {
     if (auto it = document.find("recipes"); it != document.end()) recipes = detail::expect_string(*it, path, "recipes");
