@@ -152,10 +152,6 @@ bool whole_number_beyond_64_bits(const json& value) {
   return std::isfinite(number) && number == std::floor(number) && std::fabs(number) >= 9.2e18;
 }
 
-}  // namespace
-
-namespace {
-
 // Empties `value` bottom-up: a swapped-out container holds only emptied
 // children and scalars, whose destruction allocates nothing.
 void empty_without_allocating(json& value) noexcept {
