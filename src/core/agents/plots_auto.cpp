@@ -160,6 +160,8 @@ std::optional<Action> PlotsAuto::suggest(const std::vector<Action>& plan, const 
   pending_.valid = true;
   if (tracker_) {
     if (const std::optional<SketchSuggestion> best = tracker_->best_suggestion(failed)) {
+      // Exact and inexact guesses are one source: splitting them was
+      // measured and not kept (docs/agents.md, "PLOTS-Auto").
       pending_.action[best->kind == SuggestionKind::from_assignment ? assignment : optimistic] = best->action;
     }
   }
