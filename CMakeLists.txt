@@ -161,25 +161,19 @@ plots_generate_builtin_list(PLOTS_REGISTRARS src/core/builtin_entries.cpp.in bui
 plots_generate_builtin_list(PLOTS_CONTINUOUS_REGISTRARS src/continuous/continuous_builtin_entries.cpp.in
                             continuous_builtin_entries.cpp plots_continuous)
 
-# The version and the commit built, for the provenance of every result.
+# The version and the commit built, for the provenance of every result: the
+# commit is read at every build (cmake/plots_git_commit.cmake says why), and
+# once here so that version.cpp exists before the first build.
 find_package(Git QUIET)
-set(PLOTS_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                  OUTPUT_VARIABLE plots_git_head OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE plots_git_rc
-                  ERROR_QUIET)
-  if(plots_git_rc EQUAL 0 AND plots_git_head)
-    set(PLOTS_GIT_COMMIT "${plots_git_head}")
-    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no
-                    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} OUTPUT_VARIABLE plots_git_changes
-                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    if(plots_git_changes)
-      string(APPEND PLOTS_GIT_COMMIT "-modified")
-    endif()
-  endif()
-endif()
-configure_file(src/core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
-target_sources(plots PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+set(plots_version_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+set(plots_git_commit_command ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/src/core/version.cpp.in
+    -DOUTPUT=${plots_version_cpp} -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/plots_git_commit.cmake)
+execute_process(COMMAND ${plots_git_commit_command})
+add_custom_target(plots_git_commit COMMAND ${plots_git_commit_command} BYPRODUCTS ${plots_version_cpp} VERBATIM)
+target_sources(plots PRIVATE ${plots_version_cpp})
+add_dependencies(plots plots_git_commit)
 
 # --- tools, tests, benchmarks ----------------------------------------------
 if(PLOTS_BUILD_APPS)

@@ -2,6 +2,9 @@
 // every step() is a step, and it ends an episode at the first mismatch.
 #include <catch2/catch.hpp>
 
+#include <cctype>
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
 #include "plots/domains/synthetic_chain.h"
@@ -131,6 +134,25 @@ TEST_CASE("A result records its provenance: version, commit, demo hash, budget, 
   CHECK(json["demo"]["sha256"] == demonstration_sha256(demo));
   CHECK(demonstration_sha256(parse_demonstration(demonstration_to_json(demo), "copy.json")) ==
         demonstration_sha256(demo));
+}
+
+TEST_CASE("The commit a result names is the one the library was built from, not the one its build was configured at") {
+  // Built in a git checkout, the library must name the checkout's HEAD; a build
+  // directory reused across commits used to keep naming the first one.
+  const std::string command = "git -C \"" PLOTS_SOURCE_DIR "\" rev-parse HEAD 2>/dev/null";
+  std::string head;
+  if (FILE* git = popen(command.c_str(), "r")) {
+    char buffer[128];
+    while (std::fgets(buffer, sizeof buffer, git)) head += buffer;
+    pclose(git);
+  }
+  while (!head.empty() && std::isspace(static_cast<unsigned char>(head.back()))) head.pop_back();
+  if (head.size() != 40) {
+    WARN("the source tree is not a git checkout here; nothing to compare git_commit() with");
+    return;
+  }
+  INFO("git_commit() = " << git_commit() << ", HEAD = " << head);
+  CHECK(git_commit().rfind(head, 0) == 0);
 }
 
 TEST_CASE("The progress callback sees the run advance and the stop token ends it with outcome 'stopped'") {
