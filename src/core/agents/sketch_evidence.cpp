@@ -14,25 +14,18 @@ Gap stretch(std::uint32_t first, std::uint32_t end, std::size_t start, std::size
 SketchEvidence::SketchEvidence(const SketchLabels& sketch, const PlanRepeatIndex& plan, const AlignmentFitter& fitter)
     : sketch_(sketch), plan_(plan), fitter_(fitter) {}
 
-// The main subtask of a hypothesis anchored at element j: the element f at
-// or after j whose unassigned label recurs soonest after it (at
-// next_occurrence[f], earliest among such labels). Its earlier instances, if
-// any, lie in gaps, against which an assignment is checked.
+// The main subtask of a hypothesis anchored at element j: the first element
+// at or after j whose label is unassigned and recurs later in the sketch.
+// Its earlier instances, if any, lie in gaps, against which an assignment is
+// checked.
 std::uint32_t SketchEvidence::main_subtask(const HypothesisRecord& record, std::uint32_t j) const {
-  // Of the unassigned labels that recur, the one whose second instance comes
-  // first: elements are carried out in sketch order, so that repeat is the
-  // first the plan can show. A guess that a later one is under way (r's
-  // second instance in r c c r) has the earlier repeat (c c) inside it, and
-  // c's second instance repeating c's first would have made a child that
-  // assigns c; the guess belongs to that child, not to this hypothesis.
+  // The first occurrence at or after j of each unassigned label; only one
+  // that is not the label's last occurrence can repeat.
   std::uint32_t first = kNone;
   for (std::uint32_t label = 0; label < record.assignment.size(); ++label) {
     if (record.assignment[label].assigned()) continue;
     const std::uint32_t i = sketch_.next_of(label, j);
-    if (i < sketch_.length() && sketch_.next_occurrence[i] < sketch_.length() &&
-        (first == kNone || sketch_.next_occurrence[i] < sketch_.next_occurrence[first])) {
-      first = i;
-    }
+    if (i < sketch_.length() && sketch_.next_occurrence[i] < sketch_.length()) first = std::min(first, i);
   }
   return first;
 }

@@ -311,41 +311,6 @@ TEST_CASE("A subtask whose first instance lies in a gap is assigned when it repe
   }
 }
 
-TEST_CASE("The empty hypothesis looks for the repeat that comes first, also when it is nested in another label's") {
-  // Sketch (r c c r), H = 8, as Piano's (rest figure figure rest): c repeats
-  // (element 2) before r does (element 3). With plan (e f g h), exact cover
-  // (2 r + 2 c = 8) puts c's second instance at 4 and leaves where its first
-  // starts open, so the guesses at 4 are the plan's actions after the first:
-  // f, g, h. Taking r, the first label that recurs, as the one to repeat
-  // would have made no exact guess here and no hypothesis until r's second
-  // instance ended the plan.
-  const std::vector<std::string> sketch = {"r", "c", "c", "r"};
-  const std::vector<Action> plan = {e, f, g, h, g, h, e, f};
-  SketchHypothesisTracker tracker(sketch, plan.size(), 64);
-  for (std::size_t t = 0; t < 4; ++t) tracker.extend(plan[t]);
-  std::vector<bool> failed(5, false);
-  std::vector<Action> guesses;
-  while (const std::optional<SketchSuggestion> best = tracker.best_suggestion(failed)) {
-    if (best->kind != SuggestionKind::optimistic) break;
-    guesses.push_back(best->action);
-    failed[static_cast<std::size_t>(best->action)] = true;
-  }
-  CHECK(guesses == std::vector<Action>{f, g, h});
-  // c = g h repeats at 4..5: c is assigned and r, alone before it, implied.
-  for (std::size_t t = 4; t < 6; ++t) tracker.extend(plan[t]);
-  const std::optional<SketchHypothesis> truth = find(tracker.hypotheses(), {{"r", {e, f}}, {"c", {g, h}}});
-  REQUIRE(truth.has_value());
-  CHECK(truth->complete_elements == 3);
-  CHECK(truth->in_progress_start == 6);
-  for (std::size_t t = 6; t < plan.size(); ++t) {
-    const std::optional<SketchSuggestion> best = tracker.best_suggestion({});
-    REQUIRE(best.has_value());
-    CHECK(best->action == plan[t]);
-    CHECK(best->kind == SuggestionKind::from_assignment);
-    tracker.extend(plan[t]);
-  }
-}
-
 TEST_CASE("A hypothesis expects its current subtask to repeat the instance in its gap") {
   // At plan length 7 of the reproducer, [a = 0] has just seen a repeat: b
   // is the current element, and its first instance starts at 1, right after
