@@ -418,7 +418,15 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
   record.suggestion.reset();
   record.kind = SuggestionKind::none;
   record.score = 0;
+  record.explained = 0;
   const std::uint32_t j = record.element;
+  const std::uint32_t complete = std::min<std::uint32_t>(j, static_cast<std::uint32_t>(sketch_.length()));
+  for (std::uint32_t label = 0; label < record.assignment.size(); ++label) {
+    const Span& span = record.assignment[label];
+    if (!span.assigned()) continue;
+    const std::size_t instances = sketch_.count(label, 0, complete);
+    if (instances > 1) record.explained += static_cast<long long>((instances - 1) * span.length);
+  }
   if (j >= sketch_.length()) return;
   record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));
   const Span& current = span_of(record, j);

@@ -185,12 +185,18 @@ struct SketchHypothesisTracker::State {
     return record;
   }
 
-  // Rank order: higher score; then a suggestion from an assignment before
-  // an optimistic one before none; then the later anchor (the alignment
-  // backed by more recent evidence); then the older hypothesis.
+  // Rank order: more of the plan explained as repeats; then the higher
+  // score C; then a suggestion from an assignment before an optimistic one
+  // before none; then the later anchor (the alignment backed by more recent
+  // evidence); then the older hypothesis. C alone (the paper's order) counts
+  // what a hypothesis predicts, not what it has shown: a chance one-action
+  // repeat that implies a long assignment for a frequent label predicts
+  // much, and on long procedures such hypotheses filled the beam and froze
+  // the true one (docs/agents.md, "Beam").
   bool ranks_before(std::uint32_t a, std::uint32_t b) const {
     const HypothesisRecord& x = evaluate(a);
     const HypothesisRecord& y = evaluate(b);
+    if (x.explained != y.explained) return x.explained > y.explained;
     if (x.score != y.score) return x.score > y.score;
     if (kind_rank(x.kind) != kind_rank(y.kind)) return kind_rank(x.kind) < kind_rank(y.kind);
     if (x.start != y.start) return x.start > y.start;

@@ -31,6 +31,10 @@ struct HypothesisRecord {
   // Score and suggestion, valid while cache_epoch equals the tracker's epoch.
   mutable std::uint64_t cache_epoch = std::numeric_limits<std::uint64_t>::max();
   mutable long long score = 0;
+  // The plan actions before `start` that the hypothesis explains as repeats:
+  // for each assigned label, its length times its instances among elements
+  // [0, element) after the first. The beam's evidence (see ranks_before).
+  mutable long long explained = 0;
   mutable std::optional<Action> suggestion;
   mutable SuggestionKind kind = SuggestionKind::none;
 };

@@ -253,38 +253,46 @@ TEST_CASE("Hypotheses that cannot fit the horizon are not kept") {
 
 TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no active one is consistent") {
   // Sketch (b1, b2, b1, b2) over 8 actions, N1 = 1. After (f, f, e, f, f)
-  // three assignments fit: [b1 = f, b2 = f e] (from length 4; one action of
-  // b2 left, C = 1), [b1 = f, b2 = f e f] (C = 3) and [b1 = f f, b2 = e]
-  // (C = 1). Only the best stays active besides the empty hypothesis, which
-  // is never frozen.
+  // three assignments fit: [b1 = f f, b2 = e] (its second b1 repeats two
+  // actions; C = 1), [b1 = f, b2 = f e f] (one action repeated; C = 3) and
+  // [b1 = f, b2 = f e] (one; C = 1). The beam ranks by the actions
+  // explained as repeats first, so only the first stays active besides the
+  // empty hypothesis, which is never frozen; ranked by C alone, the second
+  // would be.
   SketchHypothesisTracker tracker = tracker_after({"b1", "b2", "b1", "b2"}, 8, {f, f, e, f, f}, /*active=*/1);
   std::vector<SketchHypothesis> hypotheses = tracker.hypotheses();
   REQUIRE(hypotheses.size() == 4);
-  const std::optional<SketchHypothesis> best = find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}});
+  const std::optional<SketchHypothesis> best = find(hypotheses, {{"b1", {f, f}}, {"b2", {e}}});
   REQUIRE(best.has_value());
   CHECK(best->active);
-  CHECK(best->score == 3);
+  CHECK(best->score == 1);
   CHECK(find(hypotheses, {})->active);
+  CHECK(find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}})->score == 3);
+  CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}})->active);
   CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e}}})->active);
-  CHECK_FALSE(find(hypotheses, {{"b1", {f, f}}, {"b2", {e}}})->active);
   CHECK(tracker.stats().frozen == 2);
-  CHECK(tracker.suggest({}) == f);  // the active one's b2 = f e f continues with f
+  CHECK(tracker.suggest({}) == e);  // the active one's second b2 = e
 
-  // e contradicts the active one; the frozen ones are brought up to date,
-  // both finish the sketch exactly here, and one is frozen again.
-  tracker.extend(e);
+  // f contradicts the active one (and [b1 = f, b2 = f e], which also wants
+  // e); the frozen ones are brought up to date and [b1 = f, b2 = f e f]
+  // survives. The plan's new end, f f repeating b1 = f f, makes the child
+  // [b1 = f f, b2 = e f] (its second b2 at 6..7), which has two actions
+  // repeated to the survivor's one, so the survivor is frozen again.
+  tracker.extend(f);
   hypotheses = tracker.hypotheses();
-  CHECK(tracker.stats().dropped == 1);
+  CHECK(tracker.stats().dropped == 2);
   CHECK(tracker.stats().unfrozen == 2);
   CHECK(tracker.stats().frozen == 3);
   REQUIRE(hypotheses.size() == 3);
-  for (const Assignment& assignment : {Assignment{{"b1", {f}}, {"b2", {f, e}}}, Assignment{{"b1", {f, f}}, {"b2", {e}}}}) {
-    const std::optional<SketchHypothesis> complete = find(hypotheses, assignment);
-    REQUIRE(complete.has_value());
-    CHECK(complete->complete_elements == 4);
-    CHECK(complete->in_progress_start == 6);
-  }
-  CHECK(std::count_if(hypotheses.begin(), hypotheses.end(), [](const SketchHypothesis& x) { return x.active; }) == 2);
+  const std::optional<SketchHypothesis> survivor = find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}});
+  REQUIRE(survivor.has_value());
+  CHECK_FALSE(survivor->active);
+  const std::optional<SketchHypothesis> child = find(hypotheses, {{"b1", {f, f}}, {"b2", {e, f}}});
+  REQUIRE(child.has_value());
+  CHECK(child->active);
+  CHECK(child->complete_elements == 3);
+  CHECK(child->in_progress_start == 6);
+  CHECK(tracker.suggest({}) == e);
 }
 
 TEST_CASE("A subtask whose first instance lies in a gap is assigned when it repeats (issue 16's reproducer)") {
@@ -512,7 +520,9 @@ TEST_CASE("After backtracking on an aliased chain the tracker equals one built f
   // the run 3 steps later, so the search backtracks through hypotheses made
   // for plans that turn out wrong.
   long long backtracks = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  // Twelve chains: the sketch agent follows its hypotheses past most
+  // decoys, and of seeds 1..12 only 7 and 12 make it backtrack.
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     ChainSpec spec;
     spec.num_actions = 4;
     spec.seed = seed;
