@@ -550,9 +550,11 @@ TEST_CASE("After backtracking on an aliased chain the tracker equals one built f
   CHECK(backtracks > 0);  // the test exercised backtracking at all
 }
 
-TEST_CASE("Live hypotheses stay within the O(H^2) bound on a 500-step procedure") {
-  // 130 sketch elements drawn from 8 labels, subtasks of 2 to 6 actions,
-  // k = 5; the subtasks' lengths decide H (544 here, at least 500).
+namespace {
+
+// 130 sketch elements drawn from 8 labels, subtasks of 2 to 6 actions,
+// k = 5; the subtasks' lengths decide H (544 here, at least 500).
+ChainSpec long_sketched_chain() {
   ChainSpec spec;
   spec.num_actions = 5;
   spec.seed = 11;
@@ -564,6 +566,31 @@ TEST_CASE("Live hypotheses stay within the O(H^2) bound on a 500-step procedure"
     for (int k = 0; k < 130; ++k) spec.sketch.push_back("s" + std::to_string(uniform_index(sketch_rng, 8)));
     if (SyntheticChain(spec).expert_plan().size() >= 500) break;
   }
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("Ranked by evidence, a beam of one to four keeps the true hypothesis on the 500-step procedure") {
+  // Ranked by C alone, one-action chance repeats of frequent labels, which
+  // imply long assignments and so predict much, took the few places and
+  // froze the true hypothesis: about 850 episodes for N1 = 1, 2, 4, BPS's
+  // rate. Half of BPS's expected 1 + H(k-1)/2 lies more than 15 of a BPS
+  // run's standard deviations below it (see the next test).
+  const ChainSpec spec = long_sketched_chain();
+  const Demonstration demo = SyntheticChain(spec).record("chain-sketch");
+  const double half_of_bps = (1.0 + static_cast<double>(demo.observations.size() - 1) * 2.0) / 2.0;
+  for (const char* agent : {"sketch(hypotheses=1)", "sketch(hypotheses=2)", "sketch(hypotheses=4)"}) {
+    const LearnResult result =
+        plots::testing::learn_with([spec] { return std::make_unique<SyntheticChain>(spec); }, demo, agent, 3);
+    INFO(agent << ": " << result.episodes << " episodes");
+    REQUIRE(result.learned());
+    CHECK(static_cast<double>(result.episodes) < half_of_bps);
+  }
+}
+
+TEST_CASE("Live hypotheses stay within the O(H^2) bound on a 500-step procedure") {
+  const ChainSpec spec = long_sketched_chain();
   SyntheticChain chain(spec);
   const std::size_t horizon = chain.expert_plan().size();
   REQUIRE(horizon >= 500);
