@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include <cctype>
-#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -139,15 +138,11 @@ TEST_CASE("A result records its provenance: version, commit, demo hash, budget, 
 TEST_CASE("The commit a result names is the one the library was built from, not the one its build was configured at") {
   // Built in a git checkout, the library must name the checkout's HEAD; a build
   // directory reused across commits used to keep naming the first one.
-  const std::string command = "git -C \"" PLOTS_SOURCE_DIR "\" rev-parse HEAD 2>/dev/null";
-  std::string head;
-  if (FILE* git = popen(command.c_str(), "r")) {
-    char buffer[128];
-    while (std::fgets(buffer, sizeof buffer, git)) head += buffer;
-    pclose(git);
-  }
+  const plots::testing::CommandResult git =
+      plots::testing::run_command("git -C \"" PLOTS_SOURCE_DIR "\" rev-parse HEAD");
+  std::string head = git.output;
   while (!head.empty() && std::isspace(static_cast<unsigned char>(head.back()))) head.pop_back();
-  if (head.size() != 40) {
+  if (git.exit_code != 0 || head.size() != 40) {
     WARN("the source tree is not a git checkout here; nothing to compare git_commit() with");
     return;
   }
