@@ -146,7 +146,10 @@ TEST_CASE("The commit a result names is the one the library was built from, not 
     WARN("the source tree is not a git checkout here; nothing to compare git_commit() with");
     return;
   }
-  INFO("git_commit() = " << git_commit() << ", HEAD = " << head);
+  // A build older than the checkout (a commit since the last build) names
+  // the commit it was built at, so this fails until the tree is rebuilt:
+  // scripts/test.sh builds before it runs ctest.
+  INFO("git_commit() = " << git_commit() << ", HEAD = " << head << " (rebuild if HEAD moved since the last build)");
   CHECK(git_commit().rfind(head, 0) == 0);
 }
 
