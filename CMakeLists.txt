@@ -137,6 +137,9 @@ endfunction()
 add_subdirectory(src/detail)
 add_subdirectory(src/core)
 add_subdirectory(src/continuous)
+if(NOT SKBUILD)
+  add_subdirectory(src/testing)
+endif()
 file(GLOB plots_domain_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/domains/*)
 foreach(dir IN LISTS plots_domain_dirs)
   if(EXISTS ${dir}/CMakeLists.txt)
@@ -206,7 +209,7 @@ if(SKBUILD)
 endif()
 # Two export sets: find_package(plots) loads the core alone, and the
 # continuous component (with its dependencies) only when asked for.
-install(TARGETS plots EXPORT plotsTargets
+install(TARGETS plots plots_testing EXPORT plotsTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

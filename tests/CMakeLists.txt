@@ -30,7 +30,7 @@ foreach(dir IN LISTS plots_test_dirs)
   add_executable(${target} ${sources} $<TARGET_OBJECTS:plots_catch_main>)
   plots_warnings(${target})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${target} PRIVATE plots::plots plots::continuous Catch2::Catch2 nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PRIVATE plots::plots plots::testing plots::continuous Catch2::Catch2 nlohmann_json::nlohmann_json)
   target_compile_definitions(${target} PRIVATE
     PLOTS_RUN_PATH="$<TARGET_FILE:plots-run>"
     PLOTS_DEMOS_PATH="$<TARGET_FILE:plots-demos>"

@@ -15,3 +15,8 @@ target_link_libraries(tea PRIVATE plots::plots)
 
 # The plugin finds its demonstration beside itself.
 configure_file(tea.json ${CMAKE_CURRENT_BINARY_DIR}/tea.json COPYONLY)
+
+# The project's own checks on tea (plots::testing), as a user runs them on
+# their simulator: `build-tea/tea_check build-tea/libtea.so`.
+add_executable(tea_check tea_check.cpp)
+target_link_libraries(tea_check PRIVATE plots::plots plots::testing)

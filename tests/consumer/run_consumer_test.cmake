@@ -2,8 +2,9 @@
 # prefix, then
 #  - builds a discrete-only project where Box2D and NLopt cannot be found,
 #  - builds a project that asks for the continuous component,
-#  - builds the tea example plugin (examples/tea) and runs it through the
-#    installed plots-run, plots-bench and plots-demos with --plugin.
+#  - builds the tea example plugin (examples/tea), holds it to plots::testing's
+#    checks, and runs it through the installed plots-run, plots-bench and
+#    plots-demos with --plugin.
 include(${CMAKE_CURRENT_LIST_DIR}/consumer_helpers.cmake)
 
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -33,6 +34,9 @@ expect(DESCRIPTION "a continuous consumer learns its demo" EXIT 0 CONTAINS "lear
 # The tea plugin, written outside the tree against the installed package.
 build_against(${TEA_SOURCE_DIR} ${WORK_DIR}/tea ${prefix})
 set(tea ${WORK_DIR}/tea/libtea.so)
+expect(DESCRIPTION "plots::testing's checks pass tea" EXIT 0
+       CONTAINS "ok    same seed, same run" "tea x sketch, seed 3: learned" "tea passes every check"
+       COMMAND ${WORK_DIR}/tea/tea_check ${tea})
 expect(DESCRIPTION "plots-run learns tea through --plugin" EXIT 0
        CONTAINS "environment  tea (H = 83" "result       learned"
        COMMAND ${bin}/plots-run --plugin ${tea} --env tea --agent sketch)

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "plots/plots.h"
+#include "plots/testing.h"
 
 namespace plots::testing {
 
@@ -58,29 +59,6 @@ inline CommandResult run_command(const std::string& command_line) {
 inline std::string test_plugin(const std::string& name) {
   return std::string(PLOTS_TEST_PLUGIN_DIR) + "/lib" + name + ".so";
 }
-
-// An agent that forwards every decision to `inner`. It does not forward
-// Agent::repeated_steps, so the runner asks it (and `inner`) at every step
-// of every episode; a test overrides what it changes (e.g. start()).
-class ForwardingAgent : public Agent {
- public:
-  explicit ForwardingAgent(std::unique_ptr<Agent> inner) : inner_(std::move(inner)) {}
-  void start(const Task& task) override { inner_->start(task); }
-  bool begin_episode() override { return inner_->begin_episode(); }
-  Action propose(std::size_t step, const Observation& observation, Rng& rng) override {
-    return inner_->propose(step, observation, rng);
-  }
-  void observe(std::size_t step, Action action, const Observation& next, bool matched) override {
-    inner_->observe(step, action, next, matched);
-  }
-  AgentStats stats() const override { return inner_->stats(); }
-
- protected:
-  Agent& inner() { return *inner_; }
-
- private:
-  std::unique_ptr<Agent> inner_;
-};
 
 // A path under the tests' scratch directory.
 inline std::string scratch_path(const std::string& name) { return std::string(PLOTS_TEST_TMP_DIR) + "/" + name; }

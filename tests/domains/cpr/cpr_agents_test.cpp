@@ -1,4 +1,5 @@
-// Every registered agent learns the CPR demo, and its plan replays.
+// Every registered agent but the policy-gradient ones learns the CPR demo
+// within a budget derived from the domain, and its plan replays.
 #include <catch2/catch.hpp>
 
 #include "plots/domains/cpr.h"
@@ -14,17 +15,14 @@ TEST_CASE("CPR: every registered agent learns the demo within its budget and the
   // by observation never meet a contradiction here. Twice that leaves room
   // for agents that spend extra episodes on their own model; none should
   // need more.
-  const std::uint64_t budget = 2 * (1 + 197 * 22);
-  const Demonstration demo = Registry::builtin().default_demo("cpr");
-  for (const std::string& agent : Registry::builtin().agent_names()) {
-    if (Registry::builtin().agent(agent).family == AgentFamily::policy_gradient) continue;  // no such bound; tests/core/baselines
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      INFO("agent " << agent << ", seed " << seed);
-      const LearnResult result = testing::learn_registered("cpr", agent, seed, budget);
-      REQUIRE(result.learned());
-      CprEnvironment environment;
-      CHECK(rollout(environment, result.plan) == demo.observations);
-      if (result.agent_stats.count("contradictions")) CHECK(result.agent_stats.at("contradictions") == 0);
-    }
+  testing::LearningTarget target;
+  target.environment = "cpr";
+  target.families = {AgentFamily::plan_search, AgentFamily::model_based, AgentFamily::other};  // policy gradient: tests/core/baselines
+  target.budget = 2 * (1 + 197 * 22);
+  for (const testing::LearningVerdict& verdict : testing::learns_within(target)) {
+    INFO(verdict.describe());
+    CHECK(verdict.passed);
+    const AgentStats& stats = verdict.result.agent_stats;
+    if (stats.count("contradictions")) CHECK(stats.at("contradictions") == 0);
   }
 }

@@ -28,18 +28,13 @@ TEST_CASE("Piano: every plan-search agent learns the demo within its budget and 
   // both from the hand's tree); the structure-exploiting agents only reorder
   // its choices. A budget of 5000 is over 25 standard deviations above
   // BPS's mean.
-  const std::uint64_t budget = 5000;
-  const Demonstration demo = Registry::builtin().default_demo("piano");
-  for (const std::string& agent : Registry::builtin().agent_names()) {
-    if (tabular_refinement(agent)) continue;  // the next test
-    if (Registry::builtin().agent(agent).family == AgentFamily::policy_gradient) continue;  // tests/core/baselines
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      INFO("agent " << agent << ", seed " << seed);
-      const LearnResult result = testing::learn_registered("piano", agent, seed, budget);
-      REQUIRE(result.learned());
-      PianoEnvironment environment;
-      CHECK(rollout(environment, result.plan) == demo.observations);
-    }
+  testing::LearningTarget target;
+  target.environment = "piano";
+  target.families = {AgentFamily::plan_search};  // the tabular baselines: the next test
+  target.budget = 5000;
+  for (const testing::LearningVerdict& verdict : testing::learns_within(target)) {
+    INFO(verdict.describe());
+    CHECK(verdict.passed);
   }
 }
 
