@@ -8,6 +8,13 @@ find_package(nanobind CONFIG REQUIRED)
 
 nanobind_add_module(plots_python NB_STATIC
   src/module.cpp
+  src/errors.cpp
+  src/registry.cpp
+  src/environments.cpp
+  src/demonstrations.cpp
+  src/conformance.cpp
+  src/learning.cpp
+  src/benchmark.cpp
   src/python_environment.cpp)
 set_target_properties(plots_python PROPERTIES OUTPUT_NAME _core)
 target_include_directories(plots_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
