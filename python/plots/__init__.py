@@ -4,9 +4,13 @@ The C++ library bound to Python (plots._core), with what is Python's own:
 
 - ``plots.learn(env, agent="sketch", demo=..., seed=..., max_episodes=...)``
   learns a plan that reproduces a demonstration, on a registered environment
-  (by spec, ``"island"`` or ``"chain(horizon=9,actions=3)"``) or on an
-  environment written in Python (``num_actions``, ``reset()``, ``step(a)``
-  returning a sequence of integers), which the C++ runner drives and checks.
+  (by spec, ``"island"`` or ``"chain(horizon=9,actions=3)"``), on any
+  Gymnasium environment with Discrete actions (an id, an instance or a
+  factory: ``plots.gymnasium_env``), or on an environment written in Python
+  (``num_actions``, ``reset()``, ``step(a)`` returning a sequence of
+  integers), which the C++ runner drives and checks.
+- ``plots.record_demonstration(env, plan=... | blocks=... | policy=...)``
+  records one, from an expert's actions or an expert callable.
 - Gymnasium environments ``plots/Island-v0`` and the others, registered on
   import when gymnasium is installed (``plots.gym``).
 - ``plots.bench(...)`` runs the library's benchmark engine, on its own
@@ -16,42 +20,59 @@ docs/python.md describes the whole API.
 """
 
 import importlib.util
+from typing import TYPE_CHECKING
 
 from . import _core
+from ._api import check, learn, record_demonstration
 from ._core import (
-    ActionOutOfRange,
     ConformanceCheck,
     ConformanceReport,
     ContinuousDemonstration,
     ContinuousEnvironment,
     ContinuousLearnResult,
-    ContractError,
     Demonstration,
     Environment,
-    Error,
-    InputError,
     LearnResult,
     StopToken,
-    __version__,
     agent_info,
     agents,
-    check,
     continuous_agents,
     continuous_environments,
     demonstration,
     environment_info,
     environments,
     git_commit,
-    learn,
     load_demonstration,
     loaded_plugins,
-    record_demonstration,
     save_demonstration,
 )
-from .sweep import bench
+from .gymnasium_env import GymnasiumEnvironment
+from .sweep import BenchInterrupted, bench
+
+# The exception types are made by the extension module at import (each a
+# plots.Error and the built-in its kind of failure is); these declarations
+# are what type checkers see of them.
+if TYPE_CHECKING:
+    class Error(RuntimeError):
+        """Base of every plots exception."""
+
+    class InputError(Error, ValueError):
+        """Bad input: a malformed file, a demonstration that does not fit, an unknown name, a bad argument."""
+
+    class ContractError(Error):
+        """An environment broke its contract (not deterministic, a reset that leaks state, an observation of
+        the wrong length)."""
+
+    class ActionOutOfRange(Error, IndexError):
+        """An action outside the environment's range."""
+else:
+    from ._core import ActionOutOfRange, ContractError, Error, InputError
+
+__version__: str = _core.__version__
 
 __all__ = [
     "ActionOutOfRange",
+    "BenchInterrupted",
     "ConformanceCheck",
     "ConformanceReport",
     "ContinuousDemonstration",
@@ -61,9 +82,11 @@ __all__ = [
     "Demonstration",
     "Environment",
     "Error",
+    "GymnasiumEnvironment",
     "InputError",
     "LearnResult",
     "StopToken",
+    "__version__",
     "agent_info",
     "agents",
     "bench",
@@ -83,7 +106,7 @@ __all__ = [
 ]
 
 
-def load_plugin(path):
+def load_plugin(path: str) -> str:
     """Loads a plots plugin (a shared library built with PLOTS_PLUGIN) and
     registers its environments, with Gymnasium too when it is installed.
     Returns the path loaded. Raises InputError for a file that is not a

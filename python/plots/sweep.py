@@ -11,6 +11,7 @@ writes for the same seeds whatever the executor. Rows are plain dicts: put
 them in pandas with ``pandas.DataFrame(rows)`` if you have it.
 """
 
+import concurrent.futures
 import json
 
 from . import _core
@@ -43,7 +44,24 @@ def _row(job, outcome):
             "not_applicable": reason}
 
 
-def bench(environments=None, agents=None, *, seeds=1, first_seed=1, max_episodes=30000, threads=1, executor=None):
+class BenchInterrupted(KeyboardInterrupt):
+    """Ctrl-C stopped plots.bench. `rows` holds the runs that had finished,
+    in job order (as plots-bench keeps them); `total` is how many jobs the
+    benchmark had."""
+
+    def __init__(self, rows, total):
+        super().__init__(f"plots.bench interrupted: {len(rows)} of {total} runs finished (in .rows)")
+        self.rows = rows
+        self.total = total
+
+
+def _check_count(name, value, least):
+    if isinstance(value, bool) or not isinstance(value, int) or value < least:
+        raise _core.InputError(f"{name}: {value!r} is not an integer >= {least}")
+
+
+def bench(environments=None, agents=None, *, seeds=1, first_seed=1, max_episodes=30000, threads=1, executor=None,
+          progress=None):
     """Runs environments x agents x seeds first_seed .. first_seed + seeds - 1
     and returns one dict per run, in plots-bench's job order: the fields of a
     plots-bench --jsonl line (environment, agent, seed, outcome, episodes,
@@ -54,18 +72,56 @@ def bench(environments=None, agents=None, *, seeds=1, first_seed=1, max_episodes
     environments, agents: lists of specs, or comma-separated text; by default
     the paper's environments and every agent. executor: any
     concurrent.futures.Executor; without one, the engine's own `threads`.
-    Raises InputError for a bad spec, before anything runs."""
+    progress: called with (finished, total) as jobs finish (about every
+    200 ms on the engine's threads). Ctrl-C raises plots.BenchInterrupted (a
+    KeyboardInterrupt) whose `rows` are the runs that had finished; no job
+    starts after it. Raises InputError for a bad spec, before anything runs."""
+    _check_count("seeds", seeds, 1)
+    _check_count("first_seed", first_seed, 0)
+    _check_count("max_episodes", max_episodes, 1)
+    _check_count("threads", threads, 1)
+    if progress is not None and not callable(progress):
+        raise _core.InputError(f"progress: {progress!r} is not callable")
     environments = _as_list(environments, _core.paper_environments)
     agents = _as_list(agents, _core.benchmark_agents)
     jobs = _core.benchmark_jobs(environments, agents, first_seed, seeds)
     for spec in environments:  # fail on a bad spec here, not in a worker
         _core.demonstration(spec)
     if executor is None:
-        outcomes = _core.bench_jobs(jobs, max_episodes, threads)
+        outcomes, raised = _core.bench_jobs(jobs, max_episodes, threads, progress)
     else:
-        plugins = tuple(_core.loaded_plugins())
-        futures = [executor.submit(run_job, environment, agent, seed, max_episodes, plugins)
-                   for environment, agent, seed in jobs]
-        outcomes = [future.result() for future in futures]
-    return [_row(job, outcome) for job, outcome in zip(jobs, outcomes)]
+        outcomes, raised = _on_executor(executor, jobs, max_episodes, progress)
+    rows = [_row(job, outcome) for job, outcome in zip(jobs, outcomes) if outcome != (None, None)]
+    if isinstance(raised, KeyboardInterrupt):
+        raise BenchInterrupted(rows, len(jobs)) from raised
+    if raised is not None:
+        raise raised
+    return rows
 
+
+def _on_executor(executor, jobs, max_episodes, progress):
+    """Submits every job to `executor`; returns the outcomes in job order
+    (a job that did not finish: (None, None)) and the exception that stopped
+    the wait (Ctrl-C, or one `progress` raised), or None. Stopping cancels
+    the jobs that have not started."""
+    plugins = tuple(_core.loaded_plugins())
+    futures = [executor.submit(run_job, environment, agent, seed, max_episodes, plugins)
+               for environment, agent, seed in jobs]
+    raised = None
+    try:
+        for finished, _ in enumerate(concurrent.futures.as_completed(futures), start=1):
+            if progress is not None:
+                progress(finished, len(futures))
+    except (KeyboardInterrupt, Exception) as error:  # noqa: B014 - both stop the wait the same way
+        raised = error
+        for future in futures:
+            future.cancel()
+    outcomes = []
+    for future in futures:
+        if future.done() and not future.cancelled() and future.exception() is None:
+            outcomes.append(future.result())
+        elif raised is None:
+            raise future.exception()
+        else:
+            outcomes.append((None, None))
+    return outcomes, raised

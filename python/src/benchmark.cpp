@@ -27,12 +27,12 @@ std::string record_line(const RunRecord& record, std::uint64_t max_episodes) {
   return run_record_json_line(record, max_episodes);
 }
 
-// The records' JSON lines (or, for a run that did not happen, nullopt and
-// the reason), in job order.
+// A record's JSON line, or for a run that did not happen, nullopt and the
+// reason it did not apply (nullopt too for a job stopped before it ran).
 using RecordOutcome = std::pair<std::optional<std::string>, std::optional<std::string>>;
 
 RecordOutcome record_outcome(const RunRecord& record, std::uint64_t max_episodes) {
-  if (!record.ran) return {std::nullopt, record.not_applicable.value_or("not run")};
+  if (!record.ran) return {std::nullopt, record.not_applicable};
   return {record_line(record, max_episodes), std::nullopt};
 }
 
@@ -48,20 +48,41 @@ RecordOutcome bench_job(const std::string& environment, const std::string& agent
   return record_outcome(record, max_episodes);
 }
 
-std::vector<RecordOutcome> bench_jobs(const std::vector<std::tuple<std::string, std::string, std::uint64_t>>& jobs,
-                                      std::uint64_t max_episodes, unsigned threads) {
+// Runs the jobs on the engine's threads with the GIL released. The engine's
+// progress callback (on this thread, every 200 ms) takes the GIL to call
+// `progress(finished, total)` and to look for a pending signal: Ctrl-C (or
+// an exception `progress` raises) stops the engine from starting more jobs.
+// Returns the outcomes in job order (a job never run: neither a line nor a
+// reason) and the exception that stopped the benchmark, or None.
+std::pair<std::vector<RecordOutcome>, nb::object> bench_jobs(
+    const std::vector<std::tuple<std::string, std::string, std::uint64_t>>& jobs, std::uint64_t max_episodes,
+    unsigned threads, const nb::object& progress) {
   BenchmarkOptions options;
   options.max_episodes = max_episodes;
   std::vector<BenchmarkJob> list;
   for (const auto& [environment, agent, seed] : jobs) list.push_back({environment, agent, seed});
+  StopToken stop;
+  std::optional<nb::python_error> raised;
+  auto on_progress = [&](std::size_t finished, std::size_t total) {
+    nb::gil_scoped_acquire gil;
+    if (raised) return;
+    try {
+      if (!progress.is_none()) progress(finished, total);
+      if (PyErr_CheckSignals() != 0) throw nb::python_error();
+    } catch (nb::python_error& error) {
+      raised.emplace(std::move(error));
+      stop.request_stop();
+    }
+  };
   std::vector<RunRecord> records;
   {
     nb::gil_scoped_release release;
-    records = run_benchmark(module_registry(), list, options, threads);
+    records = run_benchmark(module_registry(), list, options, threads, on_progress, &stop);
   }
   std::vector<RecordOutcome> outcomes;
   for (const RunRecord& record : records) outcomes.push_back(record_outcome(record, max_episodes));
-  return outcomes;
+  nb::object exception = raised ? nb::borrow(raised->value()) : nb::none();
+  return {std::move(outcomes), exception};
 }
 
 }  // namespace
@@ -82,8 +103,10 @@ void init_benchmark(nb::module_& m) {
   m.def("bench_job", &bench_job, "environment"_a, "agent"_a, "seed"_a, "max_episodes"_a,
         "Runs one benchmark job; returns (JSON line as plots-bench --jsonl writes it, None) or (None, why it did "
         "not run).");
-  m.def("bench_jobs", &bench_jobs, "jobs"_a, "max_episodes"_a, "threads"_a,
-        "Runs benchmark jobs on the library's thread pool, GIL released; results in job order.");
+  m.def("bench_jobs", &bench_jobs, "jobs"_a, "max_episodes"_a, "threads"_a, "progress"_a = nb::none(),
+        "Runs benchmark jobs on the library's thread pool, GIL released; returns the outcomes in job order (a "
+        "job that never ran: (None, None)) and the exception (KeyboardInterrupt, or one progress(finished, "
+        "total) raised) that stopped it, or None.");
   m.def("paper_environments", [] { return paper_environments(module_registry()); },
         "Environments with a row in the paper's Table 1, in row order.");
   m.def("benchmark_agents", [] { return benchmark_agents(module_registry()); },

@@ -78,11 +78,18 @@ struct ResolvedEnvironment {
   std::optional<EnvironmentChoice> registered;  // empty for a Python environment
   std::shared_ptr<PythonEnvironmentSource> python_source;
   EnvironmentFactory make;
+  // The name a demonstration for it carries: the registered name, or the
+  // Python environment's (PythonEnvironmentSource::name), or the caller's
+  // environment_name.
+  std::string name;
 };
 
 // The registered spec a Python argument stands for, if it stands for one.
 std::optional<std::string> spec_of(const nanobind::handle& environment);
-ResolvedEnvironment resolve_environment(const nanobind::handle& environment);
+// `name`: the caller's environment_name= (refused empty), in place of the
+// environment's own name.
+ResolvedEnvironment resolve_environment(const nanobind::handle& environment,
+                                        const std::optional<std::string>& name = std::nullopt);
 
 // A registered continuous environment's entry; its spec takes no parameters.
 const ContinuousEnvironmentEntry& continuous_entry(const std::string& spec);
@@ -101,15 +108,19 @@ std::vector<std::vector<double>> to_rows(const Vectors& vectors) {
 // --- demonstrations.cpp ---
 
 // The demonstration a run uses: `demo` (a Demonstration, or a file path), or
-// the registered environment's own. A registered environment's run refuses
-// a demo recorded in another environment, as plots-run does.
+// the registered environment's own. A demo recorded in another environment
+// (its field 'environment' is not the environment's name) is refused, as
+// plots-run refuses it.
 Demonstration resolve_demo(const ResolvedEnvironment& environment, const nanobind::handle& demo);
 
 // --- conformance.cpp ---
 
 // Raises ContractError naming the failed check when a Python environment
-// breaks the contract the runner relies on (determinism, a reset that
-// restores the state, observation lengths).
+// breaks the contract the runner relies on: first that the same actions give
+// the same observations (the error names the step that diverged and calls it
+// nondeterminism), then the library's checks (a reset that restores the
+// state, observation lengths, the demo fits). An exception the Python code
+// raises is raised as itself.
 void check_python_environment(const ResolvedEnvironment& environment, const Demonstration& demo);
 
 }  // namespace plots::python

@@ -4,10 +4,12 @@
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -38,39 +40,85 @@ Demonstration resolve_demo(const ResolvedEnvironment& environment, const nb::han
     throw InputError(chosen.source + ": field 'environment' is '" + chosen.environment + "' but the environment is '" +
                      environment.registered->name + "'");
   }
+  if (environment.python_source && chosen.environment != environment.name) {
+    throw InputError(chosen.source + ": field 'environment' is '" + chosen.environment + "' but the environment is '" +
+                     environment.name + "' (a Python environment's name is its `name`, else its class's name; "
+                     "pass environment_name= if the demonstration was recorded in this environment)");
+  }
   return chosen;
 }
 
 namespace {
 
+// The first place two recordings of the same plan differ, as a sentence
+// naming the step and the action; empty when they agree.
+std::string first_divergence(const Demonstration& first, const Demonstration& again, const std::vector<Action>& plan) {
+  auto values = [](const Observation& observation) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < observation.size(); ++i) text += (i ? ", " : "") + std::to_string(observation[i]);
+    return text + "]";
+  };
+  for (std::size_t t = 0; t < first.observations.size() && t < again.observations.size(); ++t) {
+    if (first.observations[t] == again.observations[t]) continue;
+    const std::string where = t == 0 ? "reset()" : "step " + std::to_string(t - 1) + " (action " +
+                                                       std::to_string(plan[t - 1]) + ")";
+    return where + " gave " + values(first.observations[t]) + " the first time and " + values(again.observations[t]) +
+           " the second";
+  }
+  return {};
+}
+
 // Records a demonstration by running `plan` (or labelled `blocks`, which
-// give the sketch and the alignment) on the environment.
+// give the sketch and the alignment) on the environment. On a Python
+// environment the plan is recorded twice (on a fresh instance, or after
+// reset() on a shared one) and the recordings must agree: a demo of a
+// nondeterministic environment is refused, naming the step that diverged.
 Demonstration record(const nb::handle& environment, std::optional<std::vector<Action>> plan,
                      std::optional<std::vector<std::pair<std::string, std::vector<Action>>>> blocks,
                      std::optional<std::string> name, std::optional<std::vector<std::string>> sketch,
                      std::optional<std::vector<std::size_t>> alignment) {
   if (plan.has_value() == blocks.has_value()) throw InputError("record_demonstration: give exactly one of plan= and blocks=");
-  const ResolvedEnvironment resolved = resolve_environment(environment);
-  std::string environment_name;
-  if (name) {
-    environment_name = *name;
-  } else if (resolved.registered) {
-    environment_name = resolved.registered->name;
-  } else {
-    throw InputError("record_demonstration: name the environment (environment_name=) of a Python environment");
-  }
-  auto instance = resolved.make();
+  if (plan && plan->empty()) throw InputError("record_demonstration: plan= is empty; a demonstration needs an action");
+  if (blocks && blocks->empty()) throw InputError("record_demonstration: blocks= is empty; a demonstration needs an action");
+  const ResolvedEnvironment resolved = resolve_environment(environment, name);
+  std::vector<ExpertBlock> expert;
+  SketchAnnotation structure;
   if (blocks) {
     if (sketch || alignment) throw InputError("record_demonstration: blocks= give the sketch and alignment themselves");
-    std::vector<ExpertBlock> expert;
     for (auto& [label, actions] : *blocks) expert.push_back({label, actions});
-    return record_demonstration(environment_name, *instance, expert);
+  } else {
+    structure.sketch = sketch;
+    structure.alignment = alignment;
   }
-  SketchAnnotation structure;
-  structure.sketch = sketch;
-  structure.alignment = alignment;
-  return record_demonstration(environment_name, *instance, *plan, structure);
+  auto record_once = [&] {
+    auto instance = resolved.make();
+    return blocks ? record_demonstration(resolved.name, *instance, expert)
+                  : record_demonstration(resolved.name, *instance, *plan, structure);
+  };
+  Demonstration recorded = record_once();
+  if (resolved.python_source) {
+    SketchAnnotation spelled;
+    const std::vector<Action> actions = blocks ? concatenate_blocks(expert, spelled, "record_demonstration") : *plan;
+    const std::string divergence = first_divergence(recorded, record_once(), actions);
+    if (!divergence.empty()) {
+      throw EnvironmentContractError(
+          "python environment " + resolved.python_source->label() + " is not deterministic: recording the plan " +
+          "twice" + (resolved.python_source->shares_instance() ? ", from reset() on the one instance," : " on fresh instances") +
+          ", " + divergence + (resolved.python_source->shares_instance() ? " (or reset() does not restore all of its state)" : ""));
+    }
+  }
+  return recorded;
 }
+
+// What a pickled demonstration holds: every field, the source and the
+// hash of the file it was read from included, so that it comes back as it
+// went.
+using DemonstrationState =
+    std::tuple<std::string, std::vector<Observation>, std::optional<std::vector<std::string>>,
+               std::optional<std::vector<std::size_t>>, std::string, std::string>;
+using ContinuousDemonstrationState =
+    std::tuple<std::string, std::vector<std::vector<double>>, double, std::optional<std::vector<std::string>>,
+               std::optional<std::vector<std::size_t>>, std::string, std::string>;
 
 // A demonstration built from Python values, checked as a file would be.
 Demonstration make_demonstration(const std::string& environment, const std::vector<std::vector<std::int32_t>>& observations,
@@ -111,6 +159,19 @@ void init_demonstrations(nb::module_& m) {
       .def_static("load", &load_demonstration, "path"_a, "Reads and checks a demonstration file.")
       .def_static("from_json", &parse_demonstration, "text"_a, "source"_a = "<python>")
       .def("__len__", [](const Demonstration& demo) { return demo.observations.size(); })
+      .def("__eq__", [](const Demonstration& a, const Demonstration& b) {
+        return a.environment == b.environment && a.observations == b.observations && a.structure.sketch == b.structure.sketch &&
+               a.structure.alignment == b.structure.alignment;
+      }, "Equal environment, observations, sketch and alignment (wherever each came from).")
+      .def("__getstate__", [](const Demonstration& demo) {
+        return std::make_tuple(demo.environment, demo.observations, demo.structure.sketch, demo.structure.alignment,
+                               demo.source, demo.content_sha256);
+      })
+      .def("__setstate__", [](Demonstration& demo, const DemonstrationState& state) {
+        new (&demo) Demonstration();
+        std::tie(demo.environment, demo.observations, demo.structure.sketch, demo.structure.alignment, demo.source,
+                 demo.content_sha256) = state;
+      })
       .def("__repr__", [](const Demonstration& demo) {
         return "<plots.Demonstration of '" + demo.environment + "', H = " + std::to_string(demo.horizon()) + ", from " +
                demo.source + ">";
@@ -120,8 +181,8 @@ void init_demonstrations(nb::module_& m) {
   m.def("record_demonstration", &record, "environment"_a, "plan"_a = nb::none(), "blocks"_a = nb::none(),
         "environment_name"_a = nb::none(), "sketch"_a = nb::none(), "alignment"_a = nb::none(),
         "Records a demonstration by running an expert plan (or labelled blocks of one, which give the sketch and "
-        "the alignment) on an environment: a registered spec or one written in Python. Only the observations are "
-        "kept.");
+        "the alignment) on an environment: a registered spec or one written in Python (recorded twice: the "
+        "recordings must agree). Only the observations are kept. The engine under plots.record_demonstration.");
   m.def(
       "demonstration",
       [](const std::string& spec) { return module_registry().choose_environment(spec).demo(); }, "spec"_a,
@@ -142,7 +203,22 @@ void init_demonstrations(nb::module_& m) {
       .def("save", [](const ContinuousDemonstration& demo, const std::string& path) {
         save_continuous_demonstration(demo, path);
       }, "path"_a)
-      .def_static("load", &load_continuous_demonstration, "path"_a);
+      .def_static("load", &load_continuous_demonstration, "path"_a)
+      .def("__getstate__", [](const ContinuousDemonstration& demo) {
+        return std::make_tuple(demo.environment, to_rows(demo.observations), demo.tolerance, demo.structure.sketch,
+                               demo.structure.alignment, demo.source, demo.content_sha256);
+      })
+      .def("__setstate__", [](ContinuousDemonstration& demo, const ContinuousDemonstrationState& state) {
+        new (&demo) ContinuousDemonstration();
+        std::vector<std::vector<double>> rows;
+        std::tie(demo.environment, rows, demo.tolerance, demo.structure.sketch, demo.structure.alignment, demo.source,
+                 demo.content_sha256) = state;
+        for (const auto& row : rows) demo.observations.push_back(to_eigen(row));
+      })
+      .def("__repr__", [](const ContinuousDemonstration& demo) {
+        return "<plots.ContinuousDemonstration of '" + demo.environment + "', H = " + std::to_string(demo.horizon()) +
+               ", from " + demo.source + ">";
+      });
 }
 
 }  // namespace plots::python

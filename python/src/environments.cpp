@@ -47,7 +47,13 @@ std::optional<std::string> spec_of(const nb::handle& environment) {
 
 namespace {
 
+// How errors name a Python environment before an instance is made: its
+// `name` (a str), else its class's name.
 std::string python_label(const nb::handle& environment) {
+  if (nb::hasattr(environment, "name")) {
+    nb::object name = environment.attr("name");
+    if (nb::isinstance<nb::str>(name) && nb::len(name) > 0) return "'" + nb::cast<std::string>(name) + "'";
+  }
   nb::handle type = PyType_Check(environment.ptr()) ? environment : nb::handle(environment.type());
   if (nb::hasattr(type, "__name__")) return "'" + nb::cast<std::string>(type.attr("__name__")) + "'";
   return "'" + nb::cast<std::string>(nb::repr(environment)) + "'";
@@ -79,15 +85,19 @@ class RegisteredContinuousEnvironment {
 
 }  // namespace
 
-ResolvedEnvironment resolve_environment(const nb::handle& environment) {
+ResolvedEnvironment resolve_environment(const nb::handle& environment, const std::optional<std::string>& name) {
+  if (name && name->empty()) throw InputError("environment_name: empty; name the environment or leave it out");
   ResolvedEnvironment resolved;
   if (auto spec = spec_of(environment)) {
     resolved.registered = module_registry().choose_environment(*spec);
     resolved.make = resolved.registered->make;
+    resolved.name = name ? *name : resolved.registered->name;
     return resolved;
   }
   resolved.python_source =
       std::make_shared<PythonEnvironmentSource>(nb::borrow<nb::object>(environment), python_label(environment));
+  if (name) resolved.python_source->set_name(*name);
+  resolved.name = resolved.python_source->name();
   resolved.make = PythonEnvironmentSource::factory(resolved.python_source);
   return resolved;
 }

@@ -122,16 +122,11 @@ ContinuousLearnResult learn_continuous(const std::string& spec, const std::strin
   return result;
 }
 
-nb::object learn(const nb::handle& environment, const std::string& agent_spec, const nb::handle& demo,
-                 std::uint64_t seed, std::uint64_t max_episodes, bool check, bool record_curve,
-                 std::optional<double> tolerance, StopToken* stop, const nb::object& progress) {
-  if (auto spec = spec_of(environment); spec && is_continuous_environment(*spec)) {
-    const std::string agent = agent_spec.empty() ? "cobyla-sketch" : agent_spec;
-    return nb::cast(learn_continuous(*spec, agent, demo, tolerance, seed, max_episodes, record_curve, stop, progress));
-  }
-  if (tolerance) throw InputError("tolerance: only continuous environments match within a tolerance");
-  const ResolvedEnvironment resolved = resolve_environment(environment);
-  const AgentChoice agent = module_registry().choose_agent(agent_spec.empty() ? "sketch" : agent_spec);
+LearnResult learn(const nb::handle& environment, const std::string& agent_spec, const nb::handle& demo,
+                  std::uint64_t seed, std::uint64_t max_episodes, bool check, bool record_curve, StopToken* stop,
+                  const nb::object& progress, const std::optional<std::string>& environment_name) {
+  const ResolvedEnvironment resolved = resolve_environment(environment, environment_name);
+  const AgentChoice agent = module_registry().choose_agent(agent_spec);
   Demonstration chosen = resolve_demo(resolved, demo);
   if (resolved.python_source && check) check_python_environment(resolved, chosen);
   RunnerOptions options = runner_options(seed, max_episodes, record_curve);
@@ -142,7 +137,80 @@ nb::object learn(const nb::handle& environment, const std::string& agent_spec, c
   });
   if (resolved.registered) result.environment_parameters = resolved.registered->parameters;
   result.agent_parameters = agent.parameters;
-  return nb::cast(std::move(result));
+  return result;
+}
+
+// --- pickling: a result is its fields, as a tuple ---
+
+// Parameters as (name, type, value) triples: the type is the variant's
+// alternative, which a Python int alone does not tell (int64 or uint64).
+nb::list parameters_state(const Parameters& parameters) {
+  nb::list state;
+  for (const auto& [name, value] : parameters.values()) {
+    state.append(nb::make_tuple(name, value.index(), std::visit([](const auto& held) { return nb::cast(held); }, value)));
+  }
+  return state;
+}
+
+// Parameters are built only from specs: each value becomes the default of
+// a spec of its own type.
+Parameters parameters_from_state(const nb::handle& state) {
+  ParameterSpecs specs;
+  for (nb::handle item : state) {
+    const auto triple = nb::cast<nb::tuple>(item);
+    ParameterSpec spec;
+    spec.name = nb::cast<std::string>(triple[0]);
+    const auto type = nb::cast<std::size_t>(triple[1]);
+    spec.type = static_cast<ParameterType>(type);
+    switch (type) {
+      case 0: spec.default_value = nb::cast<std::int64_t>(triple[2]); break;
+      case 1: spec.default_value = nb::cast<std::uint64_t>(triple[2]); break;
+      case 2: spec.default_value = nb::cast<double>(triple[2]); break;
+      case 3: spec.default_value = nb::cast<bool>(triple[2]); break;
+      case 4: spec.default_value = nb::cast<std::string>(triple[2]); break;
+      default: throw InputError("a pickled result has a parameter of unknown type " + std::to_string(type));
+    }
+    specs.push_back(std::move(spec));
+  }
+  return default_parameters(specs);
+}
+
+nb::tuple report_state(const RunReport& r) {
+  return nb::make_tuple(static_cast<int>(r.outcome), r.environment, r.agent, r.seed, r.max_episodes, r.horizon,
+                        r.episodes, r.steps, r.simulator_steps, r.backtracks, r.agent_stats, r.wall_seconds,
+                        r.matched_per_episode, r.demo_source, r.demo_sha256, parameters_state(r.environment_parameters),
+                        parameters_state(r.agent_parameters));
+}
+
+constexpr std::size_t kReportStateSize = 17;
+
+void restore_report(RunReport& r, const nb::tuple& state) {
+  if (state.size() < kReportStateSize) throw InputError("a pickled result holds too few fields");
+  r.outcome = static_cast<Outcome>(nb::cast<int>(state[0]));
+  r.environment = nb::cast<std::string>(state[1]);
+  r.agent = nb::cast<std::string>(state[2]);
+  r.seed = nb::cast<std::uint64_t>(state[3]);
+  r.max_episodes = nb::cast<std::uint64_t>(state[4]);
+  r.horizon = nb::cast<std::size_t>(state[5]);
+  r.episodes = nb::cast<std::uint64_t>(state[6]);
+  r.steps = nb::cast<std::uint64_t>(state[7]);
+  r.simulator_steps = nb::cast<std::uint64_t>(state[8]);
+  r.backtracks = nb::cast<long long>(state[9]);
+  r.agent_stats = nb::cast<AgentStats>(state[10]);
+  r.wall_seconds = nb::cast<double>(state[11]);
+  r.matched_per_episode = nb::cast<std::vector<std::uint32_t>>(state[12]);
+  r.demo_source = nb::cast<std::string>(state[13]);
+  r.demo_sha256 = nb::cast<std::string>(state[14]);
+  r.environment_parameters = parameters_from_state(state[15]);
+  r.agent_parameters = parameters_from_state(state[16]);
+}
+
+std::vector<std::vector<double>> rows_state(const std::vector<Eigen::VectorXd>& vectors) { return to_rows(vectors); }
+
+std::vector<Eigen::VectorXd> rows_from_state(const nb::handle& rows) {
+  std::vector<Eigen::VectorXd> vectors;
+  for (const auto& row : nb::cast<std::vector<std::vector<double>>>(rows)) vectors.push_back(to_eigen(row));
+  return vectors;
 }
 
 }  // namespace
@@ -167,6 +235,9 @@ void init_learning(nb::module_& m) {
         .def_prop_ro("horizon", [](const Result& r) { return r.horizon; })
         .def_prop_ro("episodes", [](const Result& r) { return r.episodes; }, "Episodes (resets) the runner counted.")
         .def_prop_ro("steps", [](const Result& r) { return r.steps; }, "Environment steps, the final replay included.")
+        .def_prop_ro("simulator_steps", [](const Result& r) { return r.simulator_steps; },
+                     "Steps the simulator really executed (prefixes restored from a snapshot are not executed): "
+                     "compute, beside the paper's count `steps`.")
         .def_prop_ro("backtracks", [](const Result& r) { return r.backtracks; })
         .def_prop_ro("agent_stats", [](const Result& r) { return r.agent_stats; })
         .def_prop_ro("wall_seconds", [](const Result& r) { return r.wall_seconds; })
@@ -183,6 +254,16 @@ void init_learning(nb::module_& m) {
   learn_result.def_ro("plan", &LearnResult::plan, "The verified plan when learned, else the longest matched prefix.")
       .def_ro("plan_names", &LearnResult::plan_names)
       .def_ro("action_names", &LearnResult::action_names)
+      .def("__getstate__", [](const LearnResult& r) {
+        return nb::make_tuple(report_state(r), r.action_names, r.plan, r.plan_names);
+      })
+      .def("__setstate__", [](LearnResult& r, const nb::tuple& state) {
+        new (&r) LearnResult();
+        restore_report(r, nb::cast<nb::tuple>(state[0]));
+        r.action_names = nb::cast<std::vector<std::string>>(state[1]);
+        r.plan = nb::cast<std::vector<Action>>(state[2]);
+        r.plan_names = nb::cast<std::vector<std::string>>(state[3]);
+      })
       .def("__repr__", [](const LearnResult& r) {
         return "<plots.LearnResult " + r.environment + " / " + r.agent + ": " + outcome_id(r.outcome) + " in " +
                std::to_string(r.episodes) + " episodes>";
@@ -195,22 +276,35 @@ void init_learning(nb::module_& m) {
       .def_prop_ro("plan", [](const ContinuousLearnResult& r) { return to_rows(r.plan); })
       .def_prop_ro("observations", [](const ContinuousLearnResult& r) { return to_rows(r.observations); })
       .def_ro("distances", &ContinuousLearnResult::distances)
-      .def_ro("episodes_per_step", &ContinuousLearnResult::episodes_per_step);
+      .def_ro("episodes_per_step", &ContinuousLearnResult::episodes_per_step)
+      .def("__getstate__", [](const ContinuousLearnResult& r) {
+        return nb::make_tuple(report_state(r), r.tolerance, r.action_names, rows_state(r.plan),
+                              rows_state(r.observations), r.distances, r.episodes_per_step);
+      })
+      .def("__setstate__", [](ContinuousLearnResult& r, const nb::tuple& state) {
+        new (&r) ContinuousLearnResult();
+        restore_report(r, nb::cast<nb::tuple>(state[0]));
+        r.tolerance = nb::cast<double>(state[1]);
+        r.action_names = nb::cast<std::vector<std::string>>(state[2]);
+        r.plan = rows_from_state(state[3]);
+        r.observations = rows_from_state(state[4]);
+        r.distances = nb::cast<std::vector<double>>(state[5]);
+        r.episodes_per_step = nb::cast<std::vector<std::uint64_t>>(state[6]);
+      })
+      .def("__repr__", [](const ContinuousLearnResult& r) {
+        return "<plots.ContinuousLearnResult " + r.environment + " / " + r.agent + ": " + outcome_id(r.outcome) +
+               " in " + std::to_string(r.episodes) + " episodes>";
+      });
 
-  m.def("learn", &learn, "environment"_a, "agent"_a = "", "demo"_a = nb::none(), "seed"_a = 1,
-        "max_episodes"_a = 100000, "check"_a = true, "record_curve"_a = false, "tolerance"_a = nb::none(),
-        "stop"_a = nb::none(), "progress"_a = nb::none(),
-        "Learns a plan that reproduces the demonstration and returns the run's result.\n\n"
-        "environment: a registered spec ('island', 'chain(horizon=9,actions=3)'), a plots.Environment, a plots "
-        "Gymnasium environment (its spec is used), or an environment written in Python: a class (called for "
-        "each fresh instance) or an instance with num_actions, reset() and step(action) returning a sequence of "
-        "integers, optionally observation_size, action_names and render(). agent: a registered agent spec "
-        "('sketch' by default; 'cobyla-sketch' for a continuous environment). demo: a Demonstration or a file; "
-        "by default the registered environment's. check: run the environment contract's checks on a Python "
-        "environment first (ContractError naming the failed one). tolerance: a continuous demo's, overridden. "
-        "stop: a StopToken another thread may set. progress: called about every 100 ms with a dict of "
-        "episodes, steps, longest_matched, horizon, wall_seconds. Learning runs with the GIL released; Ctrl-C "
-        "stops it and raises KeyboardInterrupt.");
+  // The engines under plots.learn (python/plots/_api.py), which checks the
+  // arguments, chooses the kind and adapts Gymnasium environments.
+  m.def("learn", &learn, "environment"_a, "agent"_a, "demo"_a.none(), "seed"_a, "max_episodes"_a, "check"_a,
+        "record_curve"_a, "stop"_a.none(), "progress"_a.none(), "environment_name"_a.none(),
+        "plots.learn on a discrete environment: a registered spec, a plots.Environment, an object with plots_spec, "
+        "or an environment written in Python (with check, the contract's checks run on it first).");
+  m.def("learn_continuous", &learn_continuous, "environment"_a, "agent"_a, "demo"_a.none(), "tolerance"_a.none(),
+        "seed"_a, "max_episodes"_a, "record_curve"_a, "stop"_a.none(), "progress"_a.none(),
+        "plots.learn on a registered continuous environment.");
 }
 
 }  // namespace plots::python

@@ -13,6 +13,15 @@ std::string python_repr(const nb::handle& value) {
   return nb::cast<std::string>(nb::repr(value));
 }
 
+// An instance's `name` when it is a non-empty str, else its class's name.
+std::string python_name(const nb::handle& instance) {
+  if (nb::hasattr(instance, "name")) {
+    nb::object name = instance.attr("name");
+    if (nb::isinstance<nb::str>(name) && nb::len(name) > 0) return nb::cast<std::string>(name);
+  }
+  return nb::cast<std::string>(nb::handle(instance.type()).attr("__name__"));
+}
+
 // An integer attribute, or EnvironmentContractError naming the environment.
 long long integer_attribute(const nb::handle& object, const char* name, const std::string& label) {
   if (!nb::hasattr(object, name)) {
@@ -97,6 +106,8 @@ PythonEnvironmentSource::PythonEnvironmentSource(nb::object object, std::string 
                                    "that makes one");
   }
   nb::object probe = make_instance();
+  name_ = python_name(probe);
+  label_ = "'" + name_ + "'";
   const long long actions = integer_attribute(probe, "num_actions", label_);
   if (actions < 1 || actions > std::numeric_limits<int>::max()) {
     throw EnvironmentContractError("python environment " + label_ + ": num_actions is " + std::to_string(actions) +
@@ -117,6 +128,11 @@ PythonEnvironmentSource::PythonEnvironmentSource(nb::object object, std::string 
     }
     observation_size_ = first.size();
   }
+}
+
+void PythonEnvironmentSource::set_name(std::string name) {
+  name_ = std::move(name);
+  label_ = "'" + name_ + "'";
 }
 
 PythonEnvironmentSource::~PythonEnvironmentSource() {

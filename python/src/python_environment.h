@@ -50,7 +50,15 @@ class PythonEnvironmentSource {
   // that makes one.
   static bool is_environment(const nanobind::handle& object);
 
+  // How errors name it: the quoted name.
   const std::string& label() const { return label_; }
+  // The environment's name, which a demonstration recorded on it carries:
+  // an instance's `name` (a str), else its class's name. set_name gives
+  // another (the caller's environment_name=).
+  const std::string& name() const { return name_; }
+  void set_name(std::string name);
+  // True when every "instance" is the one object given (it relies on reset()).
+  bool shares_instance() const { return shared_instance_; }
   int num_actions() const { return num_actions_; }
   std::size_t observation_size() const { return observation_size_; }
 
@@ -61,6 +69,7 @@ class PythonEnvironmentSource {
   nanobind::object object_;
   bool shared_instance_ = false;
   std::string label_;
+  std::string name_;
   int num_actions_ = 0;
   std::size_t observation_size_ = 0;
 };

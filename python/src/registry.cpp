@@ -120,6 +120,8 @@ void init_registry(nb::module_& m) {
       "path"_a,
       "Loads a plots plugin (a shared library built with PLOTS_PLUGIN) and adds its entries; returns the path "
       "loaded. Raises InputError for a file that is not a plugin of this ABI or a name already taken.");
+  m.def("is_continuous_environment", &is_continuous_environment, "spec"_a,
+        "Whether the spec names a registered continuous environment.");
   m.def("loaded_plugins", [] { return loaded_plugins(); }, "Paths of the plugins loaded so far, in order.");
 }
 

@@ -44,6 +44,7 @@ class Corridor:
     [2] once and by [0] once: no policy on observations alone reproduces it,
     an open-loop plan does."""
 
+    name = "corridor"
     num_actions = 3
     action_names = ["left", "stay", "right"]
 

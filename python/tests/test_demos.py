@@ -63,11 +63,11 @@ def test_a_malformed_file_names_the_file_and_the_field(tmp_path):
         plots.load_demonstration(str(tmp_path / "missing.json"))
 
 
-def test_record_needs_exactly_one_of_plan_and_blocks():
+def test_record_needs_exactly_one_of_plan_blocks_and_policy():
     with pytest.raises(plots.InputError, match="exactly one"):
         plots.record_demonstration(Corridor, environment_name="corridor")
-    with pytest.raises(plots.InputError, match="environment_name"):
-        plots.record_demonstration(Corridor, plan=[2])
+    with pytest.raises(plots.InputError, match="exactly one of plan=, blocks= and policy= \\(got plan, policy\\)"):
+        plots.record_demonstration(Corridor, plan=[2], policy=lambda observation: 2)
     with pytest.raises(plots.ActionOutOfRange):
         plots.record_demonstration(Corridor, plan=[5], environment_name="corridor")
     assert issubclass(plots.ActionOutOfRange, IndexError)

@@ -148,9 +148,20 @@ class LeakingReset(Corridor):
         return super().step(action)
 
 
-def test_a_nondeterministic_python_environment_raises_contract_error():
-    with pytest.raises(plots.ContractError, match="deterministic|reset"):
+def test_a_nondeterministic_python_environment_is_named_as_such_with_the_step():
+    with pytest.raises(plots.ContractError, match=r"'corridor' is not deterministic: step \d+ \(the actions \[[0-9, ]+\] "
+                                                  r"from reset\(\)\) gave \[\d\] on one fresh instance and \[\d\] on "
+                                                  r"another") as raised:
         plots.learn(Nondeterministic, agent="sketch", demo=corridor_demo())
+    assert "leaves state behind" not in str(raised.value)
+
+
+def test_recording_on_a_nondeterministic_environment_is_refused_naming_the_step():
+    # Each recording draws its own noise: some pair of the 20 differs.
+    with pytest.raises(plots.ContractError, match=r"not deterministic: recording the plan twice on fresh instances, "
+                                                  r"step \d+ \(action 2\) gave"):
+        for _ in range(20):
+            plots.record_demonstration(Nondeterministic, plan=[RIGHT] * 8)
 
 
 def test_a_reset_that_leaks_state_raises_contract_error_naming_reset():
