@@ -51,8 +51,8 @@ make_venv() {
   fi
 }
 
-make_venv .venv --modules nanobind scikit_build_core gymnasium pytest distributed \
-  -- nanobind scikit-build-core gymnasium pytest distributed
+make_venv .venv --modules nanobind scikit_build_core gymnasium pytest distributed mypy \
+  -- nanobind scikit-build-core gymnasium pytest distributed mypy
 
 if $with_sb3; then
   if ! dpkg-query -W -f='${Status}' python3-torch 2>/dev/null | grep -q "install ok installed"; then
