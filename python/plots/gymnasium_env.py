@@ -152,6 +152,9 @@ class _Episode:
             self.action_names = [str(meaning) for meaning in base.get_action_meanings()]
         if getattr(env, "render_mode", None) == "ansi":
             self.render = self._render
+        if owner.snapshots:
+            self.snapshot = self._snapshot
+            self.restore = self._restore
         self.raw = None
         self.ended = False
         self._last = None
@@ -181,16 +184,27 @@ class _Episode:
     def _render(self):
         return str(self._env.render())
 
+    # Snapshots (opt-in): the whole environment, wrappers included, as the
+    # trampoline pickles it; restoring puts a fresh copy in its place.
+    def _snapshot(self):
+        return self._env, self.raw, self.ended, self._last
+
+    def _restore(self, snapshot):
+        self._env, self.raw, self.ended, self._last = snapshot
+
 
 class GymnasiumEnvironment:
     """A Gymnasium environment as plots drives it: an id (with keyword
     arguments for ``gymnasium.make``), an instance (wrapped or not), or a
     callable that makes one; every episode starts with
     ``reset(seed=reset_seed)``; observations are encoded by the rule of
-    plots.gymnasium_env (or by ``encoder``). Pass it to ``plots.learn``,
-    ``plots.record_demonstration`` or ``plots.check``."""
+    plots.gymnasium_env (or by ``encoder``). ``snapshots=True`` lets the
+    runner start an episode from a pickled copy of the environment after the
+    matched prefix instead of replaying it (the environment must pickle).
+    Pass it to ``plots.learn``, ``plots.record_demonstration`` or
+    ``plots.check``."""
 
-    def __init__(self, env, *, reset_seed=0, encoder=None, name=None, **make_kwargs):
+    def __init__(self, env, *, reset_seed=0, encoder=None, name=None, snapshots=False, **make_kwargs):
         if isinstance(reset_seed, bool) or not isinstance(reset_seed, int) or reset_seed < 0:
             raise _core.InputError(f"reset_seed: {reset_seed!r} is not an integer >= 0")
         if encoder is not None and not callable(encoder):
@@ -199,6 +213,7 @@ class GymnasiumEnvironment:
             raise _core.InputError(f"name: {name!r} is not a non-empty string")
         self.reset_seed = reset_seed
         self.encoder = encoder
+        self.snapshots = bool(snapshots)
         self._instance = None
         self._make = None
         if isinstance(env, str):

@@ -1,5 +1,6 @@
 #include "python_environment.h"
 
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -114,6 +115,8 @@ PythonEnvironmentSource::PythonEnvironmentSource(nb::object object, std::string 
                                    "; it must be at least 1");
   }
   num_actions_ = static_cast<int>(actions);
+  snapshots_ = nb::hasattr(probe, "snapshot") && nb::hasattr(probe, "restore") &&
+               PyCallable_Check(probe.attr("snapshot").ptr()) && PyCallable_Check(probe.attr("restore").ptr());
   if (nb::hasattr(probe, "observation_size")) {
     const long long size = integer_attribute(probe, "observation_size", label_);
     if (size < 1) {
@@ -195,6 +198,32 @@ Observation PythonEnvironment::apply(Action action) {
     return observation_from_python(instance_.attr("step")(action), observation_size(),
                                    "python environment " + source_->label() + ": step(" + std::to_string(action) +
                                        ") at step " + std::to_string(step) + " after reset()");
+  });
+}
+
+void PythonEnvironment::save_state(std::vector<std::int64_t>& words) const {
+  nb::gil_scoped_acquire gil;
+  keeping_python_error([&] {
+    nb::object snapshot = instance_.attr("snapshot")();
+    nb::bytes pickled = nb::cast<nb::bytes>(nb::module_::import_("pickle").attr("dumps")(snapshot));
+    const std::size_t size = pickled.size();
+    const std::size_t start = words.size();
+    words.push_back(static_cast<std::int64_t>(size));
+    words.resize(start + 1 + (size + sizeof(std::int64_t) - 1) / sizeof(std::int64_t), 0);
+    std::memcpy(words.data() + start + 1, pickled.c_str(), size);
+  });
+}
+
+void PythonEnvironment::restore_state(const std::int64_t* words, std::size_t count) {
+  nb::gil_scoped_acquire gil;
+  const auto size = count > 0 ? static_cast<std::size_t>(words[0]) : 0;
+  if (count == 0 || (count - 1) * sizeof(std::int64_t) < size) {
+    throw EnvironmentContractError("python environment " + source_->label() + ": a snapshot of " +
+                                   std::to_string(count) + " words is cut short");
+  }
+  keeping_python_error([&] {
+    nb::bytes pickled(reinterpret_cast<const char*>(words + 1), size);
+    instance_.attr("restore")(nb::module_::import_("pickle").attr("loads")(pickled));
   });
 }
 

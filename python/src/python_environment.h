@@ -2,7 +2,8 @@
 // plots::Environment: the trampoline that lets EpisodeRunner, the
 // conformance checks and the demo recorder drive a Python object with
 // `num_actions`, `reset()` and `step(action)` returning a sequence of
-// integers (optionally `observation_size`, `action_names`, `render()`).
+// integers (optionally `name`, `observation_size`, `action_names`,
+// `render()`, and snapshots: `snapshot()` and `restore(value)`).
 // Every call takes the GIL itself, so the runner may run with the GIL
 // released. What the Python object returns is checked here, where the type
 // is known: a non-integer element, a value outside int32, or an observation
@@ -59,6 +60,9 @@ class PythonEnvironmentSource {
   void set_name(std::string name);
   // True when every "instance" is the one object given (it relies on reset()).
   bool shares_instance() const { return shared_instance_; }
+  // True when the environment offers snapshots: methods snapshot() (any
+  // picklable value that captures the state) and restore(value).
+  bool offers_snapshots() const { return snapshots_; }
   int num_actions() const { return num_actions_; }
   std::size_t observation_size() const { return observation_size_; }
 
@@ -68,6 +72,7 @@ class PythonEnvironmentSource {
 
   nanobind::object object_;
   bool shared_instance_ = false;
+  bool snapshots_ = false;
   std::string label_;
   std::string name_;
   int num_actions_ = 0;
@@ -85,6 +90,11 @@ class PythonEnvironment final : public Environment {
   std::size_t observation_size() const override { return source_->observation_size(); }
   Observation reset() override;
   std::string render() const override;
+  // snapshot()'s value, pickled into the runner's words (its length first),
+  // so that any instance can restore it and nothing is kept on the side.
+  bool supports_snapshots() const override { return source_->offers_snapshots(); }
+  void save_state(std::vector<std::int64_t>& words) const override;
+  void restore_state(const std::int64_t* words, std::size_t count) override;
 
  protected:
   Observation apply(Action action) override;
