@@ -15,7 +15,8 @@ nanobind_add_module(plots_python NB_STATIC
   src/conformance.cpp
   src/learning.cpp
   src/benchmark.cpp
-  src/python_environment.cpp)
+  src/python_environment.cpp
+  src/python_agent.cpp)
 set_target_properties(plots_python PROPERTIES OUTPUT_NAME _core)
 target_include_directories(plots_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(plots_python PRIVATE plots::plots plots::continuous)

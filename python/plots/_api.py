@@ -143,7 +143,7 @@ def learn(environment: _core.ContinuousEnvironment, agent: Optional[str] = None,
           environment_name: Optional[str] = None) -> ContinuousLearnResult: ...
 
 @overload
-def learn(environment: EnvironmentArgument, agent: Optional[str] = None, demo: DemoArgument = None,
+def learn(environment: EnvironmentArgument, agent: Union[str, object, None] = None, demo: DemoArgument = None,
           seed: int = 1, max_episodes: int = 100000, check: bool = True, record_curve: bool = False,
           tolerance: Optional[float] = None, stop: Optional[_core.StopToken] = None,
           progress: Optional[Callable[[Dict[str, Any]], Any]] = None,
@@ -166,7 +166,11 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
     instance with num_actions, reset() and step(action) returning a sequence
     of integers (optionally name, observation_size, action_names, render()).
     agent: a registered agent spec; None means 'sketch' ('cobyla-sketch' for
-    a continuous environment).
+    a continuous environment); or an agent written in Python (an instance,
+    or a class or factory that makes one) with start(task),
+    begin_episode() -> bool, propose(step, observation, rng) -> action and
+    observe(step, action, next_observation, matched), which the same C++
+    runner drives and counts (docs/python.md, "Agents written in Python").
     demo: a plots.Demonstration or a file; by default the registered
     environment's (or a plots Gymnasium environment's own). A demo recorded
     in another environment (its 'environment' is not the environment's
@@ -186,7 +190,7 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
     KeyboardInterrupt. An exception the environment's Python code raises
     reaches the caller as itself."""
     chosen = _choose(environment)
-    if agent is not None and (not isinstance(agent, str) or not agent.strip()):
+    if isinstance(agent, str) and not agent.strip():
         raise _core.InputError(f"agent: {agent!r} is not an agent spec")
     _check_count("seed", seed, 0)
     _check_count("max_episodes", max_episodes, 1)
@@ -197,6 +201,8 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
         raise _core.InputError(f"progress: {progress!r} is not callable")
     demo = _demo_argument(demo, chosen)
     if chosen.continuous:
+        if agent is not None and not isinstance(agent, str):
+            raise _core.InputError(f"agent: {agent!r}: a continuous environment takes a registered agent spec")
         if tolerance is not None and (isinstance(tolerance, bool) or not isinstance(tolerance, (int, float))):
             raise _core.InputError(f"tolerance: {tolerance!r} is not a number")
         return _core.learn_continuous(chosen.core, agent or _DEFAULT_CONTINUOUS_AGENT, demo,
@@ -204,7 +210,7 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
                                       bool(record_curve), stop, progress)
     if tolerance is not None:
         raise _core.InputError("tolerance: only continuous environments match within a tolerance")
-    return _core.learn(chosen.core, agent or _DEFAULT_AGENT, demo, seed, max_episodes, bool(check),
+    return _core.learn(chosen.core, _DEFAULT_AGENT if agent is None else agent, demo, seed, max_episodes, bool(check),
                        bool(record_curve), stop, progress, environment_name)
 
 

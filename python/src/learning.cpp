@@ -8,12 +8,14 @@
 #include <nanobind/stl/vector.h>
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
 
 #include "bindings.h"
+#include "python_agent.h"
 #include "plots/continuous/runner.h"
 #include "plots/episode_runner.h"
 #include "plots/run_report.h"
@@ -122,21 +124,33 @@ ContinuousLearnResult learn_continuous(const std::string& spec, const std::strin
   return result;
 }
 
-LearnResult learn(const nb::handle& environment, const std::string& agent_spec, const nb::handle& demo,
+// `agent`: a registered agent spec (str), or an agent written in Python
+// (python_agent.h), which the same EpisodeRunner drives.
+LearnResult learn(const nb::handle& environment, const nb::handle& agent, const nb::handle& demo,
                   std::uint64_t seed, std::uint64_t max_episodes, bool check, bool record_curve, StopToken* stop,
                   const nb::object& progress, const std::optional<std::string>& environment_name) {
   const ResolvedEnvironment resolved = resolve_environment(environment, environment_name);
-  const AgentChoice agent = module_registry().choose_agent(agent_spec);
+  std::optional<AgentChoice> registered;
+  std::unique_ptr<Agent> learner;
+  std::string agent_name;
+  if (nb::isinstance<nb::str>(agent)) {
+    registered = module_registry().choose_agent(nb::cast<std::string>(agent));
+    learner = registered->make();
+    agent_name = registered->name;
+  } else {
+    auto python_agent = std::make_unique<PythonAgent>(nb::borrow<nb::object>(agent));
+    agent_name = python_agent->name();
+    learner = std::move(python_agent);
+  }
   Demonstration chosen = resolve_demo(resolved, demo);
   if (resolved.python_source && check) check_python_environment(resolved, chosen);
   RunnerOptions options = runner_options(seed, max_episodes, record_curve);
-  auto learner = agent.make();
   LearnResult result = run_without_gil(options, stop, progress, [&](RunnerOptions& with_progress) {
     EpisodeRunner runner(resolved.make, std::move(chosen), with_progress);
-    return runner.learn(*learner, agent.name);
+    return runner.learn(*learner, agent_name);
   });
   if (resolved.registered) result.environment_parameters = resolved.registered->parameters;
-  result.agent_parameters = agent.parameters;
+  if (registered) result.agent_parameters = registered->parameters;
   return result;
 }
 

@@ -41,19 +41,9 @@ long long integer_attribute(const nb::handle& object, const char* name, const st
 // Python call raised, kept while the original travels through the runner.
 thread_local std::optional<nb::python_error> raised_python_error;
 
-// Calls `call` (which calls into Python), keeping a copy of the exception
-// it raises before letting it go on.
-template <class Call>
-auto keeping_python_error(Call call) {
-  try {
-    return call();
-  } catch (nb::python_error& error) {
-    raised_python_error.emplace(error);
-    throw;
-  }
-}
-
 }  // namespace
+
+void keep_python_error(const nb::python_error& error) { raised_python_error.emplace(error); }
 
 std::optional<nb::python_error> take_raised_python_error() {
   if (!raised_python_error) return std::nullopt;

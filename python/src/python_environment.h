@@ -25,9 +25,24 @@
 
 namespace plots::python {
 
-// The exception the last Python environment call on this thread raised, if
-// any, handed over (and forgotten) once. Needs the GIL.
+// The exception the last Python environment (or agent) call on this thread
+// raised, if any, handed over (and forgotten) once. Needs the GIL.
 std::optional<nanobind::python_error> take_raised_python_error();
+
+// Keeps a copy of `error` for take_raised_python_error().
+void keep_python_error(const nanobind::python_error& error);
+
+// Calls `call` (which calls into Python), keeping a copy of the exception
+// it raises before letting it go on.
+template <class Call>
+auto keeping_python_error(Call call) {
+  try {
+    return call();
+  } catch (nanobind::python_error& error) {
+    keep_python_error(error);
+    throw;
+  }
+}
 
 // How a Python environment is made. A class (or any callable that is not an
 // environment itself) is called for each fresh instance, as the runner's
