@@ -11,6 +11,8 @@ The C++ library bound to Python (plots._core), with what is Python's own:
   integers), which the C++ runner drives and checks.
 - ``plots.record_demonstration(env, plan=... | blocks=... | policy=...)``
   records one, from an expert's actions or an expert callable.
+- ``agent=`` takes a registered agent spec or an agent written in Python
+  (start, begin_episode, propose, observe), run by the same C++ runner.
 - Gymnasium environments ``plots/Island-v0`` and the others, registered on
   import when gymnasium is installed (``plots.gym``).
 - ``plots.bench(...)`` runs the library's benchmark engine, on its own
