@@ -1,5 +1,6 @@
 #include "python_environment.h"
 
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -11,6 +12,15 @@ namespace {
 
 std::string python_repr(const nb::handle& value) {
   return nb::cast<std::string>(nb::repr(value));
+}
+
+// An instance's `name` when it is a non-empty str, else its class's name.
+std::string python_name(const nb::handle& instance) {
+  if (nb::hasattr(instance, "name")) {
+    nb::object name = instance.attr("name");
+    if (nb::isinstance<nb::str>(name) && nb::len(name) > 0) return nb::cast<std::string>(name);
+  }
+  return nb::cast<std::string>(nb::handle(instance.type()).attr("__name__"));
 }
 
 // An integer attribute, or EnvironmentContractError naming the environment.
@@ -31,19 +41,9 @@ long long integer_attribute(const nb::handle& object, const char* name, const st
 // Python call raised, kept while the original travels through the runner.
 thread_local std::optional<nb::python_error> raised_python_error;
 
-// Calls `call` (which calls into Python), keeping a copy of the exception
-// it raises before letting it go on.
-template <class Call>
-auto keeping_python_error(Call call) {
-  try {
-    return call();
-  } catch (nb::python_error& error) {
-    raised_python_error.emplace(error);
-    throw;
-  }
-}
-
 }  // namespace
+
+void keep_python_error(const nb::python_error& error) { raised_python_error.emplace(error); }
 
 std::optional<nb::python_error> take_raised_python_error() {
   if (!raised_python_error) return std::nullopt;
@@ -97,12 +97,16 @@ PythonEnvironmentSource::PythonEnvironmentSource(nb::object object, std::string 
                                    "that makes one");
   }
   nb::object probe = make_instance();
+  name_ = python_name(probe);
+  label_ = "'" + name_ + "'";
   const long long actions = integer_attribute(probe, "num_actions", label_);
   if (actions < 1 || actions > std::numeric_limits<int>::max()) {
     throw EnvironmentContractError("python environment " + label_ + ": num_actions is " + std::to_string(actions) +
                                    "; it must be at least 1");
   }
   num_actions_ = static_cast<int>(actions);
+  snapshots_ = nb::hasattr(probe, "snapshot") && nb::hasattr(probe, "restore") &&
+               PyCallable_Check(probe.attr("snapshot").ptr()) && PyCallable_Check(probe.attr("restore").ptr());
   if (nb::hasattr(probe, "observation_size")) {
     const long long size = integer_attribute(probe, "observation_size", label_);
     if (size < 1) {
@@ -117,6 +121,11 @@ PythonEnvironmentSource::PythonEnvironmentSource(nb::object object, std::string 
     }
     observation_size_ = first.size();
   }
+}
+
+void PythonEnvironmentSource::set_name(std::string name) {
+  name_ = std::move(name);
+  label_ = "'" + name_ + "'";
 }
 
 PythonEnvironmentSource::~PythonEnvironmentSource() {
@@ -179,6 +188,32 @@ Observation PythonEnvironment::apply(Action action) {
     return observation_from_python(instance_.attr("step")(action), observation_size(),
                                    "python environment " + source_->label() + ": step(" + std::to_string(action) +
                                        ") at step " + std::to_string(step) + " after reset()");
+  });
+}
+
+void PythonEnvironment::save_state(std::vector<std::int64_t>& words) const {
+  nb::gil_scoped_acquire gil;
+  keeping_python_error([&] {
+    nb::object snapshot = instance_.attr("snapshot")();
+    nb::bytes pickled = nb::cast<nb::bytes>(nb::module_::import_("pickle").attr("dumps")(snapshot));
+    const std::size_t size = pickled.size();
+    const std::size_t start = words.size();
+    words.push_back(static_cast<std::int64_t>(size));
+    words.resize(start + 1 + (size + sizeof(std::int64_t) - 1) / sizeof(std::int64_t), 0);
+    std::memcpy(words.data() + start + 1, pickled.c_str(), size);
+  });
+}
+
+void PythonEnvironment::restore_state(const std::int64_t* words, std::size_t count) {
+  nb::gil_scoped_acquire gil;
+  const auto size = count > 0 ? static_cast<std::size_t>(words[0]) : 0;
+  if (count == 0 || (count - 1) * sizeof(std::int64_t) < size) {
+    throw EnvironmentContractError("python environment " + source_->label() + ": a snapshot of " +
+                                   std::to_string(count) + " words is cut short");
+  }
+  keeping_python_error([&] {
+    nb::bytes pickled(reinterpret_cast<const char*>(words + 1), size);
+    instance_.attr("restore")(nb::module_::import_("pickle").attr("loads")(pickled));
   });
 }
 

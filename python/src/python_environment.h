@@ -2,7 +2,8 @@
 // plots::Environment: the trampoline that lets EpisodeRunner, the
 // conformance checks and the demo recorder drive a Python object with
 // `num_actions`, `reset()` and `step(action)` returning a sequence of
-// integers (optionally `observation_size`, `action_names`, `render()`).
+// integers (optionally `name`, `observation_size`, `action_names`,
+// `render()`, and snapshots: `snapshot()` and `restore(value)`).
 // Every call takes the GIL itself, so the runner may run with the GIL
 // released. What the Python object returns is checked here, where the type
 // is known: a non-integer element, a value outside int32, or an observation
@@ -24,9 +25,24 @@
 
 namespace plots::python {
 
-// The exception the last Python environment call on this thread raised, if
-// any, handed over (and forgotten) once. Needs the GIL.
+// The exception the last Python environment (or agent) call on this thread
+// raised, if any, handed over (and forgotten) once. Needs the GIL.
 std::optional<nanobind::python_error> take_raised_python_error();
+
+// Keeps a copy of `error` for take_raised_python_error().
+void keep_python_error(const nanobind::python_error& error);
+
+// Calls `call` (which calls into Python), keeping a copy of the exception
+// it raises before letting it go on.
+template <class Call>
+auto keeping_python_error(Call call) {
+  try {
+    return call();
+  } catch (nanobind::python_error& error) {
+    keep_python_error(error);
+    throw;
+  }
+}
 
 // How a Python environment is made. A class (or any callable that is not an
 // environment itself) is called for each fresh instance, as the runner's
@@ -50,7 +66,18 @@ class PythonEnvironmentSource {
   // that makes one.
   static bool is_environment(const nanobind::handle& object);
 
+  // How errors name it: the quoted name.
   const std::string& label() const { return label_; }
+  // The environment's name, which a demonstration recorded on it carries:
+  // an instance's `name` (a str), else its class's name. set_name gives
+  // another (the caller's environment_name=).
+  const std::string& name() const { return name_; }
+  void set_name(std::string name);
+  // True when every "instance" is the one object given (it relies on reset()).
+  bool shares_instance() const { return shared_instance_; }
+  // True when the environment offers snapshots: methods snapshot() (any
+  // picklable value that captures the state) and restore(value).
+  bool offers_snapshots() const { return snapshots_; }
   int num_actions() const { return num_actions_; }
   std::size_t observation_size() const { return observation_size_; }
 
@@ -60,7 +87,9 @@ class PythonEnvironmentSource {
 
   nanobind::object object_;
   bool shared_instance_ = false;
+  bool snapshots_ = false;
   std::string label_;
+  std::string name_;
   int num_actions_ = 0;
   std::size_t observation_size_ = 0;
 };
@@ -76,6 +105,11 @@ class PythonEnvironment final : public Environment {
   std::size_t observation_size() const override { return source_->observation_size(); }
   Observation reset() override;
   std::string render() const override;
+  // snapshot()'s value, pickled into the runner's words (its length first),
+  // so that any instance can restore it and nothing is kept on the side.
+  bool supports_snapshots() const override { return source_->offers_snapshots(); }
+  void save_state(std::vector<std::int64_t>& words) const override;
+  void restore_state(const std::int64_t* words, std::size_t count) override;
 
  protected:
   Observation apply(Action action) override;
