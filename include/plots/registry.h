@@ -123,8 +123,8 @@ struct BasicAgentEntry {
   // one) and for tests that hold one kind to its bound.
   AgentFamily family = AgentFamily::other;
 
-  // The agent with every parameter at its default. (Calling `make` with an
-  // empty Parameters fails for an agent that declares some.)
+  // The agent with every parameter at its default; the same as `make({})`
+  // on an entry the registry holds (an empty Parameters means the defaults).
   std::unique_ptr<AgentType> make_default() const { return make(default_parameters(parameters)); }
 };
 
@@ -217,7 +217,12 @@ class Registry {
   static const Registry& builtin();
 
   // Throw Error on a missing factory, an entry with parameters but no
-  // `configure`, or a name already taken by an entry of any kind.
+  // `configure`, or a name already taken by an entry of any kind. The
+  // entry's factories are kept wrapped: an environment factory that returns
+  // a null pointer or throws something that is not a std::exception throws
+  // EnvironmentContractError naming the entry (and the plugin that added
+  // it), and `make` or `configure` given an empty Parameters uses the
+  // declared defaults.
   void add(EnvironmentEntry entry);
   void add(AgentEntry entry);
 

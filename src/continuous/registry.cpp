@@ -10,6 +10,7 @@ using detail::sorted_names;
 
 void ContinuousSection::add(ContinuousEnvironmentEntry entry) {
   if (!entry.make) throw Error("registry: continuous environment " + detail::quoted(entry.name) + " has no factory");
+  entry.make = detail::checked_factory(std::move(entry.make), detail::entry_label("continuous environment", entry.name));
   registry().claim_environment_name(entry.name, kKind);
   const std::string name = entry.name;
   environments_.emplace(name, std::move(entry));
@@ -18,6 +19,7 @@ void ContinuousSection::add(ContinuousEnvironmentEntry entry) {
 void ContinuousSection::add(ContinuousAgentEntry entry) {
   if (!entry.make) throw Error("registry: continuous agent " + detail::quoted(entry.name) + " has no factory");
   default_parameters(entry.parameters);  // throws on a malformed declaration
+  entry.make = detail::defaults_when_empty(std::move(entry.make), entry.parameters);
   registry().claim_agent_name(entry.name, kKind);
   const std::string name = entry.name;
   agents_.emplace(name, std::move(entry));

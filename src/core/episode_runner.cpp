@@ -123,6 +123,10 @@ class PathDriver {
       throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
                                      ", after the actions " + describe_actions(path_) + ": " + what +
                                      " threw: " + e.what());
+    } catch (...) {
+      throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
+                                     ", after the actions " + describe_actions(path_) + ": " + what +
+                                     " threw an exception that is not a std::exception");
     }
   }
 

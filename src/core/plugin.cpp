@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "detail/registry_support.h"
+
 namespace plots {
 
 namespace {
@@ -82,11 +84,15 @@ PluginContext load_plugin(Registry& registry, const std::string& path_or_name) {
   // registry as it was.
   Registry trial = registry;
   try {
+    // Messages about the entries' factories name the plugin.
+    const detail::EntryOrigin origin(who);
     register_entries(trial, context);
   } catch (const InputError& e) {
     throw InputError(who + ": " + e.what());
   } catch (const std::exception& e) {
     throw InputError(who + ": registering its entries failed: " + e.what());
+  } catch (...) {
+    throw InputError(who + ": registering its entries failed: it threw an exception that is not a std::exception");
   }
   registry = std::move(trial);
   return context;

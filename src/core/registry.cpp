@@ -43,7 +43,24 @@ void claim(std::map<std::string, std::string>& kinds, const std::string& name, c
               noun);
 }
 
+std::string& current_entry_origin() {
+  thread_local std::string origin;
+  return origin;
+}
+
 }  // namespace
+
+namespace detail {
+
+const std::string& entry_origin() { return current_entry_origin(); }
+
+EntryOrigin::EntryOrigin(std::string origin) : previous_(std::move(current_entry_origin())) {
+  current_entry_origin() = std::move(origin);
+}
+
+EntryOrigin::~EntryOrigin() { current_entry_origin() = std::move(previous_); }
+
+}  // namespace detail
 
 // --- sections and copies ---
 
@@ -156,13 +173,22 @@ std::string Registry::list_agents() const { return listing(agent_kinds_, "agents
 // --- the discrete entries ---
 
 void Registry::add(EnvironmentEntry entry) {
+  const std::string label = detail::entry_label("environment", entry.name);
   if (!entry.parameters.empty()) {
     if (!entry.configure) throw Error("registry: environment " + detail::quoted(entry.name) + " has parameters but no configure");
+    // Every environment it configures is built through the same check.
+    entry.configure = [configure = detail::defaults_when_empty(std::move(entry.configure), entry.parameters),
+                       label](const Parameters& parameters) {
+      ConfiguredEnvironment configured = configure(parameters);
+      if (configured.make) configured.make = detail::checked_factory(std::move(configured.make), label);
+      return configured;
+    };
     const ConfiguredEnvironment defaults = entry.configure(default_parameters(entry.parameters));
     if (!entry.make) entry.make = defaults.make;
     if (!entry.record_demo) entry.record_demo = defaults.record_demo;
   }
   if (!entry.make) throw Error("registry: environment " + detail::quoted(entry.name) + " has no factory");
+  entry.make = detail::checked_factory(std::move(entry.make), label);
   claim_environment_name(entry.name, kDiscrete, entry.defined_by_file);
   const std::string name = entry.name;
   environments_.emplace(name, std::move(entry));
@@ -171,6 +197,7 @@ void Registry::add(EnvironmentEntry entry) {
 void Registry::add(AgentEntry entry) {
   if (!entry.make) throw Error("registry: agent " + detail::quoted(entry.name) + " has no factory");
   default_parameters(entry.parameters);  // throws on a malformed declaration
+  entry.make = detail::defaults_when_empty(std::move(entry.make), entry.parameters);
   claim_agent_name(entry.name, kDiscrete);
   const std::string name = entry.name;
   agents_.emplace(name, std::move(entry));

@@ -5,12 +5,15 @@
 // is this environment's).
 #pragma once
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "detail/json_fields.h"
 #include "plots/data_files.h"
 #include "plots/errors.h"
+#include "plots/parameters.h"
 
 namespace plots::detail {
 
@@ -39,6 +42,60 @@ auto load_registered_demo(const std::string& demo_file, const std::string& envir
                      " but the demo is registered for " + detail::quoted(environment_name));
   }
   return demo;
+}
+
+// Who is adding entries to a registry now ("plugin '/x/libtea.so'"), for
+// the messages about their factories; empty for the built-in ones. Set by
+// load_plugin (an EntryOrigin scope) while a plugin registers.
+const std::string& entry_origin();
+
+class EntryOrigin {
+ public:
+  explicit EntryOrigin(std::string origin);
+  ~EntryOrigin();
+  EntryOrigin(const EntryOrigin&) = delete;
+  EntryOrigin& operator=(const EntryOrigin&) = delete;
+
+ private:
+  std::string previous_;
+};
+
+// "plugin '/x/libtea.so': environment 'tea'", or "environment 'tea'".
+inline std::string entry_label(const std::string& kind_and_noun, const std::string& name) {
+  const std::string& origin = entry_origin();
+  return (origin.empty() ? "" : origin + ": ") + kind_and_noun + " " + quoted(name);
+}
+
+// `factory` with the one check every caller needs: it built something. A
+// user's factory (a plugin's) that returns a null pointer, or throws
+// something that is not a std::exception, is an EnvironmentContractError
+// naming the entry (`label`), reported here once instead of a crash
+// wherever the environment is used first.
+template <class Factory>
+Factory checked_factory(Factory factory, std::string label) {
+  return [factory = std::move(factory), label = std::move(label)] {
+    decltype(factory()) made;
+    try {
+      made = factory();
+    } catch (const std::exception&) {
+      throw;
+    } catch (...) {
+      throw EnvironmentContractError(label + ": the factory threw an exception that is not a std::exception");
+    }
+    if (!made) throw EnvironmentContractError(label + ": the factory returned no environment (a null pointer)");
+    return made;
+  };
+}
+
+// `make` called with an empty Parameters (`entry.make({})`) as with every
+// declared parameter at its default, as default_parameters() gives them;
+// a complete Parameters (from resolve_parameters) passes as it is.
+template <class Factory>
+Factory defaults_when_empty(Factory make, const ParameterSpecs& specs) {
+  if (specs.empty()) return make;
+  return [make = std::move(make), defaults = default_parameters(specs)](const Parameters& parameters) {
+    return make(parameters.empty() ? defaults : parameters);
+  };
 }
 
 }  // namespace plots::detail

@@ -111,3 +111,31 @@ TEST_CASE("Plugins that cannot be loaded are input errors naming the path, and c
   load_plugin(registry, test_plugin("good_plugin"));
   CHECK_THAT(error_of(test_plugin("good_plugin")), Contains("'plugin-counter' is registered twice"));
 }
+
+TEST_CASE("a plugin environment's null factory is reported naming the plugin and the entry") {
+  Registry registry;
+  const PluginContext context = load_plugin(registry, test_plugin("misbehaving_plugin"));
+  CHECK_THROWS_WITH(registry.environment("null-factory").make(),
+                    "plugin '" + test_plugin("misbehaving_plugin") +
+                        "': environment 'null-factory': the factory returned no environment (a null pointer)");
+  // The runner meets it first, at construction.
+  CHECK_THROWS_AS(EpisodeRunner(registry.environment("null-factory").make, registry.environment("null-factory").record_demo()),
+                  EnvironmentContractError);
+  // Entries added afterwards, outside the plugin, are not its.
+  EnvironmentEntry later;
+  later.name = "later";
+  later.make = []() -> std::unique_ptr<Environment> { return nullptr; };
+  registry.add(later);
+  CHECK_THROWS_WITH(registry.environment("later").make(), "environment 'later': the factory returned no environment (a null pointer)");
+  (void)context;
+}
+
+TEST_CASE("an environment whose step throws a non-standard exception is an environment error with its position") {
+  Registry registry;
+  load_plugin(registry, test_plugin("misbehaving_plugin"));
+  const EnvironmentEntry& entry = registry.environment("throws-int");
+  EpisodeRunner runner(entry.make, entry.record_demo());
+  auto agent = Registry::builtin().agent("bps").make_default();
+  CHECK_THROWS_WITH(runner.learn(*agent, "bps"),
+                    Contains("episode 1, step 0") && Contains("step() threw an exception that is not a std::exception"));
+}

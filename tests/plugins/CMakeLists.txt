@@ -1,7 +1,10 @@
 # Small plugin libraries for the plugin loader's tests (tests/core/plugin_test.cpp,
-# tests/apps/plots_run_plugin_test.cpp): a good one, and one for each way a
-# plugin can be refused. Built as MODULE libraries, as users build theirs.
-set(plots_test_plugins good_plugin wrong_abi_plugin duplicate_plugin throwing_plugin not_a_plugin broken_plugin)
+# tests/apps/plots_run_plugin_test.cpp): a good one, one for each way a
+# plugin can be refused, and one whose environments misbehave at run time
+# (tests/apps/plots_tools_robustness_test.cpp). Built as MODULE libraries, as
+# users build theirs.
+set(plots_test_plugins good_plugin wrong_abi_plugin duplicate_plugin throwing_plugin not_a_plugin broken_plugin
+    misbehaving_plugin)
 foreach(plugin IN LISTS plots_test_plugins)
   add_library(${plugin} MODULE ${plugin}.cpp)
   plots_warnings(${plugin})
