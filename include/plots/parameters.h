@@ -115,4 +115,20 @@ Parameters resolve_parameters(const ParameterSpecs& specs, const ParsedSpec& par
 // Every parameter at its default.
 Parameters default_parameters(const ParameterSpecs& specs);
 
+// --- bounds ---
+// A parameter that sizes what is built (a chain's horizon, its number of
+// actions; a benchmark's seeds) is checked against the memory before
+// anything is allocated, so a value the machine cannot hold is an
+// InputError at once rather than a slow march to the memory limit.
+
+// The bytes this process can hold: the address-space limit in force
+// (RLIMIT_AS, which the tools' --max-memory sets) or, without one, the
+// machine's physical memory.
+std::uint64_t memory_the_process_can_hold();
+
+// Throws InputError "`what` needs at least N MiB, more than the M MiB this
+// process can hold" when `least_bytes`, a lower bound of what a
+// configuration allocates, is more than memory_the_process_can_hold().
+void check_fits_in_memory(long double least_bytes, const std::string& what);
+
 }  // namespace plots

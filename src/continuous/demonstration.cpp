@@ -38,6 +38,10 @@ void check_tolerance(double tolerance, const std::string& where) {
     throw InputError(where + " is " + detail::message_number(tolerance) +
                      "; the tolerance (an l2 distance) must be a positive finite number");
   }
+  if (tolerance < kSmallestTolerance) {
+    throw InputError(where + " is " + detail::message_number(tolerance) + ", below the smallest tolerance, 1e-9" +
+                     ": a distance that small is lost in a simulator's rounding, so no step would ever match");
+  }
 }
 
 void ContinuousDemonstration::validate() const {

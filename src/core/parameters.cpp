@@ -1,7 +1,12 @@
 #include "plots/parameters.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <set>
@@ -255,6 +260,27 @@ std::string Parameters::spec(const std::string& name) const {
     arguments += (arguments.empty() ? "" : ",") + key + "=" + format_value(value);
   }
   return arguments.empty() ? name : name + "(" + arguments + ")";
+}
+
+std::uint64_t memory_the_process_can_hold() {
+  std::uint64_t bytes = std::numeric_limits<std::uint64_t>::max();
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page_size > 0) bytes = static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_size);
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    bytes = std::min<std::uint64_t>(bytes, static_cast<std::uint64_t>(limit.rlim_cur));
+  }
+  return bytes;
+}
+
+void check_fits_in_memory(long double least_bytes, const std::string& what) {
+  const std::uint64_t can_hold = memory_the_process_can_hold();
+  if (least_bytes <= static_cast<long double>(can_hold)) return;
+  char text[128];
+  std::snprintf(text, sizeof text, " needs at least %.0Lf MiB, more than the %llu MiB this process can hold",
+                least_bytes / (1 << 20), static_cast<unsigned long long>(can_hold >> 20));
+  throw InputError(what + text + " (--max-memory, or the physical memory)");
 }
 
 }  // namespace plots

@@ -121,7 +121,8 @@ TEST_CASE("choose_environment refuses bad parameters, naming them") {
                     Contains("environment 'chain(actions=1)'") && Contains("needs at least 2 actions"));
   CHECK_THROWS_WITH(registry.choose_environment("chain(horizon=0)"), Contains("horizon must be positive"));
   CHECK_THROWS_WITH(registry.choose_environment("chain(horizon=1000000000000)"), Contains("is more than"));
-  CHECK_THROWS_WITH(registry.choose_environment("chain(horizon=10,sketch=a.b)"), Contains("either horizon or sketch"));
+  CHECK_THROWS_WITH(registry.choose_environment("chain(horizon=10,sketch=a.b)"),
+                    Contains("parameter 'horizon' has no effect here: with a sketch ('a.b')"));
   CHECK_THROWS_WITH(registry.choose_environment("chain(sketch=a..b)"), Contains("empty label"));
   CHECK_THROWS_WITH(registry.choose_environment("island(horizon=5)"), Contains("environment 'island' takes no parameters"));
   CHECK_THROWS_WITH(registry.choose_environment("nowhere"), Contains("unknown environment 'nowhere'") && Contains("chain"));
@@ -211,4 +212,65 @@ TEST_CASE("An entry with parameters must say how to configure them") {
   CHECK(choice.demo_origin == DemoOrigin::recorded);
   CHECK(choice.demo().horizon() == 3);
   CHECK(registry.choose_environment("configurable(size=7)").demo().horizon() == 7);
+}
+
+TEST_CASE("a chain parameter that would have no effect is refused, naming it") {
+  const Registry& registry = Registry::builtin();
+  // chain-sketch's sketch fixes its length: a horizon would be ignored.
+  CHECK_THROWS_WITH(registry.choose_environment("chain-sketch(horizon=10000)"),
+                    Contains("environment 'chain-sketch(horizon=10000)': parameter 'horizon' has no effect here"));
+  CHECK_THROWS_WITH(registry.choose_environment("chain(max_subtask_length=9)"),
+                    Contains("parameter 'max_subtask_length' has no effect here: without a sketch"));
+  CHECK_THROWS_WITH(registry.choose_environment("chain(alias_depth=5)"),
+                    Contains("parameter 'alias_depth' has no effect here: without decoys"));
+  // Each has its effect where it applies.
+  CHECK(registry.choose_environment("chain-sketch(sketch=,horizon=7)").demo().horizon() == 7);
+  CHECK(registry.choose_environment("chain(alias_every=4,alias_depth=2)").demo().horizon() == 60);
+  const Demonstration sketched = registry.choose_environment("chain(sketch=a.b,min_subtask_length=3,max_subtask_length=3)").demo();
+  CHECK(sketched.horizon() == 6);
+}
+
+TEST_CASE("a chain too large for the machine is refused before it is built") {
+  const Registry& registry = Registry::builtin();
+  CHECK_THROWS_WITH(registry.choose_environment("chain(actions=100000000)"), Contains("is more than 1000000"));
+  // A lower bound of what it allocates, set against what the process can hold.
+  const std::uint64_t can_hold = memory_the_process_can_hold();
+  REQUIRE(can_hold > 0);
+  CHECK_THROWS_WITH(check_fits_in_memory(static_cast<long double>(can_hold) + 1, "a chain"),
+                    Contains("a chain needs at least") && Contains("more than the"));
+  CHECK_NOTHROW(check_fits_in_memory(1 << 20, "a chain"));
+}
+
+TEST_CASE("an agent entry's make({}) means every parameter at its default") {
+  const AgentEntry& sketch = Registry::builtin().agent("sketch");
+  REQUIRE(!sketch.parameters.empty());
+  auto agent = sketch.make({});
+  CHECK(agent != nullptr);
+  CHECK(sketch.make_default() != nullptr);
+  // An environment entry's configure likewise.
+  const EnvironmentEntry& chain = Registry::builtin().environment("chain");
+  CHECK(chain.configure({}).make()->num_actions() == 5);
+}
+
+TEST_CASE("an environment factory that returns a null pointer or throws a non-standard exception is named") {
+  Registry registry;
+  EnvironmentEntry null_entry;
+  null_entry.name = "nothing";
+  null_entry.make = []() -> std::unique_ptr<Environment> { return nullptr; };
+  registry.add(null_entry);
+  CHECK_THROWS_AS(registry.environment("nothing").make(), EnvironmentContractError);
+  CHECK_THROWS_WITH(registry.choose_environment("nothing").make(),
+                    "environment 'nothing': the factory returned no environment (a null pointer)");
+  EnvironmentEntry throwing;
+  throwing.name = "throws";
+  throwing.make = []() -> std::unique_ptr<Environment> { throw 7; };
+  registry.add(throwing);
+  CHECK_THROWS_WITH(registry.environment("throws").make(),
+                    "environment 'throws': the factory threw an exception that is not a std::exception");
+  // A std::exception passes as it is: its own message says more.
+  EnvironmentEntry refusing;
+  refusing.name = "refuses";
+  refusing.make = []() -> std::unique_ptr<Environment> { throw InputError("tea.json: missing"); };
+  registry.add(refusing);
+  CHECK_THROWS_AS(registry.environment("refuses").make(), InputError);
 }

@@ -46,7 +46,16 @@ struct ContinuousDemonstration {
   void validate() const;
 };
 
-// Throws InputError naming `where` unless `tolerance` is positive and finite.
+// The smallest tolerance a demonstration may have. Observations are
+// doubles a simulator computes (Box2D's arm in single precision, about 1e-7
+// relative), so two runs of the same actions agree to rounding, not to the
+// bit; at the arm's scale (metres, values near 1) a distance below 1e-9 is
+// rounding noise, and a tolerance beneath it (5e-324, say) asks for a match
+// no simulator delivers: the agent gives up, never learning.
+inline constexpr double kSmallestTolerance = 1e-9;
+
+// Throws InputError naming `where` unless `tolerance` is finite and at
+// least kSmallestTolerance.
 void check_tolerance(double tolerance, const std::string& where);
 
 // Reads and validates a continuous demonstration file.

@@ -104,6 +104,17 @@ namespace {
 
 // A procedure longer than this would take gigabytes before the first episode.
 constexpr std::uint64_t kLongestChain = 100000000;
+// More actions than this and a chain is no longer a test of learning: a
+// learner tries a step's actions one an episode, so a single step would
+// outlast plots-run's default budget of 10^5 episodes tenfold, and every run
+// holds every action's name.
+constexpr std::uint64_t kMostActions = 1000000;
+// The least a chain of H steps and k actions allocates, per step and per
+// action: the demonstration's observation (a vector and its one value), the
+// correct and decoy actions; the task's name of each action. A lower bound:
+// the real figure is several times larger.
+constexpr std::uint64_t kLeastBytesPerStep = sizeof(Observation) + sizeof(std::int32_t) + 2 * sizeof(Action);
+constexpr std::uint64_t kLeastBytesPerAction = sizeof(std::string);
 
 // The parameters every chain takes, with `defaults` (one registered chain's
 // spec) as their defaults. A sketch is written with '.' between labels.
@@ -112,7 +123,8 @@ ParameterSpecs chain_parameters(const ChainSpec& defaults) {
   for (const std::string& label : defaults.sketch) sketch += (sketch.empty() ? "" : ".") + label;
   return {
       unsigned_parameter("horizon", defaults.horizon, "actions in the procedure (without a sketch)"),
-      unsigned_parameter("actions", static_cast<std::uint64_t>(defaults.num_actions), "number of actions k"),
+      unsigned_parameter("actions", static_cast<std::uint64_t>(defaults.num_actions),
+                         "number of actions k (at most " + std::to_string(kMostActions) + ")"),
       unsigned_parameter("seed", defaults.seed, "draws the correct actions, subtasks and decoys"),
       unsigned_parameter("alias_every", defaults.alias_every, "every n-th step has a decoy (0 = none)"),
       unsigned_parameter("alias_depth", defaults.alias_depth, "a decoy dooms the run this many steps later"),
@@ -122,11 +134,20 @@ ParameterSpecs chain_parameters(const ChainSpec& defaults) {
   };
 }
 
+// Refuses a parameter the user gave that this combination ignores: a value
+// that changes nothing is a mistake the user should hear about.
+void refuse_without_effect(const Parameters& parameters, const std::string& name, bool has_effect,
+                           const std::string& owner, const std::string& why) {
+  if (parameters.given(name) && !has_effect) {
+    throw InputError(owner + ": parameter '" + name + "' has no effect here: " + why);
+  }
+}
+
 ChainSpec chain_spec(const Parameters& parameters, const std::string& owner) {
   ChainSpec spec;
   const std::uint64_t actions = parameters.unsigned_integer("actions");
-  if (actions > static_cast<std::uint64_t>(std::numeric_limits<Action>::max())) {
-    throw InputError(owner + ": actions = " + std::to_string(actions) + " is too many");
+  if (actions > kMostActions) {
+    throw InputError(owner + ": actions = " + std::to_string(actions) + " is more than " + std::to_string(kMostActions));
   }
   spec.num_actions = static_cast<int>(actions);
   spec.horizon = parameters.unsigned_integer("horizon");
@@ -140,10 +161,17 @@ ChainSpec chain_spec(const Parameters& parameters, const std::string& owner) {
   spec.min_subtask_length = parameters.unsigned_integer("min_subtask_length");
   spec.max_subtask_length = parameters.unsigned_integer("max_subtask_length");
   const std::string& sketch = parameters.string("sketch");
-  if (!sketch.empty()) {
-    if (parameters.given("horizon") && parameters.given("sketch")) {
-      throw InputError(owner + ": give either horizon or sketch; with a sketch the subtasks decide the length");
-    }
+  const bool sketched = !sketch.empty();
+  refuse_without_effect(parameters, "horizon", !sketched, owner,
+                        "with a sketch ('" + sketch + "') the subtasks decide the length; give sketch= (empty) to set a "
+                        "horizon instead");
+  for (const char* length : {"min_subtask_length", "max_subtask_length"}) {
+    refuse_without_effect(parameters, length, sketched, owner, "without a sketch there are no subtasks");
+  }
+  refuse_without_effect(parameters, "alias_depth", spec.alias_every > 0, owner,
+                        "without decoys (alias_every = 0) nothing is doomed");
+  std::uint64_t longest = spec.horizon;
+  if (sketched) {
     std::size_t start = 0;
     while (true) {
       const std::size_t dot = sketch.find('.', start);
@@ -156,7 +184,12 @@ ChainSpec chain_spec(const Parameters& parameters, const std::string& owner) {
     if (spec.max_subtask_length > kLongestChain / spec.sketch.size()) {
       throw InputError(owner + ": max_subtask_length = " + std::to_string(spec.max_subtask_length) + " is too long");
     }
+    longest = spec.max_subtask_length * spec.sketch.size();
   }
+  check_fits_in_memory(static_cast<long double>(longest) * kLeastBytesPerStep +
+                           static_cast<long double>(actions) * kLeastBytesPerAction,
+                       owner + ": a chain of up to " + std::to_string(longest) + " steps and " + std::to_string(actions) +
+                           " actions");
   return spec;
 }
 
