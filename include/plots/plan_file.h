@@ -56,6 +56,21 @@ std::string plan_file_json(const PlanFile& plan);
 // field for malformed JSON, a missing or mistyped field, an unknown format
 // version, or an action out of the range of the action names.
 PlanFile parse_plan_file(const std::string& json_text, const std::string& source);
+// (plan_names, when present, must be the names of the plan's actions.)
+
+// Checks the fields that describe the environment against the one
+// `plan.environment_spec` chooses today, with its `parameters` (every value)
+// and a fresh instance: `environment_parameters` must hold exactly those
+// values (no key missing, none extra, none changed) and `action_names` the
+// environment's names. Throws InputError naming `source`, the field, and
+// the environment, so a changed environment is reported by name before any
+// hash is compared.
+void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
+                            const std::string& source);
+
+// Checks `agent_parameters` against `parameters`, every value of the agent
+// `plan.agent_spec` chooses (when that agent is registered).
+void check_plan_agent(const PlanFile& plan, const Parameters& parameters, const std::string& source);
 PlanFile load_plan_file(const std::string& path);
 
 // Writes plan_file_json(plan) atomically.

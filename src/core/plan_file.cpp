@@ -116,6 +116,25 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
     }
     plan.plan.push_back(static_cast<Action>(action));
   }
+  // plan_names is derived from plan and action_names; a file where they
+  // disagree was edited, and which one the editor meant is unknowable.
+  if (auto it = document.find("plan_names"); it != document.end()) {
+    detail::expect_array(*it, source, "plan_names");
+    const std::vector<std::string> derived = plan.plan_names();
+    if (it->size() != derived.size()) {
+      throw InputError(at(source, "plan_names") + " has " + std::to_string(it->size()) + " names but 'plan' has " +
+                       std::to_string(derived.size()) + " actions");
+    }
+    for (std::size_t t = 0; t < derived.size(); ++t) {
+      const std::string field = detail::indexed("plan_names", t);
+      const std::string name = detail::expect_string((*it)[t], source, field);
+      if (name != derived[t]) {
+        throw InputError(at(source, field) + " is " + detail::quoted(name) + ", but plan[" + std::to_string(t) +
+                         "] = " + std::to_string(plan.plan[t]) + " is " + detail::quoted(derived[t]) +
+                         " in 'action_names'");
+      }
+    }
+  }
   const nlohmann::json& demo = require(document, "demo", source);
   detail::expect_object(demo, source, "demo");
   detail::expect_known_fields(demo, {"origin", "source", "sha256"}, source, "demo");
@@ -143,6 +162,77 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
   plan.plots_version = detail::expect_string(require(document, "plots_version", source), source, "plots_version");
   plan.git_commit = detail::expect_string(require(document, "git_commit", source), source, "git_commit");
   return plan;
+}
+
+namespace {
+
+// Whether the value a file holds is the declared one. JSON gives a
+// non-negative whole number as unsigned whatever the declared type, and a
+// real written as a whole number (2.0 dumps as 2.0, but a hand-edited 2)
+// as an integer.
+bool same_value(const ParameterValue& declared, const ParameterValue& stored) {
+  if (declared.index() == stored.index()) return declared == stored;
+  if (const auto* integer = std::get_if<std::int64_t>(&declared)) {
+    const auto* unsigned_stored = std::get_if<std::uint64_t>(&stored);
+    return unsigned_stored && *integer >= 0 && static_cast<std::uint64_t>(*integer) == *unsigned_stored;
+  }
+  if (const auto* real = std::get_if<double>(&declared)) {
+    if (const auto* u = std::get_if<std::uint64_t>(&stored)) return static_cast<double>(*u) == *real;
+    if (const auto* i = std::get_if<std::int64_t>(&stored)) return static_cast<double>(*i) == *real;
+  }
+  return false;
+}
+
+// Refuses a `field` whose values are not exactly `parameters` (every value
+// of the entry `owner`, as the spec in the file chooses it).
+void check_values(const std::map<std::string, ParameterValue>& stored, const Parameters& parameters,
+                  const std::string& source, const std::string& field, const std::string& owner) {
+  for (const auto& [key, value] : stored) {
+    auto declared = parameters.values().find(key);
+    if (declared == parameters.values().end()) {
+      std::string takes;
+      for (const auto& [name, unused] : parameters.values()) takes += (takes.empty() ? "" : ", ") + name;
+      throw InputError(detail::at(source, field + "." + key) + ": " + owner + " has no parameter " +
+                       detail::quoted(key) + (takes.empty() ? "; it takes none" : "; its parameters: " + takes));
+    }
+    if (!same_value(declared->second, value)) {
+      throw InputError(detail::at(source, field + "." + key) + " is " + detail::quoted(format_value(value)) + ", but " +
+                       owner + " has " + key + " = " + format_value(declared->second) +
+                       "; the file was edited, or saved by another version");
+    }
+  }
+  for (const auto& [key, value] : parameters.values()) {
+    if (!stored.count(key)) {
+      throw InputError(detail::at(source, field) + " lacks " + detail::quoted(key) + " (" + owner + " has " + key +
+                       " = " + format_value(value) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
+                            const std::string& source) {
+  const std::string owner = "environment " + detail::quoted(plan.environment_spec);
+  check_values(plan.environment_parameters, parameters, source, "environment_parameters", owner);
+  const auto actions = static_cast<std::size_t>(environment.num_actions());
+  if (actions != plan.action_names.size()) {
+    throw InputError(detail::at(source, "action_names") + " lists " + std::to_string(plan.action_names.size()) +
+                     " actions but " + owner + " has " + std::to_string(actions) +
+                     " now; the environment changed since the plan was saved");
+  }
+  for (std::size_t a = 0; a < actions; ++a) {
+    const std::string name = environment.action_name(static_cast<Action>(a));
+    if (name != plan.action_names[a]) {
+      throw InputError(detail::at(source, detail::indexed("action_names", a)) + " is " +
+                       detail::quoted(plan.action_names[a]) + " but " + owner + " calls action " + std::to_string(a) +
+                       " " + detail::quoted(name) + " now; the environment changed since the plan was saved");
+    }
+  }
+}
+
+void check_plan_agent(const PlanFile& plan, const Parameters& parameters, const std::string& source) {
+  check_values(plan.agent_parameters, parameters, source, "agent_parameters", "agent " + detail::quoted(plan.agent_spec));
 }
 
 PlanFile plan_file_of(const LearnResult& result, DemoOrigin origin) {

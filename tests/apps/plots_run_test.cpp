@@ -175,6 +175,7 @@ TEST_CASE("plots-run --save-plan writes a plan file that --replay checks step by
   // One wrong action: the replay says where it diverges, exit 1.
   const int first = document["plan"][10].get<int>();
   document["plan"][10] = (first + 1) % 5;
+  document["plan_names"][10] = document["action_names"][(first + 1) % 5];  // kept consistent: else refused, exit 2
   const std::string tampered = write_scratch("island-tampered.plan.json", document.dump(2));
   const auto diverged = run_command(kRun + " --replay " + tampered);
   CHECK(diverged.exit_code == 1);

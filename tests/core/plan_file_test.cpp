@@ -127,3 +127,52 @@ TEST_CASE("A malformed plan file is refused, naming the file and the field") {
              Contains("field 'format_version' is 18446744073709551615, outside the range"));
   CHECK(error_of([](auto&) {}) == "(no error)");
 }
+
+TEST_CASE("A plan file's plan_names must name its plan's actions") {
+  const LearnedChain learned = learned_chain();
+  nlohmann::json document = nlohmann::json::parse(plan_file_json(plan_file_of(learned.result, DemoOrigin::recorded)));
+  CHECK_NOTHROW(parse_plan_file(document.dump(), "chain.plan.json"));
+  nlohmann::json renamed = document;
+  renamed["plan_names"][2] = "a9";
+  CHECK_THROWS_WITH(parse_plan_file(renamed.dump(), "chain.plan.json"),
+                    Contains("chain.plan.json: field 'plan_names[2]' is 'a9', but plan[2]"));
+  nlohmann::json shortened = document;
+  shortened["plan_names"].erase(shortened["plan_names"].size() - 1);
+  CHECK_THROWS_WITH(parse_plan_file(shortened.dump(), "chain.plan.json"),
+                    Contains("field 'plan_names' has 11 names but 'plan' has 12 actions"));
+}
+
+TEST_CASE("check_plan_environment holds every parameter and action name to the environment the file names") {
+  const LearnedChain learned = learned_chain();
+  const PlanFile plan = plan_file_of(learned.result, DemoOrigin::recorded);
+  const EnvironmentChoice chain = Registry::builtin().choose_environment(plan.environment_spec);
+  SyntheticChain fresh(learned.spec);
+  CHECK_NOTHROW(check_plan_environment(plan, chain.parameters, fresh, "p.json"));
+
+  PlanFile negative = plan;
+  negative.environment_parameters["horizon"] = std::int64_t{-1};
+  CHECK_THROWS_WITH(check_plan_environment(negative, chain.parameters, fresh, "p.json"),
+                    Contains("p.json: field 'environment_parameters.horizon' is '-1'") && Contains("horizon = 12"));
+  PlanFile extra = plan;
+  extra.environment_parameters["speed"] = std::uint64_t{2};
+  CHECK_THROWS_WITH(check_plan_environment(extra, chain.parameters, fresh, "p.json"),
+                    Contains("has no parameter 'speed'; its parameters: actions, alias_depth"));
+  PlanFile missing = plan;
+  missing.environment_parameters.erase("seed");
+  CHECK_THROWS_WITH(check_plan_environment(missing, chain.parameters, fresh, "p.json"),
+                    Contains("field 'environment_parameters' lacks 'seed'"));
+  // On an environment that takes none, any parameter is refused.
+  PlanFile on_island = plan;
+  const EnvironmentChoice island = Registry::builtin().choose_environment("island");
+  CHECK_THROWS_WITH(check_plan_environment(on_island, island.parameters, fresh, "p.json"),
+                    Contains("has no parameter 'actions'; it takes none"));
+  // An environment whose actions were renamed is named.
+  PlanFile renamed = plan;
+  renamed.action_names[3] = "jump";
+  CHECK_THROWS_WITH(check_plan_environment(renamed, chain.parameters, fresh, "p.json"),
+                    Contains("field 'action_names[3]' is 'jump' but environment 'chain(actions=4,horizon=12)' calls "
+                             "action 3 'a3' now"));
+  // Read back from its JSON, the file still agrees: JSON's unsigned whole
+  // numbers match the declared types.
+  CHECK_NOTHROW(check_plan_environment(parse_plan_file(plan_file_json(plan), "p.json"), chain.parameters, fresh, "p.json"));
+}
