@@ -1,9 +1,11 @@
 #include "cli_common.h"
 
+#include <pthread.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
@@ -15,6 +17,7 @@
 #include <iostream>
 #include <limits>
 #include <new>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -57,7 +60,17 @@ constexpr bool kSanitized = false;
 
 }  // namespace
 
-int run_guarded(const std::string& tool, const std::function<int()>& body) {
+namespace {
+
+// Flushes standard output (both the C and the C++ stream); false when a
+// write to it failed, now or earlier.
+bool flush_standard_output() {
+  std::cout.flush();
+  const bool flushed = std::fflush(stdout) == 0;
+  return flushed && !std::ferror(stdout) && !std::cout.fail();
+}
+
+int guarded_body(const std::string& tool, const std::function<int()>& body) {
   try {
     return body();
   } catch (const InputError& e) {
@@ -75,7 +88,22 @@ int run_guarded(const std::string& tool, const std::function<int()>& body) {
   } catch (const std::exception& e) {
     std::cerr << tool << ": internal error: " << e.what() << "\n";
     return kInternalError;
+  } catch (...) {
+    std::cerr << tool << ": internal error: an exception that is not a std::exception (thrown by an environment's "
+              << "or agent's own code?)\n";
+    return kInternalError;
   }
+}
+
+}  // namespace
+
+int run_guarded(const std::string& tool, const std::function<int()>& body) {
+  const int code = guarded_body(tool, body);
+  errno = 0;
+  if (flush_standard_output()) return code;
+  const std::string reason = errno != 0 ? std::strerror(errno) : "the stream reported an error";
+  std::cerr << tool << ": error: cannot write to standard output: " << reason << "; the output is incomplete\n";
+  return std::max<int>(code, kUsageError);
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
@@ -86,6 +114,14 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kUsageError;
+  }
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->count() == 0 || option->get_lnames().empty()) continue;
+    for (const std::string& value : option->results()) {
+      if (!value.empty()) continue;
+      const bool file = option->get_type_name() == "FILE" || option->get_type_name() == "DIR";
+      throw InputError("--" + option->get_lnames().front() + ": empty " + (file ? "file name" : "value"));
+    }
   }
   return std::nullopt;
 }
@@ -199,26 +235,113 @@ void TerminalProgress::clear() {
   shown_ = 0;
 }
 
-namespace {
+struct StopOnSignal::Watcher {
+  Watcher(StopToken& stop_token, std::string tool_name, std::function<void(const std::string&)> second)
+      : stop(stop_token), tool(std::move(tool_name)), on_second(std::move(second)) {}
 
-StopToken* interrupt_target = nullptr;
+  StopToken& stop;
+  std::string tool;
+  std::function<void(const std::string&)> on_second;
+  sigset_t signals{};
+  sigset_t previous_mask{};
+  std::atomic<bool> closing{false};
+  int wake_signal = 0;  // one of `signals`, sent to the thread to end it
+  std::thread thread;
 
-void request_stop_on_interrupt(int) {
-  if (interrupt_target) interrupt_target->request_stop();
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
+  void watch() {
+    bool stopping = false;
+    for (;;) {
+      int signal = 0;
+      if (sigwait(&signals, &signal) != 0) continue;
+      if (closing.load()) return;
+      const std::string name = signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "SIGHUP";
+      if (!stopping) {
+        stopping = true;
+        stop.request_stop();
+        std::cerr << "\n" << tool << ": " << name << ": stopping after the work in progress (a second signal ends "
+                  << "at once, keeping what is finished)\n";
+        continue;
+      }
+      std::cerr << "\n" << tool << ": second " << name << ": ending now\n";
+      bool written = true;
+      if (on_second) {
+        try {
+          on_second(name);
+        } catch (const std::exception& e) {
+          std::cerr << tool << ": error: " << e.what() << "\n";
+          written = false;
+        }
+      }
+      written = flush_standard_output() && written;
+      std::_Exit(written ? kNotLearned : kUsageError);
+    }
+  }
+};
+
+StopOnSignal::StopOnSignal(StopToken& stop, std::string tool, std::function<void(const std::string&)> on_second)
+    : watcher_(std::make_unique<Watcher>(stop, std::move(tool), std::move(on_second))) {
+  sigemptyset(&watcher_->signals);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction current {};
+    if (sigaction(signal, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) continue;
+    sigaddset(&watcher_->signals, signal);
+    if (!watcher_->wake_signal) watcher_->wake_signal = signal;
+  }
+  if (!watcher_->wake_signal) return;  // every one ignored
+  pthread_sigmask(SIG_BLOCK, &watcher_->signals, &watcher_->previous_mask);
+  watcher_->thread = std::thread([watcher = watcher_.get()] { watcher->watch(); });
 }
 
-}  // namespace
-
-StopOnInterrupt::StopOnInterrupt(StopToken& stop) {
-  interrupt_target = &stop;
-  // A program started with SIGINT ignored (in the background) keeps it so.
-  if (std::signal(SIGINT, request_stop_on_interrupt) == SIG_IGN) std::signal(SIGINT, SIG_IGN);
+StopOnSignal::~StopOnSignal() {
+  if (!watcher_->thread.joinable()) return;
+  watcher_->closing = true;
+  pthread_kill(watcher_->thread.native_handle(), watcher_->wake_signal);
+  watcher_->thread.join();
+  pthread_sigmask(SIG_SETMASK, &watcher_->previous_mask, nullptr);
 }
 
-StopOnInterrupt::~StopOnInterrupt() {
-  std::signal(SIGINT, SIG_DFL);
-  interrupt_target = nullptr;
+void refuse_colliding_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  namespace fs = std::filesystem;
+  auto same_file = [](const std::string& a, const std::string& b) {
+    std::error_code error;
+    if (fs::exists(a, error) && fs::exists(b, error)) return fs::equivalent(a, b, error);
+    const fs::path canonical_a = fs::weakly_canonical(fs::absolute(a), error);
+    const fs::path canonical_b = fs::weakly_canonical(fs::absolute(b), error);
+    return canonical_a == canonical_b;
+  };
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].path.empty()) continue;
+    for (std::size_t j = 0; j < i + inputs.size(); ++j) {
+      const NamedPath& other = j < i ? outputs[j] : inputs[j - i];
+      if (other.path.empty() || !same_file(outputs[i].path, other.path)) continue;
+      const bool input = j >= i;
+      throw InputError(outputs[i].flag + " and " + other.flag + " name the same file (" + quote_input(outputs[i].path) +
+                       (outputs[i].path == other.path ? "" : " and " + quote_input(other.path)) + "); " +
+                       (input ? "writing it would replace the input" : "one would overwrite the other"));
+    }
+  }
+}
+
+std::string printable(const std::string& text) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string shown;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const auto next = i + 1 < text.size() ? static_cast<unsigned char>(text[i + 1]) : 0;
+    unsigned control = 0x100;  // none
+    if (byte < 0x20 || byte == 0x7f) {
+      control = byte;
+    } else if (byte == 0xc2 && next >= 0x80 && next <= 0x9f) {  // U+0080 .. U+009F in UTF-8
+      control = next;
+      ++i;
+    }
+    if (control == 0x100) {
+      shown += text[i];
+    } else {
+      shown += std::string("\\u00") + kHex[control >> 4] + kHex[control & 0xf];
+    }
+  }
+  return shown;
 }
 
 }  // namespace plots::cli

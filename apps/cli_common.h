@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,12 +31,16 @@ enum ExitCode : int {
 
 // Runs `body`, turning plots::InputError and CLI parse errors into a message
 // on stderr and kUsageError, running out of memory (the --max-memory limit)
-// into kNotLearned, and other failures into kInternalError.
+// into kNotLearned, and other failures (an exception that is not a
+// std::exception too) into kInternalError. Then flushes standard output: a
+// write to it that failed, then or at any time before (a full disk, a closed
+// pipe's end), is a message and kUsageError, never a silent success.
 int run_guarded(const std::string& tool, const std::function<int()>& body);
 
 // Parses the command line. Returns the exit code to stop with (0 after
 // --help, kUsageError after a bad flag, with CLI11's message printed), or
-// nullopt to go on.
+// nullopt to go on. An option given an empty value (--save-plan '', --envs
+// '') is an InputError: no option takes one.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 // A string from a file or the command line as messages show it: quoted,
@@ -94,15 +99,44 @@ class TerminalProgress {
   std::size_t shown_ = 0;
 };
 
-// While alive, the first Ctrl-C (SIGINT) requests `stop` instead of killing
-// the process; a second one kills it as usual. SIGINT stays ignored where
-// it was (a program started in the background).
-class StopOnInterrupt {
+// While alive, the first Ctrl-C (SIGINT), SIGTERM (what `timeout` and batch
+// schedulers send) or SIGHUP (the terminal closed) requests `stop` instead
+// of killing the process, so the tool reports and writes what it has. A
+// second one ends the process at once: `on_second` runs first (on a thread
+// of its own, while the work goes on; a tool writes what is finished there),
+// then standard output is flushed and the process exits with kNotLearned
+// ("stopped"). A signal that was ignored when the tool started (SIGINT for a
+// program started in the background, SIGHUP under nohup) stays ignored.
+// Construct it before starting any thread: the signals are blocked in the
+// constructing thread, and the threads it starts, and taken by a watcher
+// thread (sigwait), so no work is done in a signal handler.
+class StopOnSignal {
  public:
-  explicit StopOnInterrupt(StopToken& stop);
-  ~StopOnInterrupt();
-  StopOnInterrupt(const StopOnInterrupt&) = delete;
-  StopOnInterrupt& operator=(const StopOnInterrupt&) = delete;
+  StopOnSignal(StopToken& stop, std::string tool, std::function<void(const std::string& signal)> on_second = {});
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  struct Watcher;
+  std::unique_ptr<Watcher> watcher_;
 };
+
+// Refuses (InputError naming the flags) output paths that name the same
+// file as each other or as an input: --csv X --json X would let one
+// overwrite the other, --save-plan DEMO would replace the demonstration.
+// Paths are compared canonically (symbolic links, '..', hard links); empty
+// paths are left out. `inputs` are only compared with the outputs.
+struct NamedPath {
+  std::string flag;
+  std::string path;
+};
+void refuse_colliding_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs = {});
+
+// `text` safe to print on a terminal: control characters (the C0 and C1
+// controls, DEL) written as \u001b escapes, so a description from a plugin
+// or a data file cannot drive the terminal. Other text is kept as it is.
+std::string printable(const std::string& text);
+
 
 }  // namespace plots::cli

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "plot_scripts.h"
 #include "plots/benchmark.h"
 #include "plots/data_files.h"
+#include "plots/parameters.h"
 
 namespace plots::cli {
 
@@ -34,14 +36,16 @@ constexpr const char* kDescription =
     "  plots-bench --plugin ./libtea.so --envs tea --agents bps,sketch --seeds 10\n"
     "  plots-bench --envs chain --agents bps,rmax --seeds 3 --json runs.json --plot curves.png\n\n"
     "Every run's result depends only on its seed; every CSV column but the last (wall_seconds) is the\n"
-    "same for any --jobs. A progress bar is drawn on stderr when stderr is a terminal; Ctrl-C stops the\n"
-    "benchmark and writes the runs already finished (the JSON marks them incomplete).\n"
+    "same for any --jobs. A progress bar is drawn on stderr when stderr is a terminal; Ctrl-C (or SIGTERM,\n"
+    "SIGHUP) stops the benchmark and writes the runs already finished (the JSON marks them incomplete); a\n"
+    "second one ends it at once, writing the runs finished so far without waiting for those in progress.\n"
     "--plot writes the curve data as JSON and runs plot_curves.py on it (from $PLOTS_SCRIPTS_DIR, else the\n"
     "installed share/plots/scripts/, else the source tree's scripts/) with Python 3 and matplotlib:\n"
     "$PLOTS_PYTHON if set, else /usr/bin/python3, else python3.\n\n"
     "Exit codes: 0 the benchmark ran (whether or not every run learned); 1 interrupted (finished runs are\n"
-    "            written) or out of memory (--max-memory); 2 usage or input error, or an output that cannot\n"
-    "            be written; 3 an environment broke its contract, the plot script\n"
+    "            written) or out of memory (--max-memory); 2 usage or input error (an empty value, two\n"
+    "            outputs naming one file, more runs than the memory can hold), or an output that cannot be\n"
+    "            written, standard output included; 3 an environment broke its contract, the plot script\n"
     "            failed, or an internal error.";
 
 struct Options {
@@ -97,6 +101,54 @@ std::string progress_bar(std::size_t done, std::size_t total, double elapsed) {
          std::to_string(total) + " runs, " + format_seconds(elapsed) + " s";
 }
 
+// Refuses a benchmark whose records alone (a job and a record a run, the
+// least it keeps) would not fit in the memory the process can hold, before
+// allocating them: --seeds 18446744073709551615 is a usage error, not a
+// slow march to the memory limit.
+void check_jobs_fit_in_memory(const std::vector<std::string>& environments, const std::vector<std::string>& agents,
+                              std::uint64_t seeds) {
+  const long double runs = static_cast<long double>(environments.size()) * agents.size() * seeds;
+  char text[160];
+  std::snprintf(text, sizeof text, "--seeds: %zu environments x %zu agents x %llu seeds = %.4Lg runs; keeping their records",
+                environments.size(), agents.size(), static_cast<unsigned long long>(seeds), runs);
+  check_fits_in_memory(runs * (sizeof(BenchmarkJob) + sizeof(RunRecord)), text);
+}
+
+// Prints the table and writes every output the options ask for, from
+// `records` (the unfinished ones with ran = false); `plotter` draws the
+// curves (null: none are drawn, as when a second Ctrl-C ends the run).
+void write_outputs(const Options& options, const Registry& registry, BenchmarkSetting& setting,
+                   const std::vector<RunRecord>& records, PlotScript* plotter) {
+  setting.complete = std::all_of(records.begin(), records.end(),
+                                 [](const RunRecord& record) { return record.ran || record.not_applicable; });
+  const std::vector<PairSummary> summaries = summarize(records);
+  std::cout << benchmark_table(summaries);
+  std::cout << headline_lines(registry, summaries);
+  std::cout << "total wall time " << format_seconds(setting.total_wall_seconds) << " s (" << setting.threads
+            << (setting.threads == 1 ? " thread" : " threads") << ")\n";
+  if (!setting.complete) {
+    const auto finished = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return r.ran; });
+    std::cout << "interrupted: " << finished << " of " << records.size()
+              << " runs finished; the table and files hold those\n";
+  }
+  std::cout << std::flush;
+
+  if (!options.csv_file.empty()) write_text_file_atomically(options.csv_file, runs_csv(records));
+  if (!options.json_file.empty()) write_text_file_atomically(options.json_file, benchmark_json(setting, summaries, records));
+  if (!options.jsonl_file.empty()) {
+    std::string lines;
+    for (const RunRecord& record : records) {
+      if (record.ran) lines += run_record_json_line(record, options.max_episodes);
+    }
+    write_text_file_atomically(options.jsonl_file, lines);
+  }
+  if (plotter) {
+    plotter->draw(curves_json(summaries, curve_grid(options.max_episodes), options.seeds, options.max_episodes),
+                  options.curves_file, options.plot_file);
+    std::cout << "learning curves: " << options.plot_file << " (data: " << options.curves_file << ")\n";
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{kDescription, "plots-bench"};
   Options options;
@@ -115,12 +167,15 @@ int run(int argc, char** argv) {
   app.add_option("--max-episodes", options.max_episodes, "episode budget of each run (the paper's: 30000)")
       ->capture_default_str()
       ->check(whole_number(true));
-  app.add_option("--csv", options.csv_file, "write one row per run to FILE");
-  app.add_option("--json", options.json_file, "write the configuration, provenance, the summary and every run to FILE");
-  app.add_option("--jsonl", options.jsonl_file, "write every run as one line of JSON (JSON Lines) to FILE");
-  app.add_option("--plot", options.plot_file, "draw learning curves to FILE.png (needs matplotlib)");
+  app.add_option("--csv", options.csv_file, "write one row per run to FILE")->type_name("FILE");
+  app.add_option("--json", options.json_file, "write the configuration, provenance, the summary and every run to FILE")
+      ->type_name("FILE");
+  app.add_option("--jsonl", options.jsonl_file, "write every run as one line of JSON (JSON Lines) to FILE")
+      ->type_name("FILE");
+  app.add_option("--plot", options.plot_file, "draw learning curves to FILE.png (needs matplotlib)")->type_name("FILE");
   app.add_option("--curves", options.curves_file,
-                 "where --plot keeps the curve data it plots (default: the plot's name with .curves.json)");
+                 "where --plot keeps the curve data it plots (default: the plot's name with .curves.json)")
+      ->type_name("FILE");
   add_plugin_option(app, options.plugins);
   std::uint64_t max_memory = 0;
   add_memory_option(app, max_memory);
@@ -130,6 +185,7 @@ int run(int argc, char** argv) {
   const Registry registry = tool_registry(options.plugins);
   const std::vector<std::string> environments = choose_environments(registry, options.environments);
   const std::vector<std::string> agents = choose_agents(registry, options.agents);
+  check_jobs_fit_in_memory(environments, agents, options.seeds);
   const std::vector<BenchmarkJob> jobs = benchmark_jobs(environments, agents, options.first_seed, options.seeds);
 
   std::optional<PlotScript> plotter;
@@ -142,6 +198,11 @@ int run(int argc, char** argv) {
   } else if (!options.curves_file.empty()) {
     throw InputError("--curves: only used with --plot");
   }
+  refuse_colliding_paths({{"--csv", options.csv_file},
+                          {"--json", options.json_file},
+                          {"--jsonl", options.jsonl_file},
+                          {"--plot", options.plot_file},
+                          {"--curves", options.curves_file}});
   check_writable(options.csv_file, "--csv");
   check_writable(options.json_file, "--json");
   check_writable(options.jsonl_file, "--jsonl");
@@ -153,20 +214,6 @@ int run(int argc, char** argv) {
             << options.max_episodes << " episodes each\n"
             << std::flush;
 
-  BenchmarkOptions benchmark;
-  benchmark.max_episodes = options.max_episodes;
-  benchmark.record_curves = plotter.has_value();
-  benchmark.max_memory_bytes = max_memory << 20;
-  TerminalProgress progress;
-  StopToken stop;
-  StopOnInterrupt interrupt(stop);
-  const auto started = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
-  const std::vector<RunRecord> records = run_benchmark(
-      registry, jobs, benchmark, threads,
-      [&](std::size_t done, std::size_t total) { progress.show(progress_bar(done, total, elapsed())); }, &stop);
-  progress.clear();
-
   BenchmarkSetting setting;
   setting.environments = environments;
   setting.agents = agents;
@@ -175,34 +222,39 @@ int run(int argc, char** argv) {
   setting.max_episodes = options.max_episodes;
   setting.threads = threads;
   for (int i = 0; i < argc; ++i) setting.command += (i ? " " : "") + std::string(argv[i]);
+
+  // The records of the runs finished so far, for a second Ctrl-C, which
+  // writes them without waiting for the runs in progress.
+  std::mutex finished_guard;
+  std::vector<RunRecord> finished(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) finished[i].job = jobs[i];
+
+  BenchmarkOptions benchmark;
+  benchmark.max_episodes = options.max_episodes;
+  benchmark.record_curves = plotter.has_value();
+  benchmark.max_memory_bytes = max_memory << 20;
+  benchmark.on_finished = [&](std::size_t index, const RunRecord& record) {
+    std::lock_guard<std::mutex> lock(finished_guard);
+    finished[index] = record;
+  };
+  TerminalProgress progress;
+  StopToken stop;
+  const auto started = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  std::vector<RunRecord> records;
+  {
+    StopOnSignal signals(stop, "plots-bench", [&](const std::string&) {
+      std::lock_guard<std::mutex> lock(finished_guard);
+      setting.total_wall_seconds = elapsed();
+      write_outputs(options, registry, setting, finished, nullptr);
+    });
+    records = run_benchmark(
+        registry, jobs, benchmark, threads,
+        [&](std::size_t done, std::size_t total) { progress.show(progress_bar(done, total, elapsed())); }, &stop);
+  }
+  progress.clear();
   setting.total_wall_seconds = elapsed();
-  setting.complete = std::all_of(records.begin(), records.end(),
-                                 [](const RunRecord& record) { return record.ran || record.not_applicable; });
-
-  const std::vector<PairSummary> summaries = summarize(records);
-  std::cout << benchmark_table(summaries);
-  std::cout << headline_lines(registry, summaries);
-  std::cout << "total wall time " << format_seconds(setting.total_wall_seconds) << " s (" << threads
-            << (threads == 1 ? " thread" : " threads") << ")\n";
-  if (!setting.complete) {
-    const auto finished = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return r.ran; });
-    std::cout << "interrupted: " << finished << " of " << jobs.size() << " runs finished; the table and files hold those\n";
-  }
-
-  if (!options.csv_file.empty()) write_text_file_atomically(options.csv_file, runs_csv(records));
-  if (!options.json_file.empty()) write_text_file_atomically(options.json_file, benchmark_json(setting, summaries, records));
-  if (!options.jsonl_file.empty()) {
-    std::string lines;
-    for (const RunRecord& record : records) {
-      if (record.ran) lines += run_record_json_line(record, options.max_episodes);
-    }
-    write_text_file_atomically(options.jsonl_file, lines);
-  }
-  if (plotter) {
-    plotter->draw(curves_json(summaries, curve_grid(options.max_episodes), options.seeds, options.max_episodes),
-                  options.curves_file, options.plot_file);
-    std::cout << "learning curves: " << options.plot_file << " (data: " << options.curves_file << ")\n";
-  }
+  write_outputs(options, registry, setting, records, plotter ? &*plotter : nullptr);
   return setting.complete ? kLearned : kNotLearned;
 }
 

@@ -2,6 +2,7 @@
 // expert plan (--write), or checks that they are up to date.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -60,7 +61,11 @@ int run(int argc, char** argv) {
       "Regenerate (--write) or check (--check, the default) the committed demonstrations from the expert plans\n"
       "of the registered environments (a plugin's too, with --plugin). --write warns about expert steps that\n"
       "leave the observation unchanged.\n\n"
-      "Exit codes: 0 all up to date (or written); 1 some demo differs from its expert plan's; 2 usage error.",
+      "An environment named with --env whose demonstration is recorded at each run (it commits none) is\n"
+      "written to or checked in --out DIR; without --out it is refused.\n\n"
+      "Exit codes: 0 all up to date (or written); 1 some demo differs from its expert plan's; 2 usage error,\n"
+      "            an environment named with --env that has no demo to write or check, or an output that\n"
+      "            cannot be written (standard output included).",
       "plots-demos"};
   bool write = false;
   std::vector<std::string> names;
@@ -68,13 +73,15 @@ int run(int argc, char** argv) {
   std::string output_dir;
   app.add_flag("--write", write, "write the regenerated demos instead of checking them");
   app.add_option("--env", names, "only these environments (default: every one with an expert plan)");
-  app.add_option("--out", output_dir, "directory to write into (default: where each demo is committed)");
+  app.add_option("--out", output_dir, "directory to write into (default: where each demo is committed)")
+      ->type_name("DIR");
   add_plugin_option(app, plugins);
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
 
   const Registry registry = tool_registry(plugins);
   const ContinuousSection& continuous = continuous_section(registry);
-  if (names.empty()) {
+  const bool named = !names.empty();
+  if (!named) {
     names = registry.environment_names();
     for (const std::string& name : continuous.environment_names()) names.push_back(name);
   }
@@ -84,18 +91,34 @@ int run(int argc, char** argv) {
 
   int stale = 0;
   for (const std::string& name : names) {
+    // Without --env every entry with a committed demo is regenerated and the
+    // rest are passed over; an entry named with --env must be done or refused.
+    auto demo_file_of = [&](const std::string& demo_file, bool has_expert_plan) -> std::optional<std::string> {
+      if (has_expert_plan && !demo_file.empty()) return demo_file;
+      if (!named) return std::nullopt;
+      if (!has_expert_plan) {
+        throw InputError("environment " + quote_input(name) + " has no expert plan to record a demonstration from");
+      }
+      // It records its demonstration at each run and commits none.
+      if (!output_dir.empty()) return name + ".json";
+      throw InputError("environment " + quote_input(name) +
+                       " has no committed demonstration: it is recorded from the expert plan at each run; give --out "
+                       "DIR to " + (write ? "write" : "check") + " it as DIR/" + name + ".json");
+    };
     if (continuous.has_environment(name)) {
       const ContinuousEnvironmentEntry& entry = continuous.environment(name);
-      if (!entry.record_demo || entry.demo_file.empty()) continue;
+      const auto demo_file = demo_file_of(entry.demo_file, static_cast<bool>(entry.record_demo));
+      if (!demo_file) continue;
       const ContinuousDemonstration demo = entry.record_demo();
-      stale += write_or_check(output_path(entry.demo_file, output_dir), continuous_demonstration_to_json(demo),
+      stale += write_or_check(output_path(*demo_file, output_dir), continuous_demonstration_to_json(demo),
                               demo.horizon(), write);
       continue;
     }
     const EnvironmentEntry& entry = registry.environment(name);
-    if (!entry.record_demo || entry.demo_file.empty()) continue;
+    const auto demo_file = demo_file_of(entry.demo_file, static_cast<bool>(entry.record_demo));
+    if (!demo_file) continue;
     const Demonstration demo = entry.record_demo();
-    const std::string path = output_path(entry.demo_file, output_dir);
+    const std::string path = output_path(*demo_file, output_dir);
     if (write) warn_about_unchanged_steps(demo, path);
     stale += write_or_check(path, demonstration_to_json(demo), demo.horizon(), write);
   }

@@ -31,19 +31,24 @@ constexpr const char* kDescription =
     "  plots-run --env arm --agent cobyla-sketch --tolerance 0.03 --plot arm.png\n"
     "  plots-run --list\n\n"
     "An environment or agent is NAME or NAME(key=value,...); --list shows every parameter.\n"
-    "On a terminal, progress is shown on stderr; Ctrl-C stops learning and reports what was learned.\n\n"
+    "On a terminal, progress is shown on stderr; Ctrl-C (or SIGTERM, SIGHUP) stops learning and reports what\n"
+    "was learned; a second one ends at once.\n\n"
     "Exit codes: 0 learned (--check: conforms; --replay: reproduces the demonstration);\n"
     "            1 not learned within budget, no plan exists, stopped, or out of memory (--max-memory)\n"
     "              (--replay: diverges);\n"
-    "            2 usage or input error, an option the mode does not read, an input that is not a regular\n"
-    "              file (--replay: malformed plan file, demo hash mismatch);\n"
+    "            2 usage or input error, an option the mode does not read, a parameter without effect or\n"
+    "              beyond the memory, an empty value, an output naming another output or an input, an input\n"
+    "              that is not a regular file, a write that fails (standard output included) (--replay: a plan\n"
+    "              file field that disagrees with its environment, a changed environment or demo);\n"
     "            3 environment contract violation (--check: a check failed), plot script failure or internal error.";
 
 // One entry of --list: its name and description, then a line per parameter.
+// A plugin's or data file's text is shown with its control characters
+// escaped: a description cannot drive the terminal.
 void print_entry(const std::string& name, const std::string& description, const ParameterSpecs& parameters) {
-  std::printf("  %-16s %s\n", name.c_str(), description.c_str());
+  std::printf("  %-16s %s\n", printable(name).c_str(), printable(description).c_str());
   for (const ParameterSpec& parameter : parameters) {
-    std::printf("  %-16s   %s\n", "", describe_parameters({parameter}).c_str());
+    std::printf("  %-16s   %s\n", "", printable(describe_parameters({parameter})).c_str());
   }
 }
 
@@ -117,7 +122,7 @@ int run_discrete(const RunOptions& options, const Registry& registry) {
 
   TerminalProgress progress;
   StopToken stop;
-  StopOnInterrupt interrupt(stop);
+  StopOnSignal signals(stop, "plots-run");
   EpisodeRunner runner(environment.make, std::move(chosen.demo), runner_options(options, progress, stop));
   auto learner = agent.make();
   LearnResult result = runner.learn(*learner, agent.name);
@@ -151,15 +156,33 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
                      "; plan files hold discrete plans");
   }
   const EnvironmentChoice environment = registry.choose_environment(plan.environment_spec);
+  auto fresh = environment.make();
+  // Every field is checked against what it names before anything is
+  // replayed: the environment's parameters and actions, the agent's
+  // parameters (when the agent is registered), then the demonstration.
+  check_plan_environment(plan, environment.parameters, *fresh, path);
+  const std::string agent_name = parse_spec(plan.agent_spec, path + ": field 'agent'").name;
+  if (registry.agent_kind(agent_name) == std::optional<std::string>(Registry::kDiscrete)) {
+    check_plan_agent(plan, registry.choose_agent(plan.agent_spec).parameters, path);
+  }
   std::string demo_file = options.demo_file;
   if (demo_file.empty() && plan.demo_origin == DemoOrigin::file) demo_file = plan.demo_source;
-  const Demonstration demo = choose_demo(environment, demo_file).demo;
+  const ChosenDemo chosen = choose_demo(environment, demo_file);
+  const Demonstration& demo = chosen.demo;
   const std::string hash = demonstration_sha256(demo);
   if (hash != plan.demo_sha256) {
+    if (chosen.origin != DemoOrigin::file) {
+      // The demonstration comes from the environment itself: the environment changed.
+      throw InputError(path + ": environment " + quote_input(environment.spec()) + " has changed since the plan was " +
+                       "saved: its " + (chosen.origin == DemoOrigin::committed ? "committed demonstration " : "") +
+                       (chosen.origin == DemoOrigin::recorded ? "demonstration recorded from its expert plan " : "") +
+                       "(" + demo.source + ", H = " + std::to_string(demo.horizon()) + ") is not the one the plan " +
+                       "was learned on (" + std::to_string(plan.plan.size()) + " actions; SHA-256 " + plan.demo_sha256 +
+                       " then, " + hash + " now)");
+    }
     throw InputError(path + ": the plan was learned on a demonstration with SHA-256 " + plan.demo_sha256 + ", but " +
                      demo.source + " has SHA-256 " + hash + "; the demonstration is not the same");
   }
-  auto fresh = environment.make();
   const ReplayReport report = replay_plan(plan, *fresh, demo);
   if (!options.quiet) {
     std::printf("plan         %s (%zu actions, agent %s, seed %llu)\n", path.c_str(), plan.plan.size(),
@@ -206,7 +229,8 @@ int run(int argc, char** argv) {
   app.add_option("--max-episodes", options.max_episodes, "episode budget")
       ->capture_default_str()
       ->check(whole_number(true));
-  app.add_option("--demo", options.demo_file, "demonstration JSON file (default: the environment's committed demo)");
+  app.add_option("--demo", options.demo_file, "demonstration JSON file (default: the environment's committed demo)")
+      ->type_name("FILE");
   app.add_option("--hypotheses", hypotheses,
                  "the agent's parameter 'hypotheses' (active hypotheses N1 of sketch), as in --agent 'sketch(hypotheses=N)'")
       ->check(whole_number(true));
@@ -216,21 +240,24 @@ int run(int argc, char** argv) {
   app.add_flag("--quiet", options.quiet, "print nothing; the exit code tells the outcome");
   app.add_flag("--list", list, "list registered environments and agents with their parameters, then exit");
   app.add_flag("--check", check, "check that --env keeps the environment contract (and fits its demo), then exit");
-  app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)");
-  app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit");
+  app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)")->type_name("FILE");
+  app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit")
+      ->type_name("FILE");
   add_plugin_option(app, plugins);
   add_memory_option(app, options.max_memory_mebibytes);
   app.add_option("--tolerance", options.tolerance,
                  "continuous environments: l2 distance within which a step matches (default: the demo's)");
   app.add_option("--plot", options.plot_file,
-                 "continuous environments: draw the demonstrated and learned paths into this PNG file");
+                 "continuous environments: draw the demonstrated and learned paths into this PNG file")
+      ->type_name("FILE");
 
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
   apply_memory_limit(options.max_memory_mebibytes);
   options.agent_given = app.count("--agent") > 0;
   options.tolerance_given = app.count("--tolerance") > 0;
   if (app.count("--hypotheses")) options.agent_arguments.emplace_back("hypotheses", std::to_string(hypotheses));
-  if (options.demo_file.empty() && app.count("--demo")) throw InputError("--demo: empty file name");
+  refuse_colliding_paths({{"--save-plan", options.save_plan}, {"--plot", options.plot_file}},
+                         {{"--demo", options.demo_file}, {"--replay", replay_file}});
   if (options.json && options.json_line) throw InputError("--json and --jsonl: choose one");
 
   if (list) refuse_inapplicable_options(app, "--list", {"--list", "--plugin", "--max-memory"});

@@ -88,7 +88,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
 
   TerminalProgress progress;
   StopToken stop;
-  StopOnInterrupt interrupt(stop);
+  StopOnSignal signals(stop, "plots-run");
   ContinuousEpisodeRunner runner(environment.make, std::move(demo), runner_options(options, progress, stop));
   auto learner = agent.make();
   ContinuousLearnResult result = runner.learn(*learner, agent.name);

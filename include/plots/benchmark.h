@@ -32,12 +32,18 @@ struct BenchmarkJob {
   std::uint64_t seed = 1;
 };
 
+struct RunRecord;
+
 struct BenchmarkOptions {
   std::uint64_t max_episodes = kPaperBudget;
   // Sample each run's learning curve at curve_grid(max_episodes).
   bool record_curves = false;
   // Passed to every run's RunnerOptions::max_memory_bytes (0: no limit).
   std::uint64_t max_memory_bytes = RunnerOptions::kDefaultMaxMemoryBytes;
+  // Called with each record as its run ends (from the thread that ran it;
+  // calls may overlap), so a caller can keep what is finished while the
+  // others run: plots-bench writes it when a second Ctrl-C ends it at once.
+  std::function<void(std::size_t job_index, const RunRecord& record)> on_finished;
 };
 
 // What one job gave. `ran` is false when the agent does not apply to the

@@ -123,6 +123,7 @@ std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector
       const BenchmarkJob& job = jobs[index];
       try {
         records[index] = run_prepared(environments.at(job.environment), agents.at(job.agent), job, options);
+        if (options.on_finished) options.on_finished(index, records[index]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_guard);
         if (!failure) failure = std::current_exception();
