@@ -4,6 +4,7 @@
 # CMakeLists.txt) so libFuzzer sees its coverage; each harness links
 # libFuzzer's main.
 set(plots_fuzzers demo_fuzzer continuous_demo_fuzzer craft_recipes_fuzzer craft_task_fuzzer plan_file_fuzzer
+    parameter_spec_fuzzer
     learn_fuzzer)
 foreach(fuzzer IN LISTS plots_fuzzers)
   add_executable(${fuzzer} ${fuzzer}.cpp)

@@ -13,7 +13,7 @@ seconds=${1:-60}
 shift || true
 harnesses=("$@")
 if [ ${#harnesses[@]} -eq 0 ]; then
-  harnesses=(demo_fuzzer continuous_demo_fuzzer craft_recipes_fuzzer craft_task_fuzzer plan_file_fuzzer learn_fuzzer)
+  harnesses=(demo_fuzzer continuous_demo_fuzzer craft_recipes_fuzzer craft_task_fuzzer plan_file_fuzzer learn_fuzzer parameter_spec_fuzzer)
 fi
 build_dir=${PLOTS_BUILD_DIR:-build-fuzz}
 

@@ -1,0 +1,1 @@
+0chain-sketch(sketch=a.b.a,min_subtask_length=2,seed=7)

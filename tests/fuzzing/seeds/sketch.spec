@@ -1,0 +1,1 @@
+0sketch(hypotheses=4)
