@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -235,6 +236,9 @@ void TerminalProgress::clear() {
   shown_ = 0;
 }
 
+// A second signal sooner than this after the first is taken as the same one.
+constexpr std::chrono::milliseconds kRepeatWindow{500};
+
 struct StopOnSignal::Watcher {
   Watcher(StopToken& stop_token, std::string tool_name, std::function<void(const std::string&)> second)
       : stop(stop_token), tool(std::move(tool_name)), on_second(std::move(second)) {}
@@ -250,13 +254,19 @@ struct StopOnSignal::Watcher {
 
   void watch() {
     bool stopping = false;
+    std::chrono::steady_clock::time_point first;
     for (;;) {
       int signal = 0;
       if (sigwait(&signals, &signal) != 0) continue;
       if (closing.load()) return;
       const std::string name = signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "SIGHUP";
+      // `timeout` sends its signal to the tool and again to its process
+      // group, and Ctrl-C reaches every process of a pipeline: a repeat
+      // within kRepeatWindow is that one signal, not a second request.
+      if (stopping && std::chrono::steady_clock::now() - first < kRepeatWindow) continue;
       if (!stopping) {
         stopping = true;
+        first = std::chrono::steady_clock::now();
         stop.request_stop();
         std::cerr << "\n" << tool << ": " << name << ": stopping after the work in progress (a second signal ends "
                   << "at once, keeping what is finished)\n";

@@ -102,7 +102,9 @@ class TerminalProgress {
 // While alive, the first Ctrl-C (SIGINT), SIGTERM (what `timeout` and batch
 // schedulers send) or SIGHUP (the terminal closed) requests `stop` instead
 // of killing the process, so the tool reports and writes what it has. A
-// second one ends the process at once: `on_second` runs first (on a thread
+// second one (half a second or more after the first: `timeout` delivers its
+// signal twice, to the tool and to its process group) ends the process at
+// once: `on_second` runs first (on a thread
 // of its own, while the work goes on; a tool writes what is finished there),
 // then standard output is flushed and the process exits with kNotLearned
 // ("stopped"). A signal that was ignored when the tool started (SIGINT for a
