@@ -169,6 +169,38 @@ Registry tool_registry(const std::vector<std::string>& plugins) {
   return registry;
 }
 
+std::set<std::string> IsolationChoice::isolated(const Registry& registry) const {
+  std::set<std::string> names;
+  if (mode == "off") return names;
+  const std::vector<std::string> builtin = mode == "on" ? std::vector<std::string>{} : tool_registry({}).environment_names();
+  for (const std::string& name : registry.environment_names()) {
+    if (std::find(builtin.begin(), builtin.end(), name) == builtin.end()) names.insert(name);
+  }
+  return names;
+}
+
+bool IsolationChoice::isolates(const Registry& registry, const std::string& environment) const {
+  return isolated(registry).count(environment) > 0;
+}
+
+IsolationOptions IsolationChoice::options() const {
+  IsolationOptions isolation;
+  isolation.step_timeout_seconds = step_timeout_seconds;
+  return isolation;
+}
+
+void add_isolation_options(CLI::App& app, IsolationChoice& choice, const std::string& what) {
+  app.add_option("--isolate", choice.mode,
+                 "run " + what + " in a child process, so that a crash or hang of the environment ends only that: "
+                 "auto (the plugins' environments), on (every one), off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--step-timeout", choice.step_timeout_seconds,
+                 "SECONDS one call into an isolated environment may take before it is killed as hung (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
 void check_writable(const std::string& path, const std::string& flag) {
   if (!path.empty()) check_output_file(path, flag);
 }

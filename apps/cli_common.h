@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "plots/isolation.h"
 #include "plots/registry.h"
 #include "plots/run_report.h"
 
@@ -70,6 +72,21 @@ void add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
 // The registry a tool works on: the core's and the continuous library's
 // built-in entries, then every plugin's, in order (plots/plugin.h).
 Registry tool_registry(const std::vector<std::string>& plugins);
+
+// --isolate auto|on|off and --step-timeout SECONDS (plots/isolation.h):
+// whether to run a user's environment in a child process, where its crash
+// or hang ends only that run. `auto` isolates the plugins' environments.
+struct IsolationChoice {
+  std::string mode = "auto";
+  double step_timeout_seconds = kDefaultStepTimeoutSeconds;
+
+  // Whether `environment` (a registered name in `registry`) is isolated.
+  bool isolates(const Registry& registry, const std::string& environment) const;
+  // The environments of `registry` that are isolated.
+  std::set<std::string> isolated(const Registry& registry) const;
+  IsolationOptions options() const;
+};
+void add_isolation_options(CLI::App& app, IsolationChoice& choice, const std::string& what);
 
 // Throws InputError naming `flag` unless `path` is empty or can be written
 // (plots::check_output_file). Checked before a long run, not after.

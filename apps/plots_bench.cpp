@@ -33,6 +33,13 @@ constexpr const char* kDescription =
     "  plots-bench --envs 'chain(horizon=200,actions=3)' --agents bps,'sketch(hypotheses=4)' --seeds 5\n"
     "  plots-bench --plugin ./libtea.so --envs tea --agents bps,sketch --seeds 10\n"
     "  plots-bench --envs chain --agents bps,rmax --seeds 3 --json runs.json --plot curves.png\n\n"
+    "Isolation: each run of a plugin's environment runs in a child process (--isolate auto, the default;\n"
+    "'on' isolates every environment, 'off' none), so a simulator that crashes, aborts or throws something\n"
+    "that is not a std::exception ends only its run; a single call into the environment running longer than\n"
+    "--step-timeout seconds (default 10; 0: no limit) is a hang, and the run is killed. Such a run, and one\n"
+    "whose environment breaks its contract (e.g. is not deterministic), is a row of its own with outcome\n"
+    "'error' and what happened, where (episode, step, actions) in the CSV's and JSON's 'error'; the other\n"
+    "runs go on.\n\n"
     "Every run's result depends only on its seed; every CSV column but the last (wall_seconds) is the\n"
     "same for any --jobs. A progress bar is drawn on stderr when stderr is a terminal; Ctrl-C stops the\n"
     "benchmark and writes the runs already finished (the JSON marks them incomplete).\n"
@@ -57,6 +64,7 @@ struct Options {
   std::string plot_file;
   std::string curves_file;
   std::vector<std::string> plugins;
+  IsolationChoice isolation;
 };
 
 std::vector<std::string> choose_environments(const Registry& registry, const std::string& flag_value) {
@@ -122,6 +130,7 @@ int run(int argc, char** argv) {
   app.add_option("--curves", options.curves_file,
                  "where --plot keeps the curve data it plots (default: the plot's name with .curves.json)");
   add_plugin_option(app, options.plugins);
+  add_isolation_options(app, options.isolation, "each run");
   std::uint64_t max_memory = 0;
   add_memory_option(app, max_memory);
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
@@ -157,6 +166,8 @@ int run(int argc, char** argv) {
   benchmark.max_episodes = options.max_episodes;
   benchmark.record_curves = plotter.has_value();
   benchmark.max_memory_bytes = max_memory << 20;
+  benchmark.isolated = options.isolation.isolated(registry);
+  benchmark.isolation = options.isolation.options();
   TerminalProgress progress;
   StopToken stop;
   StopOnInterrupt interrupt(stop);
@@ -202,6 +213,12 @@ int run(int argc, char** argv) {
     plotter->draw(curves_json(summaries, curve_grid(options.max_episodes), options.seeds, options.max_episodes),
                   options.curves_file, options.plot_file);
     std::cout << "learning curves: " << options.plot_file << " (data: " << options.curves_file << ")\n";
+  }
+  const auto failed = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return r.error.has_value(); });
+  if (failed > 0) {
+    std::cerr << "plots-bench: environment error: " << failed << (failed == 1 ? " run" : " runs")
+              << " failed; the other runs are in the table and files\n";
+    return kInternalError;
   }
   return setting.complete ? kLearned : kNotLearned;
 }

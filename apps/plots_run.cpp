@@ -31,7 +31,10 @@ constexpr const char* kDescription =
     "  plots-run --env arm --agent cobyla-sketch --tolerance 0.03 --plot arm.png\n"
     "  plots-run --list\n\n"
     "An environment or agent is NAME or NAME(key=value,...); --list shows every parameter.\n"
-    "On a terminal, progress is shown on stderr; Ctrl-C stops learning and reports what was learned.\n\n"
+    "On a terminal, progress is shown on stderr; Ctrl-C stops learning and reports what was learned.\n"
+    "--check of a plugin's environment runs in a child process (--isolate auto; 'on' for every environment,\n"
+    "'off' for none): a crash, abort or hang (one call longer than --step-timeout, 10 s) of the environment\n"
+    "is the failure of the check that was running, naming the signal, episode, step and actions.\n\n"
     "Exit codes: 0 learned (--check: conforms; --replay: reproduces the demonstration);\n"
     "            1 not learned within budget, no plan exists, stopped, or out of memory (--max-memory)\n"
     "              (--replay: diverges);\n"
@@ -140,7 +143,10 @@ int run_discrete(const RunOptions& options, const Registry& registry) {
 int check_discrete(const RunOptions& options, const Registry& registry) {
   const EnvironmentChoice environment = registry.choose_environment(options.environment);
   const Demonstration demo = choose_demo(environment, options.demo_file).demo;
-  return print_conformance(options, environment.spec(), demo.source, check_environment(environment.make, &demo));
+  const ConformanceReport report = options.isolation.isolates(registry, environment.name)
+                                       ? check_environment_isolated(environment.make, &demo, {}, options.isolation.options())
+                                       : check_environment(environment.make, &demo);
+  return print_conformance(options, environment.spec(), demo.source, report);
 }
 
 int replay(const std::string& path, const RunOptions& options, const Registry& registry) {
@@ -219,6 +225,7 @@ int run(int argc, char** argv) {
   app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)");
   app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit");
   add_plugin_option(app, plugins);
+  add_isolation_options(app, options.isolation, "--check");
   add_memory_option(app, options.max_memory_mebibytes);
   app.add_option("--tolerance", options.tolerance,
                  "continuous environments: l2 distance within which a step matches (default: the demo's)");
@@ -255,7 +262,12 @@ int run(int argc, char** argv) {
   }
   const std::string which = std::string(continuous ? "continuous" : "discrete") + " environment '" + name + "'";
   if (check) {
-    refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory"});
+    if (continuous) {
+      refuse_inapplicable_options(app, "--check of " + which, {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory"});
+    } else {
+      refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory",
+                                                   "--isolate", "--step-timeout"});
+    }
   } else if (continuous) {
     refuse_inapplicable_options(app, "learning " + which,
                                 {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",

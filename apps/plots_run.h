@@ -32,6 +32,7 @@ struct RunOptions {
   bool render = false;
   bool quiet = false;
   std::string save_plan;
+  IsolationChoice isolation;  // --check of a discrete environment
   // Continuous environments only.
   bool tolerance_given = false;
   double tolerance = 0.0;

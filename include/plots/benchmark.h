@@ -9,15 +9,25 @@
 // censoring (runs cut by the budget make the mean a lower bound), learning
 // curves. The writers give the table plots-bench prints, its CSV, JSON and
 // JSON Lines, and the curve data its plot script draws.
+//
+// A run whose environment breaks its contract (it throws, is found
+// nondeterministic) is that run's record with `error` set; the benchmark
+// goes on with the others. Jobs of the environments named in
+// BenchmarkOptions::isolated run each in a child process
+// (plots/isolation.h), so that one whose environment crashes, aborts or
+// hangs is such a record too instead of the end of the benchmark. The
+// records are the same with and without isolation (wall time aside).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "plots/isolation.h"
 #include "plots/registry.h"
 #include "plots/run_report.h"
 
@@ -38,6 +48,14 @@ struct BenchmarkOptions {
   bool record_curves = false;
   // Passed to every run's RunnerOptions::max_memory_bytes (0: no limit).
   std::uint64_t max_memory_bytes = RunnerOptions::kDefaultMaxMemoryBytes;
+  // Environments (registered names) whose jobs each run in a child
+  // process; isolate_all isolates every one. plots-bench isolates the
+  // plugins' environments by default.
+  std::set<std::string> isolated;
+  bool isolate_all = false;
+  IsolationOptions isolation;  // the step time limit of isolated jobs
+
+  bool isolates(const std::string& environment) const { return isolate_all || isolated.count(environment) > 0; }
 };
 
 // What one job gave. `ran` is false when the agent does not apply to the
@@ -65,6 +83,11 @@ struct RunRecord {
   // The fraction of the procedure learned after each grid point's episodes
   // (only with record_curves).
   std::vector<float> curve;
+  // The run broke the environment contract, or its child process died or
+  // hung: what happened and where. `ran` is true, `outcome` is
+  // budget_exhausted and the counts are those up to the failure (zero when
+  // the child died: its counts died with it).
+  std::optional<std::string> error;
 };
 
 // The jobs of environments x agents x seeds first_seed .. first_seed +
@@ -73,8 +96,9 @@ std::vector<BenchmarkJob> benchmark_jobs(const std::vector<std::string>& environ
                                          const std::vector<std::string>& agents, std::uint64_t first_seed,
                                          std::uint64_t seeds);
 
-// Runs one job. Throws InputError for a bad spec or demo; an agent that
-// does not apply is a record with `not_applicable`, not an error.
+// Runs one job (in a child process when options.isolates its environment).
+// Throws InputError for a bad spec or demo; an agent that does not apply is
+// a record with `not_applicable`, a broken contract one with `error`.
 RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options);
 
 // Where a benchmark run stands, for a progress display.
@@ -85,8 +109,9 @@ using BenchmarkProgress = std::function<void(std::size_t finished, std::size_t t
 // records in job order. The records equal run_benchmark_job's for the same
 // jobs. `progress` is called from the calling thread about every 200 ms;
 // when `stop` is requested, unstarted jobs are left with ran = false and
-// the finished ones are returned. The first exception a run throws stops
-// the others and is rethrown.
+// the finished ones are returned. A run that breaks the environment
+// contract is a record with `error`; any other exception a run throws (an
+// internal error) stops the others and is rethrown.
 std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector<BenchmarkJob>& jobs,
                                      const BenchmarkOptions& options, unsigned threads,
                                      const BenchmarkProgress& progress = {}, const StopToken* stop = nullptr);
@@ -100,6 +125,8 @@ struct PairSummary {
   std::optional<std::string> not_applicable;
   std::size_t runs = 0;
   std::size_t learned = 0;
+  std::size_t failed = 0;  // runs with an error, left out of the means
+  std::optional<std::string> first_error;  // the first failed run's, "seed N: ..."
   bool censored = false;  // some run hit the budget: the mean is a lower bound
   double episodes_mean = 0, episodes_sd = 0, steps_mean = 0, wall_mean = 0;
   std::uint64_t episodes_max = 0;
@@ -144,7 +171,8 @@ std::string benchmark_table(const std::vector<PairSummary>& summaries);
 std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries);
 
 // One CSV row per run that ran; every column but the last (wall_seconds)
-// depends only on the job.
+// depends only on the job. A failed run's outcome is "error" and its
+// `error` column says what happened (empty for the others).
 std::string runs_csv(const std::vector<RunRecord>& records);
 
 // What a benchmark's JSON records besides the runs.

@@ -1,16 +1,20 @@
 // The one owner of the environment. The EpisodeRunner resets and steps it,
 // compares each observation with the demonstration, and counts episodes
 // (resets) and environment steps; agents only propose actions. Before it
-// reports success it replays the plan on a fresh environment instance and
-// checks it step by step, so a reported plan is always a real one; before
-// it reports that no plan exists it replays every episode that verdict
-// rests on, so a nondeterministic environment cannot pass for a proof.
+// reports success it replays the plan on two fresh environment instances
+// and checks it step by step, so a reported plan is always a real one;
+// before it reports that no plan exists it replays every episode that
+// verdict rests on, on two fresh instances, so a nondeterministic
+// environment cannot pass for a proof. A step that matched the
+// demonstration in an earlier episode and fails after the same actions
+// from reset is reported as nondeterminism at once.
 //
 // The runner holds environments to their contract as it goes: every reset
 // must give the demonstration's first observation, every observation must
 // have observation_size() values, and an exception from the environment
 // comes back as an EnvironmentFailure naming the episode, the step and the
-// actions since reset, with the result so far.
+// actions since reset, with the result so far (one that is not a
+// std::exception too).
 //
 // When the agent says how many steps it repeats from the previous episode
 // (Agent::repeated_steps) and the environment offers snapshots, an episode
@@ -31,6 +35,8 @@
 #include "plots/run_report.h"
 
 namespace plots {
+
+class EnvironmentWatch;  // plots/isolation.h
 
 struct LearnResult : RunReport {
   std::vector<std::string> action_names;  // the environment's, index = action
@@ -67,11 +73,18 @@ class EpisodeRunner {
 
   const Demonstration& demonstration() const { return demo_; }
 
+  // Tells `watch` (when not null) what the run is doing and where, before
+  // and after every call into an environment, so that a supervisor can say
+  // where an environment died or hung (plots/isolation.h). It must outlive
+  // learn().
+  void set_watch(EnvironmentWatch* watch) { watch_ = watch; }
+
  private:
   EnvironmentFactory make_environment_;
   Demonstration demo_;
   RunnerOptions options_;
   std::string demo_sha256_;
+  EnvironmentWatch* watch_ = nullptr;
 };
 
 }  // namespace plots

@@ -10,6 +10,7 @@ target_sources(plots PRIVATE
   plan_search.cpp
   plugin.cpp
   registry.cpp
+  isolation.cpp
   run_report.cpp)
 
 # Each subfolder (agents/, baselines/, ...) adds its own sources and registrars.

@@ -4,7 +4,9 @@
 #include <exception>
 #include <utility>
 
+#include "detail/action_text.h"
 #include "detail/run_bookkeeping.h"
+#include "plots/isolation.h"
 
 namespace plots {
 
@@ -21,25 +23,8 @@ EpisodeRunner::EpisodeRunner(EnvironmentFactory make_environment, Demonstration 
 
 namespace {
 
-// "[3 0 2]" for a short list of actions; the first and last ten of a long
-// one, with how many were left out.
-std::string describe_actions(const std::vector<Action>& actions) {
-  constexpr std::size_t kShown = 10;
-  std::string text = "[";
-  for (std::size_t i = 0; i < actions.size(); ++i) {
-    if (actions.size() > 2 * kShown && i == kShown) {
-      text += " ... (" + std::to_string(actions.size() - 2 * kShown) + " more)";
-      i = actions.size() - kShown;
-    }
-    text += (i == 0 ? "" : " ") + std::to_string(actions[i]);
-  }
-  return text + "]";
-}
-
-std::string describe_observation(const Observation& observation) {
-  std::vector<Action> values(observation.begin(), observation.end());
-  return describe_actions(values);
-}
+using detail::describe_actions;
+using detail::describe_observation;
 
 // Where the environment stands within an episode, for messages.
 struct Position {
@@ -54,15 +39,18 @@ struct Position {
 // episode that repeats the first n steps starts from snapshot n. Every call
 // into the environment is checked against the contract and the
 // demonstration; anything the environment throws comes back as an
-// EnvironmentContractError naming the position.
+// EnvironmentContractError naming the position. A watch, when given, is
+// told the position before every call.
 class PathDriver {
  public:
-  PathDriver(Environment& environment, const Demonstration& demo, bool use_snapshots, std::uint64_t& simulator_steps)
+  PathDriver(Environment& environment, const Demonstration& demo, bool use_snapshots, std::uint64_t& simulator_steps,
+             EnvironmentWatch* watch)
       : environment_(environment),
         demo_(demo),
         observation_size_(environment.observation_size()),
         snapshots_(use_snapshots && environment.supports_snapshots()),
-        simulator_steps_(simulator_steps) {
+        simulator_steps_(simulator_steps),
+        watch_(watch) {
     next_.reserve(observation_size_);
   }
 
@@ -113,16 +101,35 @@ class PathDriver {
   const Observation& next_observation() const { return next_; }
 
  private:
+  // Tells the watch that a call begins, and that it ended however it ends.
+  struct Watched {
+    Watched(EnvironmentWatch* watch, const char* what, const Position& at, std::optional<Action> action)
+        : watch_(watch) {
+      if (watch_) watch_->entering(what, at.episode, at.step, action);
+    }
+    ~Watched() {
+      if (watch_) watch_->left();
+    }
+    EnvironmentWatch* watch_;
+  };
+
   template <class Call>
-  void guarded(const Position& at, const char* what, Call call) {
+  void guarded(const Position& at, const char* what, Call call, std::optional<Action> action = std::nullopt) {
+    auto failure = [&](const std::string& thrown) {
+      return EnvironmentContractError(
+          "episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) + ", after the actions " +
+          describe_actions(path_) + (action ? ", taking action " + std::to_string(*action) : std::string()) + ": " +
+          what + " " + thrown);
+    };
     try {
+      const Watched watched(watch_, what, at, action);
       call();
     } catch (const ActionOutOfRange&) {
       throw;  // the agent's mistake, not the environment's: step() refused the action before applying it
     } catch (const std::exception& e) {
-      throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
-                                     ", after the actions " + describe_actions(path_) + ": " + what +
-                                     " threw: " + e.what());
+      throw failure(std::string("threw: ") + e.what());
+    } catch (...) {
+      throw failure("threw an exception that is not a std::exception");
     }
   }
 
@@ -140,9 +147,7 @@ class PathDriver {
   }
 
   void step(const Position& at, Action action) {
-    path_.push_back(action);  // so that a message names the action that failed
-    guarded(at, "step()", [&] { environment_.step_into(action, next_); });
-    path_.pop_back();
+    guarded(at, "step()", [&] { environment_.step_into(action, next_); }, action);
     ++simulator_steps_;
     if (next_.size() != observation_size_) {
       throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
@@ -165,6 +170,7 @@ class PathDriver {
   const std::size_t observation_size_;
   const bool snapshots_;
   std::uint64_t& simulator_steps_;
+  EnvironmentWatch* const watch_;
   std::vector<Action> path_;
   std::vector<Action> replay_;  // the prefix being replayed after a reset
   Observation next_;
@@ -175,25 +181,37 @@ class PathDriver {
   std::vector<std::size_t> snapshot_begin_;
 };
 
-// Replays `plan` on a brand-new environment and compares every observation
+// How many fresh instances a verdict is confirmed on: a learned plan is
+// replayed on each, and so is the evidence for "no plan exists". With a
+// step that fails at random with probability p, one replay lets a flake
+// through with probability p; two, p^2.
+constexpr int kConfirmingInstances = 2;
+
+// Replays `plan` on brand-new environments and compares every observation
 // with the demonstration. A failure means the environment is not
 // deterministic (or not freshly constructed the same way), which breaks the
 // contract every agent relies on.
-void verify_on_fresh_instance(const EnvironmentFactory& make_environment, const Demonstration& demo,
-                              const std::vector<Action>& plan, std::uint64_t& simulator_steps) {
-  auto fresh = make_environment();
-  PathDriver driver(*fresh, demo, /*use_snapshots=*/false, simulator_steps);
-  try {
-    driver.start_episode(0, 1);
-  } catch (const EnvironmentContractError& e) {
-    throw EnvironmentContractError(std::string("verification on a fresh '") + demo.environment +
-                                   "' environment: " + e.what());
-  }
-  for (std::size_t t = 0; t < plan.size(); ++t) {
-    if (!driver.take(plan[t], 1)) {
-      throw EnvironmentContractError("verification: replaying the learned plan on a fresh '" + demo.environment +
-                                     "' environment diverges from the demonstration at step " + std::to_string(t) +
-                                     "; the environment is not deterministic");
+void verify_on_fresh_instances(const EnvironmentFactory& make_environment, const Demonstration& demo,
+                               const std::vector<Action>& plan, std::uint64_t& simulator_steps,
+                               EnvironmentWatch* watch) {
+  for (int instance = 1; instance <= kConfirmingInstances; ++instance) {
+    const std::string which = instance == 1 ? "a fresh" : "a second fresh";
+    if (watch) watch->stage(instance == 1 ? "verifying the learned plan on a fresh instance"
+                                          : "verifying the learned plan on a second fresh instance");
+    auto fresh = make_environment();
+    PathDriver driver(*fresh, demo, /*use_snapshots=*/false, simulator_steps, watch);
+    try {
+      driver.start_episode(0, 1);
+    } catch (const EnvironmentContractError& e) {
+      throw EnvironmentContractError("verification on " + which + " '" + demo.environment + "' environment: " +
+                                     e.what());
+    }
+    for (std::size_t t = 0; t < plan.size(); ++t) {
+      if (!driver.take(plan[t], 1)) {
+        throw EnvironmentContractError("verification: replaying the learned plan on " + which + " '" +
+                                       demo.environment + "' environment diverges from the demonstration at step " +
+                                       std::to_string(t) + "; the environment is not deterministic");
+      }
     }
   }
 }
@@ -233,27 +251,42 @@ struct EpisodeLog {
   }
 };
 
-// Replays every logged episode on a fresh instance and checks that each
+// Replays every logged episode on fresh instances and checks that each
 // goes as it went: its matched steps match again and its last step fails
 // again. Returns normally if the evidence holds.
 void confirm_no_plan(const EnvironmentFactory& make_environment, const Demonstration& demo, const EpisodeLog& log,
-                     bool use_snapshots, std::uint64_t& simulator_steps) {
-  auto fresh = make_environment();
-  PathDriver driver(*fresh, demo, use_snapshots, simulator_steps);
-  for (std::size_t e = 0; e < log.repeated.size(); ++e) {
-    const std::uint64_t episode = e + 1;
-    driver.start_episode(log.repeated[e], episode);
-    const std::size_t begin = log.new_begin[e];
-    const std::size_t end = e + 1 < log.new_begin.size() ? log.new_begin[e + 1] : log.new_actions.size();
-    for (std::size_t i = begin; i < end; ++i) {
-      const bool should_match = i + 1 < end;
-      const std::size_t step = driver.path().size();
-      if (driver.take(log.new_actions[i], episode) != should_match) {
-        throw EnvironmentContractError(
-            "the verdict \"" + describe(Outcome::no_plan_exists) + "\" does not hold up: replayed on a fresh '" +
-            demo.environment + "' environment, episode " + std::to_string(episode) + " step " + std::to_string(step) +
-            (should_match ? " no longer matches" : " now matches") +
-            " the demonstration; the environment is not deterministic");
+                     bool use_snapshots, std::uint64_t& simulator_steps, EnvironmentWatch* watch) {
+  for (int instance = 1; instance <= kConfirmingInstances; ++instance) {
+    if (watch) watch->stage(instance == 1 ? "confirming the no-plan verdict on a fresh instance"
+                                          : "confirming the no-plan verdict on a second fresh instance");
+    auto fresh = make_environment();
+    PathDriver driver(*fresh, demo, use_snapshots, simulator_steps, watch);
+    for (std::size_t e = 0; e < log.repeated.size(); ++e) {
+      const std::uint64_t episode = e + 1;
+      driver.start_episode(log.repeated[e], episode);
+      const std::size_t begin = log.new_begin[e];
+      const std::size_t end = e + 1 < log.new_begin.size() ? log.new_begin[e + 1] : log.new_actions.size();
+      auto refuted = [&](std::size_t step, const std::string& how) {
+        return EnvironmentContractError(
+            "the verdict \"" + describe(Outcome::no_plan_exists) + "\" does not hold up: replayed on " +
+            (instance == 1 ? "a fresh '" : "a second fresh '") + demo.environment + "' environment, episode " +
+            std::to_string(episode) + " step " + std::to_string(step) + " " + how +
+            "; the environment is not deterministic");
+      };
+      for (std::size_t i = begin; i < end; ++i) {
+        const bool should_match = i + 1 < end;
+        const std::size_t step = driver.path().size();
+        if (driver.take(log.new_actions[i], episode) != should_match) {
+          throw refuted(step, should_match ? "no longer matches the demonstration" : "now matches the demonstration");
+        }
+        if (!should_match) {
+          // The mismatch the verdict rests on, tried once more from the
+          // same prefix: it must fail again, the same way.
+          const Observation failed = driver.next_observation();
+          driver.start_episode(step, episode);
+          if (driver.take(log.new_actions[i], episode)) throw refuted(step, "matches the demonstration when tried again");
+          if (driver.next_observation() != failed) throw refuted(step, "gives another observation when tried again");
+        }
       }
     }
   }
@@ -286,7 +319,8 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
   };
 
   Rng rng = make_rng(options_.seed, kAgentStream);
-  PathDriver driver(*environment, demo_, options_.use_snapshots, result.simulator_steps);
+  if (watch_) watch_->stage("learning");
+  PathDriver driver(*environment, demo_, options_.use_snapshots, result.simulator_steps, watch_);
   EpisodeLog log;
   // result.plan agrees with the driver's path on its first `plan_agrees`
   // actions, so keeping the longest matched prefix costs only what is new.
@@ -304,7 +338,9 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
         break;
       }
       if (!agent.begin_episode()) {
-        if (log.kept) confirm_no_plan(make_environment_, demo_, log, options_.use_snapshots, result.simulator_steps);
+        if (log.kept) {
+          confirm_no_plan(make_environment_, demo_, log, options_.use_snapshots, result.simulator_steps, watch_);
+        }
         result.outcome = Outcome::no_plan_exists;
         break;
       }
@@ -325,9 +361,19 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
         log.add(action);
         const bool matched = driver.take(action, result.episodes);
         ++result.steps;
+        // This episode took result.plan's first `step` actions and now its
+        // next one: that step matched in an earlier episode after the same
+        // actions from reset, so a mismatch now is the environment's.
+        const bool matched_before = plan_agrees == step && step < result.plan.size() && result.plan[step] == action;
+        if (matched_before && !matched) {
+          throw EnvironmentContractError(
+              "episode " + std::to_string(result.episodes) + ", step " + std::to_string(step) + ": the actions " +
+              describe_actions(std::vector<Action>(result.plan.begin(), result.plan.begin() + static_cast<std::ptrdiff_t>(step) + 1)) +
+              " reproduced the demonstration in an earlier episode and now do not; the environment is not deterministic");
+        }
         agent.observe(step, action, driver.next_observation(), matched);
         if (!matched) break;
-        if (plan_agrees == step && step < result.plan.size() && result.plan[step] == action) ++plan_agrees;
+        if (matched_before) ++plan_agrees;
       }
       const std::vector<Action>& path = driver.path();
       if (path.size() > result.plan.size()) {
@@ -337,18 +383,22 @@ LearnResult EpisodeRunner::learn(Agent& agent, const std::string& agent_name) {
       }
       bookkeeping.episode_ended(path.size(), result.plan.size());
       if (path.size() == horizon) {
-        verify_on_fresh_instance(make_environment_, demo_, result.plan, result.simulator_steps);
+        verify_on_fresh_instances(make_environment_, demo_, result.plan, result.simulator_steps, watch_);
         result.outcome = Outcome::learned;
         finished = true;
       }
     }
   } catch (const EnvironmentContractError& e) {
+    // The episode that failed may have matched further than any before it.
+    if (driver.path().size() > result.plan.size()) result.plan = driver.path();
     result.outcome = Outcome::budget_exhausted;
     finish();
-    throw EnvironmentFailure(std::string(e.what()) + " (after " + std::to_string(result.episodes) + " episodes, " +
-                                 std::to_string(result.steps) + " steps; longest matched prefix " +
-                                 std::to_string(result.plan.size()) + " of " + std::to_string(horizon) + ")",
-                             std::move(result));
+    // The message first: the order in which a call's arguments are
+    // evaluated is unspecified, and `result` is moved into the other one.
+    const std::string message = std::string(e.what()) + " (after " + std::to_string(result.episodes) +
+                                " episodes, " + std::to_string(result.steps) + " steps; longest matched prefix " +
+                                std::to_string(result.plan.size()) + " of " + std::to_string(horizon) + ")";
+    throw EnvironmentFailure(message, std::move(result));
   }
 
   finish();

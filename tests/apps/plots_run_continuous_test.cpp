@@ -103,7 +103,7 @@ TEST_CASE("plots-run --check --env arm runs the continuous conformance checks") 
   const auto result = run_command(kRun + " --check --env arm");
   CHECK(result.exit_code == 0);
   CHECK_THAT(result.output, Contains("ok    deterministic") && Contains("ok    out-of-range actions refused") &&
-                                Contains("conforms: all 9 checks passed"));
+                                Contains("conforms: all 10 checks passed"));
 }
 
 TEST_CASE("plots-run takes agent parameters for continuous agents too") {

@@ -213,7 +213,7 @@ TEST_CASE("plots-run --replay refuses a plan whose demonstration changed (SHA-25
 TEST_CASE("plots-run --check passes a sound environment and names the check a broken one fails (exit 3)") {
   const auto island = run_command(kRun + " --check --env island");
   CHECK(island.exit_code == 0);
-  CHECK_THAT(island.output, Contains("ok    deterministic") && Contains("conforms: all 10 checks passed"));
+  CHECK_THAT(island.output, Contains("ok    deterministic") && Contains("conforms: all 12 checks passed"));
   const auto chain = run_command(kRun + " --check --env 'chain(horizon=200,alias_every=7)'");
   CHECK(chain.exit_code == 0);
 

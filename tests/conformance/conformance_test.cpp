@@ -23,7 +23,11 @@ TEST_CASE("Every registered environment conforms") {
       const ConformanceReport report = check_environment(entry.make, &demo);
       INFO(report.text());
       CHECK(report.passed());
-      CHECK(report.checks.size() == 10);  // every built-in domain offers snapshots: "snapshots restore" too
+      // Every check in its place; every built-in domain offers snapshots.
+      std::vector<std::string> names;
+      for (const ConformanceCheck& check : report.checks) names.push_back(check.name);
+      CHECK(names == conformance_check_names(true, entry.make()->supports_snapshots()));
+      CHECK(entry.make()->supports_snapshots());
       // the committed demo is what the expert plan regenerates
       if (entry.record_demo) CHECK(demonstration_to_json(entry.record_demo()) == read_text_file(demo.source));
     }
@@ -68,7 +72,7 @@ namespace {
 class Faulty final : public Environment {
  public:
   enum class Fault {
-    none, nondeterministic, leaky_reset, wrong_length, no_rendering, unnamed_action, throws,
+    none, instance_dependent, leaky_reset, wrong_length, no_rendering, unnamed_action, throws,
     snapshots, forgetful_snapshots  // offers snapshots: sound ones, or ones that forget offset_
   };
   explicit Faulty(Fault fault, int* instances = nullptr) : fault_(fault) {
@@ -108,7 +112,7 @@ class Faulty final : public Environment {
     // A leaky reset keeps `offset_` from the previous episode.
     if (action == 2) ++offset_;
     position_ += action + offset_;
-    if (fault_ == Fault::nondeterministic) position_ += serial_ % 2;
+    if (fault_ == Fault::instance_dependent) position_ += serial_ % 2;
     if (fault_ == Fault::wrong_length && position_ > 3) return {position_, 0};
     return {position_};
   }
@@ -139,7 +143,11 @@ TEST_CASE("The conformance checks pass a sound environment and name the check a 
   CHECK(sound.first_failure() == nullptr);
   CHECK_THAT(sound.text(), Contains("ok    deterministic") && Contains("ok    renders"));
 
-  CHECK_THAT(failed_check(check(Faulty::Fault::nondeterministic)), Contains("deterministic") && Contains("second instance"));
+  // Odd and even instances differ, each agreeing with itself: not a
+  // nondeterministic step, not a reset leak.
+  CHECK_THAT(failed_check(check(Faulty::Fault::instance_dependent)),
+             Contains("instances agree") && Contains("fresh instance 2 differs from the first") &&
+                 Contains("depends on the instance"));
   CHECK_THAT(failed_check(check(Faulty::Fault::leaky_reset)),
              Contains("reset restores the initial state") && Contains("reset() leaves state behind"));
   CHECK_THAT(failed_check(check(Faulty::Fault::wrong_length)),
@@ -147,7 +155,9 @@ TEST_CASE("The conformance checks pass a sound environment and name the check a 
   CHECK_THAT(failed_check(check(Faulty::Fault::no_rendering)), Contains("renders") && Contains("placeholder"));
   CHECK_THAT(failed_check(check(Faulty::Fault::unnamed_action)), Contains("actions have names") && Contains("action 2"));
   CHECK_THAT(failed_check(check(Faulty::Fault::throws)), Contains("observation length") && Contains("the simulator crashed"));
-  CHECK(sound.checks.size() == 9);  // no snapshots offered, none checked
+  std::vector<std::string> names;
+  for (const ConformanceCheck& check : sound.checks) names.push_back(check.name);
+  CHECK(names == conformance_check_names(false, false));  // no demo, no snapshots offered
   const ConformanceReport with_snapshots = check(Faulty::Fault::snapshots);
   CHECK(with_snapshots.passed());
   CHECK_THAT(with_snapshots.text(), Contains("ok    snapshots restore"));

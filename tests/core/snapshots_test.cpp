@@ -60,8 +60,8 @@ TEST_CASE("Snapshots and repeated steps change no count, for every registered en
         check_same_run(every_step, replayed);
         check_same_run(every_step, restored);
         // Without snapshots every counted step is simulated, and the
-        // verification of a learned plan replays it once more.
-        const std::uint64_t verification = every_step.learned() ? every_step.plan.size() : 0;
+        // verification of a learned plan replays it on two fresh instances.
+        const std::uint64_t verification = every_step.learned() ? 2 * every_step.plan.size() : 0;
         if (every_step.outcome != Outcome::no_plan_exists) {
           CHECK(every_step.simulator_steps == every_step.steps + verification);
         }
@@ -89,10 +89,10 @@ TEST_CASE("With snapshots, BPS on a chain simulates one new step an episode (and
   check_same_run(restored, replayed);
   // Each episode restores its matched prefix and simulates only what is
   // new: every failed try once (all episodes but the last end in one) and
-  // every step of the plan once; the learned plan is then replayed from a
-  // fresh instance.
-  CHECK(restored.simulator_steps == (restored.episodes - 1) + spec.horizon + spec.horizon);
-  CHECK(replayed.simulator_steps == replayed.steps + spec.horizon);
+  // every step of the plan once; the learned plan is then replayed on two
+  // fresh instances.
+  CHECK(restored.simulator_steps == (restored.episodes - 1) + spec.horizon + 2 * spec.horizon);
+  CHECK(replayed.simulator_steps == replayed.steps + 2 * spec.horizon);
   // About k/2 + 1/2 tries a step, each replaying the prefix: k H^2 / 4 steps.
   CHECK(replayed.steps > 10 * restored.simulator_steps);
 }
@@ -243,7 +243,9 @@ TEST_CASE("A 'no plan' verdict is confirmed by replaying its evidence") {
     CHECK(result.outcome == Outcome::no_plan_exists);
     CHECK(result.episodes == 3);  // each of the 3 actions fails at step 0
     CHECK(result.steps == 3);
-    CHECK(result.simulator_steps == 6);  // the 3 episodes, then the 3 again to confirm
+    // The 3 episodes, then on each of two fresh instances each failed step
+    // twice (it must fail again, the same way): 3 + 2 x 3 x 2.
+    CHECK(result.simulator_steps == 15);
   }
   SECTION("one that a nondeterministic environment faked is a contract violation") {
     // The environment hides the trajectory until the agent has given up;

@@ -8,8 +8,11 @@
 #include <mutex>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "plots/benchmark.h"
 #include "plots/episode_runner.h"
+#include "plots/isolation.h"
 
 namespace plots {
 
@@ -47,8 +50,8 @@ PreparedEnvironment prepare_environment(const Registry& registry, const std::str
   return prepared;
 }
 
-RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice& agent, const BenchmarkJob& job,
-                       const BenchmarkOptions& options) {
+// The record's provenance: everything known before the run.
+RunRecord record_of(const PreparedEnvironment& environment, const AgentChoice& agent, const BenchmarkJob& job) {
   RunRecord record;
   record.job = job;
   record.environment = environment.choice.name;
@@ -62,18 +65,10 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
     auto it = environment.table1->episodes.find(agent.name);
     if (it != environment.table1->episodes.end()) record.paper = it->second;
   }
-  if (auto unmet = agent.needs.unmet(environment.demo.structure, environment.demo.source)) {
-    record.not_applicable = "agent '" + agent.name + "' cannot learn this demo: " + *unmet;
-    return record;
-  }
-  RunnerOptions runner_options;
-  runner_options.seed = job.seed;
-  runner_options.max_episodes = options.max_episodes;
-  runner_options.max_memory_bytes = options.max_memory_bytes;
-  runner_options.record_curve = options.record_curves;
-  EpisodeRunner runner(environment.choice.make, environment.demo, runner_options);
-  auto made = agent.make();
-  const LearnResult result = runner.learn(*made, agent.name);
+  return record;
+}
+
+void take_result(RunRecord& record, const LearnResult& result, const BenchmarkOptions& options) {
   record.ran = true;
   record.outcome = result.outcome;
   record.episodes = result.episodes;
@@ -84,6 +79,87 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
   record.wall_seconds = result.wall_seconds;
   if (options.record_curves) {
     record.curve = sample_curve(result.matched_per_episode, result.horizon, curve_grid(options.max_episodes));
+  }
+}
+
+// The run itself, in this process; `watch` (may be null) is told where it is.
+void run_here(RunRecord& record, const PreparedEnvironment& environment, const AgentChoice& agent,
+              const BenchmarkJob& job, const BenchmarkOptions& options, EnvironmentWatch* watch) {
+  RunnerOptions runner_options;
+  runner_options.seed = job.seed;
+  runner_options.max_episodes = options.max_episodes;
+  runner_options.max_memory_bytes = options.max_memory_bytes;
+  runner_options.record_curve = options.record_curves;
+  EpisodeRunner runner(environment.choice.make, environment.demo, runner_options);
+  runner.set_watch(watch);
+  auto made = agent.make();
+  try {
+    take_result(record, runner.learn(*made, agent.name), options);
+  } catch (const EnvironmentFailure& failure) {
+    take_result(record, failure.partial(), options);
+    record.error = failure.what();
+  } catch (const EnvironmentContractError& error) {
+    record.ran = true;
+    record.error = error.what();
+  }
+}
+
+// What crosses from an isolated run's child to the parent: the fields a
+// run fills (the provenance the parent knows already).
+std::string run_fields_json(const RunRecord& record) {
+  nlohmann::json fields = {{"ran", record.ran},
+                           {"outcome", static_cast<int>(record.outcome)},
+                           {"episodes", record.episodes},
+                           {"steps", record.steps},
+                           {"simulator_steps", record.simulator_steps},
+                           {"backtracks", record.backtracks},
+                           {"plan_length", record.plan_length},
+                           {"wall_seconds", record.wall_seconds},
+                           {"curve", record.curve}};
+  if (record.error) fields["error"] = *record.error;
+  return fields.dump();
+}
+
+void read_run_fields(RunRecord& record, const std::string& text) {
+  const nlohmann::json fields = nlohmann::json::parse(text);
+  record.ran = fields.at("ran").get<bool>();
+  record.outcome = static_cast<Outcome>(fields.at("outcome").get<int>());
+  record.episodes = fields.at("episodes").get<std::uint64_t>();
+  record.steps = fields.at("steps").get<std::uint64_t>();
+  record.simulator_steps = fields.at("simulator_steps").get<std::uint64_t>();
+  record.backtracks = fields.at("backtracks").get<long long>();
+  record.plan_length = fields.at("plan_length").get<std::size_t>();
+  record.wall_seconds = fields.at("wall_seconds").get<double>();
+  record.curve = fields.at("curve").get<std::vector<float>>();
+  if (fields.contains("error")) record.error = fields.at("error").get<std::string>();
+}
+
+RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice& agent, const BenchmarkJob& job,
+                       const BenchmarkOptions& options) {
+  RunRecord record = record_of(environment, agent, job);
+  if (auto unmet = agent.needs.unmet(environment.demo.structure, environment.demo.source)) {
+    record.not_applicable = "agent '" + agent.name + "' cannot learn this demo: " + *unmet;
+    return record;
+  }
+  if (!options.isolates(environment.choice.name)) {
+    run_here(record, environment, agent, job, options, nullptr);
+    return record;
+  }
+  const auto started = std::chrono::steady_clock::now();
+  const IsolatedResult isolated = run_isolated(
+      [&](IsolationContext& context) {
+        RunRecord child = record;
+        run_here(child, environment, agent, job, options, &context.watch());
+        return run_fields_json(child);
+      },
+      options.isolation);
+  if (isolated.completed) {
+    read_run_fields(record, isolated.answer);
+  } else {
+    record.ran = true;
+    record.outcome = Outcome::budget_exhausted;
+    record.error = "the run's process " + isolated.failure;
+    record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   }
   return record;
 }
@@ -177,7 +253,12 @@ std::vector<PairSummary> summarize(const std::vector<RunRecord>& records) {
       pair.paper = record.paper;
     }
     if (record.not_applicable && !pair.not_applicable) pair.not_applicable = record.not_applicable;
-    if (record.ran) runs_of[it->second].push_back(&record);
+    if (record.ran && record.error) {
+      ++pair.failed;
+      if (!pair.first_error) pair.first_error = "seed " + std::to_string(record.job.seed) + ": " + *record.error;
+    } else if (record.ran) {
+      runs_of[it->second].push_back(&record);
+    }
   }
 
   for (std::size_t p = 0; p < pairs.size(); ++p) {

@@ -62,7 +62,7 @@ nlohmann::json figure_json(const std::optional<PaperFigure>& figure) {
 }
 
 nlohmann::json run_json(const RunRecord& run) {
-  return {{"environment", run.job.environment},
+  nlohmann::json document = {{"environment", run.job.environment},
           {"agent", run.job.agent},
           {"seed", run.job.seed},
           {"outcome", outcome_id(run.outcome)},
@@ -73,6 +73,11 @@ nlohmann::json run_json(const RunRecord& run) {
           {"plan_length", run.plan_length},
           {"horizon", run.horizon},
           {"wall_seconds", run.wall_seconds}};
+  if (run.error) {  // only then, so the JSON of a benchmark without failures is what it was
+    document["outcome"] = "error";
+    document["error"] = *run.error;
+  }
+  return document;
 }
 
 }  // namespace
@@ -117,6 +122,12 @@ std::string benchmark_table(const std::vector<PairSummary>& summaries) {
   }
   for (const PairSummary& pair : summaries) {
     if (pair.not_applicable) table += "n/a: " + pair.agent + " on " + pair.environment + ": " + *pair.not_applicable + "\n";
+  }
+  for (const PairSummary& pair : summaries) {
+    if (pair.failed == 0) continue;
+    table += "error: " + std::to_string(pair.failed) + (pair.failed == 1 ? " run" : " runs") + " of " + pair.agent +
+             " on " + pair.environment + " failed (left out of the means; the CSV and JSON say why), the first " +
+             *pair.first_error + "\n";
   }
   return table;
 }
@@ -165,13 +176,14 @@ std::string headline_lines(const Registry& registry, const std::vector<PairSumma
 }
 
 std::string runs_csv(const std::vector<RunRecord>& records) {
-  std::string text = "environment,agent,seed,outcome,episodes,steps,backtracks,plan_length,horizon,wall_seconds\n";
+  std::string text = "environment,agent,seed,outcome,episodes,steps,backtracks,plan_length,horizon,error,wall_seconds\n";
   for (const RunRecord& run : records) {
     if (!run.ran) continue;
     text += csv_field(run.job.environment) + "," + csv_field(run.job.agent) + "," + std::to_string(run.job.seed) + "," +
-            outcome_id(run.outcome) + "," + std::to_string(run.episodes) + "," + std::to_string(run.steps) + "," +
-            std::to_string(run.backtracks) + "," + std::to_string(run.plan_length) + "," +
-            std::to_string(run.horizon) + "," + format_fixed(run.wall_seconds, 6) + "\n";
+            (run.error ? std::string("error") : outcome_id(run.outcome)) + "," + std::to_string(run.episodes) + "," +
+            std::to_string(run.steps) + "," + std::to_string(run.backtracks) + "," + std::to_string(run.plan_length) +
+            "," + std::to_string(run.horizon) + "," + csv_field(run.error.value_or("")) + "," +
+            format_fixed(run.wall_seconds, 6) + "\n";
   }
   return text;
 }
@@ -223,6 +235,7 @@ std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<Pa
                     {"episodes_lower_bound", pair.censored},
                     {"steps_mean", pair.steps_mean},
                     {"wall_seconds_mean", pair.wall_mean}});
+      if (pair.failed > 0) entry.update({{"failed", pair.failed}, {"first_error", *pair.first_error}});
     }
     document["summary"].push_back(entry);
   }

@@ -87,7 +87,7 @@ TEST_CASE("plots-bench: the table, the CSV and the JSON agree") {
   const auto rows = read_csv(csv);
   REQUIRE(rows.size() == 7);
   CHECK(rows[0] == std::vector<std::string>{"environment", "agent", "seed", "outcome", "episodes", "steps",
-                                            "backtracks", "plan_length", "horizon", "wall_seconds"});
+                                            "backtracks", "plan_length", "horizon", "error", "wall_seconds"});
   const nlohmann::json document = nlohmann::json::parse(read_file(json));
   REQUIRE(document["runs"].size() == 6);
   REQUIRE(document["summary"].size() == 2);
