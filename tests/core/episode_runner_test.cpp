@@ -186,3 +186,54 @@ TEST_CASE("The progress callback sees the run advance and the stop token ends it
   PlanSearchAgent bps_again;
   CHECK(again.learn(bps_again, "bps").learned());
 }
+
+namespace {
+
+// A ladder (action 1 climbs) whose step from rung 2 gives the wrong rung on
+// its third call on an instance: a flake on a step an earlier episode
+// matched after the same actions.
+class SlipsOnThirdVisit final : public Environment {
+ public:
+  int num_actions() const override { return 2; }
+  std::string action_name(Action a) const override { return a == 0 ? "stay" : "up"; }
+  std::size_t observation_size() const override { return 1; }
+  Observation reset() override {
+    rung_ = 0;
+    return {rung_};
+  }
+
+ protected:
+  Observation apply(Action a) override {
+    if (rung_ == 2 && ++visits_ == 3) return {rung_};
+    rung_ += a;
+    return {rung_};
+  }
+
+ private:
+  int rung_ = 0;
+  int visits_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("A step that matched before and fails after the same actions is nondeterminism, with the prefix matched") {
+  SlipsOnThirdVisit expert;
+  const Demonstration demo = record_demonstration("slips", expert, std::vector<Action>{1, 1, 1, 1}, {});
+  // Without repeated steps the agent itself replays the matched prefix.
+  testing::ForwardingAgent agent(std::make_unique<PlanSearchAgent>());
+  RunnerOptions options;
+  options.use_snapshots = false;
+  EpisodeRunner runner([] { return std::make_unique<SlipsOnThirdVisit>(); }, demo, options);
+  try {
+    runner.learn(agent, "bps");
+    FAIL("a flaky step passed");
+  } catch (const EnvironmentFailure& failure) {
+    const std::string message = failure.what();
+    INFO(message);
+    CHECK_THAT(message, Catch::Contains("reproduced the demonstration in an earlier episode and now do not") &&
+                            Catch::Contains("not deterministic"));
+    // Not "0 of 4": the prefix the earlier episodes matched.
+    CHECK(failure.partial().plan.size() >= 3);
+    CHECK_THAT(message, Catch::Contains("longest matched prefix " + std::to_string(failure.partial().plan.size()) + " of 4"));
+  }
+}
