@@ -17,6 +17,10 @@ plots_add_registrar(register_sketch_agent)
 plots_add_registrar(register_nosketch_agent)
 plots_add_registrar(register_oracle_agent)
 
+# PLOTS-Sketch exactly as the paper publishes it: the paper's row of Table 1.
+target_sources(plots PRIVATE sketch_paper.cpp)
+plots_add_registrar(register_sketch_paper_agent)
+
 # PLOTS-Auto (issue 15): every source above plus the simulator's earlier
 # answers, arbitrated by their hit rates in the run.
 target_sources(plots PRIVATE plots_auto.cpp)

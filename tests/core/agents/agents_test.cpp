@@ -17,7 +17,7 @@ using plots::testing::learn_with;
 
 namespace {
 
-const std::vector<std::string> kAgents = {"bps", "sketch", "nosketch", "oracle", "auto"};
+const std::vector<std::string> kAgents = {"bps", "sketch", "nosketch", "oracle", "auto", "sketch-paper"};
 
 EnvironmentFactory chain_factory(const ChainSpec& spec) {
   return [spec] { return std::make_unique<SyntheticChain>(spec); };
@@ -288,7 +288,7 @@ TEST_CASE("On Gem, which has no repeated subtask, every agent's mean lies within
   const double lowest = *std::min_element(means.begin(), means.end());
   const double highest = *std::max_element(means.begin(), means.end());
   INFO("bps " << means[0] << ", sketch " << means[1] << ", nosketch " << means[2] << ", oracle " << means[3]
-              << ", auto " << means[4]);
+              << ", auto " << means[4] << ", sketch-paper " << means[5]);
   CHECK(highest <= 1.10 * lowest);
 }
 
