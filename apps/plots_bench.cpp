@@ -180,7 +180,7 @@ int run(int argc, char** argv) {
                                  [](const RunRecord& record) { return record.ran || record.not_applicable; });
 
   const std::vector<PairSummary> summaries = summarize(records);
-  std::cout << benchmark_table(summaries);
+  std::cout << benchmark_table(registry, summaries);
   std::cout << headline_lines(registry, summaries);
   std::cout << "total wall time " << format_seconds(setting.total_wall_seconds) << " s (" << threads
             << (threads == 1 ? " thread" : " threads") << ")\n";

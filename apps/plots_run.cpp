@@ -57,6 +57,8 @@ void print_list(const Registry& registry) {
   for (const std::string& name : registry.agent_names()) {
     const AgentEntry& entry = registry.agent(name);
     print_entry(name, entry.description, entry.parameters);
+    std::printf("  %-16s   reads: %s%s\n", "", demonstration_use_label(entry.reads).c_str(),
+                entry.reads_with ? " (with its default parameters; they can lower it)" : "");
   }
   const ContinuousSection& continuous = continuous_section(registry);
   std::printf("continuous environments:\n");

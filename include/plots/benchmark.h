@@ -50,6 +50,7 @@ struct RunRecord {
   Parameters agent_parameters;
   std::size_t horizon = 0;
   std::optional<PaperFigure> paper;  // the environment's Table 1 figure for this agent
+  std::optional<double> information_bound;  // B_p of the demo (information_bound()), if it has an alignment
   std::string demo_source;
   std::string demo_sha256;
 
@@ -97,6 +98,7 @@ struct PairSummary {
   std::string agent;
   std::size_t horizon = 0;
   std::optional<PaperFigure> paper;
+  std::optional<double> information_bound;  // B_p, as in RunRecord
   std::optional<std::string> not_applicable;
   std::size_t runs = 0;
   std::size_t learned = 0;
@@ -106,6 +108,17 @@ struct PairSummary {
   // Learning curves over the seeds: mean and the 25th..75th percentile band.
   std::vector<double> curve_mean, curve_lower, curve_upper;
 };
+
+// The information bound B_p = 1 + U_p (k - 1) / 2 of a procedure p of
+// `horizon` actions with `num_actions` (k) actions, from its true alignment:
+// U_p is the number of steps no earlier instance of the same subtask shows
+// (the steps before the first element, each subtask's first instance, and
+// what a later instance has beyond its first's length). An agent that has
+// not yet seen a step's action can only try untried actions, (k - 1) / 2
+// failures in expectation over a uniformly drawn action, each an episode, so
+// no agent beats B_p in expectation over random first instances. nullopt
+// without an alignment.
+std::optional<double> information_bound(const SketchAnnotation& structure, std::size_t horizon, int num_actions);
 
 // One summary per pair, in the order the pairs first appear in `records`;
 // records that did not run count only towards `not_applicable`.
@@ -134,13 +147,19 @@ std::vector<std::string> benchmark_agents(const Registry& registry);
 std::vector<std::string> split_specs(const std::string& text, const std::string& flag);
 
 // --- writing results ---
-// The table plots-bench prints, with the footnotes (censoring, n/a reasons).
-std::string benchmark_table(const std::vector<PairSummary>& summaries);
+// The table plots-bench prints, with the footnotes (censoring, n/a reasons):
+// within each environment the agents grouped by what they read of the demo
+// (DemonstrationUse, from `registry`), and episodes / B_p where the demo has
+// an alignment.
+std::string benchmark_table(const Registry& registry, const std::vector<PairSummary>& summaries);
 
-// The paper's headline, one line per environment where the summaries hold
-// both a plan-search agent and a policy-gradient one (AgentFamily, read from
-// `registry`): the best of each by mean episodes, and how many times fewer
-// episodes the plan search needed. Empty when no environment has both.
+// The paper's headline, one line per environment and information level
+// (DemonstrationUse) where the summaries hold both a plan-search agent and a
+// policy-gradient one of that level (AgentFamily, read from `registry`): the
+// best of each by mean episodes, and how many times fewer episodes the plan
+// search needed; then, per environment and level with two or more agents,
+// the best agent of that level. Agents that read more of the demo are never
+// compared with ones that read less. Empty when nothing qualifies.
 std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries);
 
 // One CSV row per run that ran; every column but the last (wall_seconds)

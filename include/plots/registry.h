@@ -8,8 +8,8 @@
 // Entries describe themselves with metadata instead of being recognised by
 // name: an environment says whether it is a test fixture, where the paper's
 // Table 1 has a row for it, which parameters it takes; an agent says what it
-// needs from a demonstration (a sketch, an alignment) and which parameters it
-// takes. A user chooses an entry by a spec string, `NAME` or
+// needs from a demonstration (a sketch, an alignment), what it reads of it,
+// and which parameters it takes. A user chooses an entry by a spec string, `NAME` or
 // `NAME(key=value,...)` (plots/parameters.h).
 //
 // The registry itself holds the discrete environments and agents. Other
@@ -42,7 +42,8 @@ struct PaperFigure {
 };
 
 // An environment's row of Table 1: its position (1 = the first row) and the
-// figure for each agent, by registered agent name.
+// figure for each column, by the name of the registered agent the column is
+// for (an agent entry's `paper_column` may point another agent at it).
 struct PaperTableRow {
   int row = 0;
   std::map<std::string, PaperFigure> episodes;
@@ -97,6 +98,19 @@ enum class AgentFamily {
   policy_gradient,  // a stochastic policy trained by policy gradient: gail, pg, modular
 };
 
+// Which parts of a demonstration an agent reads, each level adding to the
+// one before: the observations (every agent is shown them), the sketch, the
+// sketch's alignment. Agents are compared fairly only within one level:
+// plots-bench groups its table by it and its headline and "best" lines
+// compare agents of one level. An agent may read more than it needs (`auto`
+// needs nothing but reads an alignment when the demo has one), so this is
+// declared apart from AgentNeeds.
+enum class DemonstrationUse { observations, sketch, alignment };
+
+// "observations", "+ sketch", "+ sketch + alignment": how tables and
+// listings name a level.
+std::string demonstration_use_label(DemonstrationUse reads);
+
 // An agent of either kind (plots::Agent, or plots::ContinuousAgent in the
 // continuous section) as its registry entry describes it.
 template <class AgentType>
@@ -122,6 +136,16 @@ struct BasicAgentEntry {
   // headline: the best plan-search agent against the best policy-gradient
   // one) and for tests that hold one kind to its bound.
   AgentFamily family = AgentFamily::other;
+  // What it reads of the demonstration; must cover `needs` (Registry::add
+  // checks). `reads_with`, when set, gives it for the chosen parameters (an
+  // agent whose parameters switch sources on and off).
+  DemonstrationUse reads = DemonstrationUse::observations;
+  std::function<DemonstrationUse(const Parameters& parameters)> reads_with;
+  // The key of its figures in each environment's PaperTableRow::episodes;
+  // empty: its own name. Two agents may share a column (`sketch-paper`, the
+  // paper's algorithm, and `sketch`, which extends it, both show the paper's
+  // PLOTS-Sketch figures).
+  std::string paper_column;
 
   // The agent with every parameter at its default. (Calling `make` with an
   // empty Parameters fails for an agent that declares some.)
@@ -155,6 +179,8 @@ struct BasicAgentChoice {
   Parameters parameters;
   typename BasicAgentEntry<AgentType>::Factory make_with;
   AgentNeeds needs;
+  DemonstrationUse reads = DemonstrationUse::observations;  // for these parameters
+  std::string paper_column;                                 // never empty
 
   std::unique_ptr<AgentType> make() const { return make_with(parameters); }
   // The canonical spec, NAME(key=value,...) with the given parameters.
@@ -170,6 +196,8 @@ struct BasicAgentChoice {
     choice.parameters = resolve_parameters(entry.parameters, parsed, extra, "agent '" + entry.name + "'");
     choice.make_with = entry.make;
     choice.needs = entry.needs;
+    choice.reads = entry.reads_with ? entry.reads_with(choice.parameters) : entry.reads;
+    choice.paper_column = entry.paper_column.empty() ? entry.name : entry.paper_column;
     return choice;
   }
 };

@@ -168,8 +168,25 @@ void Registry::add(EnvironmentEntry entry) {
   environments_.emplace(name, std::move(entry));
 }
 
+std::string demonstration_use_label(DemonstrationUse reads) {
+  switch (reads) {
+    case DemonstrationUse::observations: return "observations";
+    case DemonstrationUse::sketch: return "+ sketch";
+    case DemonstrationUse::alignment: return "+ sketch + alignment";
+  }
+  return "observations";
+}
+
 void Registry::add(AgentEntry entry) {
   if (!entry.make) throw Error("registry: agent " + detail::quoted(entry.name) + " has no factory");
+  const DemonstrationUse least = entry.needs.alignment ? DemonstrationUse::alignment
+                                 : entry.needs.sketch  ? DemonstrationUse::sketch
+                                                       : DemonstrationUse::observations;
+  if (entry.reads < least) {
+    throw Error("registry: agent " + detail::quoted(entry.name) + " needs the demo's " +
+                (entry.needs.alignment ? "alignment" : "sketch") + " but declares that it reads only " +
+                demonstration_use_label(entry.reads));
+  }
   default_parameters(entry.parameters);  // throws on a malformed declaration
   claim_agent_name(entry.name, kDiscrete);
   const std::string name = entry.name;

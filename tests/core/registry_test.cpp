@@ -212,3 +212,31 @@ TEST_CASE("An entry with parameters must say how to configure them") {
   CHECK(choice.demo().horizon() == 3);
   CHECK(registry.choose_environment("configurable(size=7)").demo().horizon() == 7);
 }
+
+TEST_CASE("Agents declare what they read of the demo; the registry refuses a level below their needs") {
+  const Registry& registry = Registry::builtin();
+  CHECK(registry.agent("bps").reads == DemonstrationUse::observations);
+  CHECK(registry.agent("nosketch").reads == DemonstrationUse::observations);
+  CHECK(registry.agent("gail").reads == DemonstrationUse::observations);
+  CHECK(registry.agent("sketch").reads == DemonstrationUse::sketch);
+  CHECK(registry.agent("sketch-paper").reads == DemonstrationUse::sketch);
+  CHECK(registry.agent("modular").reads == DemonstrationUse::sketch);
+  CHECK(registry.agent("oracle").reads == DemonstrationUse::alignment);
+  // auto needs nothing but reads the alignment when there is one; its
+  // sources choose the level.
+  CHECK(!registry.agent("auto").needs.alignment);
+  CHECK(registry.choose_agent("auto").reads == DemonstrationUse::alignment);
+  CHECK(registry.choose_agent("auto(sources=sketch.repeats.memory)").reads == DemonstrationUse::sketch);
+  CHECK(registry.choose_agent("auto(sources=repeats.memory)").reads == DemonstrationUse::observations);
+  // The paper's PLOTS-Sketch column is shown for the algorithm as published
+  // and for the agent that extends it.
+  CHECK(registry.choose_agent("sketch-paper").paper_column == "sketch");
+  CHECK(registry.choose_agent("sketch").paper_column == "sketch");
+  CHECK(registry.choose_agent("bps").paper_column == "bps");
+
+  Registry mine;
+  AgentEntry entry = registry.agent("oracle");
+  entry.name = "under-declared";
+  entry.reads = DemonstrationUse::sketch;  // but it needs the alignment
+  CHECK_THROWS_WITH(mine.add(entry), Catch::Contains("needs the demo's alignment") && Catch::Contains("+ sketch"));
+}

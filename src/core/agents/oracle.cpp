@@ -61,14 +61,16 @@ std::optional<Action> OracleAlignment::suggest(const std::vector<Action>& plan, 
 namespace registrars {
 
 void register_oracle_agent(Registry& registry) {
-  registry.add(AgentEntry{"oracle",
+  AgentEntry entry{"oracle",
                           "BPSOSA: BPS given the oracle sketch alignment; repeats a label's first instance "
                           "(needs sketch and alignment)",
                           [](const Parameters&) {
                             return std::make_unique<PlanSearchAgent>(std::make_unique<OracleAlignment>());
                           },
                           /*parameters=*/{}, AgentNeeds{/*sketch=*/true, /*alignment=*/true}, /*table1_column=*/4,
-                          /*benchmarked_by_default=*/true, AgentFamily::plan_search});
+                          /*benchmarked_by_default=*/true, AgentFamily::plan_search};
+  entry.reads = DemonstrationUse::alignment;
+  registry.add(std::move(entry));
 }
 
 }  // namespace registrars

@@ -322,6 +322,15 @@ void register_auto_agent(Registry& registry) {
       // Not in the default benchmark: it misses issue 15's targets on CPR and
       // the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.
       /*benchmarked_by_default=*/false, AgentFamily::plan_search};
+  // With every source it reads the alignment when the demo has one, so it
+  // is the oracle's peer; `sources` without alignment (sketch) lowers that.
+  entry.reads = DemonstrationUse::alignment;
+  entry.reads_with = [](const Parameters& parameters) {
+    const unsigned groups = PlotsAuto::parse_groups(parameters.string("sources"), "parameter 'sources' of agent 'auto'");
+    if (groups & PlotsAuto::alignment_group) return DemonstrationUse::alignment;
+    if (groups & PlotsAuto::sketch_group) return DemonstrationUse::sketch;
+    return DemonstrationUse::observations;
+  };
   registry.add(std::move(entry));
 }
 

@@ -84,7 +84,7 @@ const SketchHypothesisTracker& PlotsSketch::tracker() const {
 namespace registrars {
 
 void register_sketch_agent(Registry& registry) {
-  registry.add(AgentEntry{
+  AgentEntry entry{
       "sketch", "PLOTS-Sketch: BPS guided by hypotheses about the demo's sketch (needs a sketch)",
       [](const Parameters& parameters) {
         const std::uint64_t active = parameters.unsigned_integer("hypotheses");
@@ -94,7 +94,11 @@ void register_sketch_agent(Registry& registry) {
       {unsigned_parameter("hypotheses", SketchHypothesisTracker::kDefaultActiveHypotheses,
                           "active hypotheses N1 (also --hypotheses)")},
       AgentNeeds{/*sketch=*/true, /*alignment=*/false}, /*table1_column=*/1,
-      /*benchmarked_by_default=*/true, AgentFamily::plan_search});
+      /*benchmarked_by_default=*/true, AgentFamily::plan_search};
+  entry.reads = DemonstrationUse::sketch;
+  // It extends the paper's algorithm (`sketch-paper` is the algorithm as
+  // published): shown beside the same PLOTS-Sketch figures, to be beaten.
+  registry.add(std::move(entry));
 }
 
 }  // namespace registrars

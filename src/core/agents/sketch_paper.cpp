@@ -507,7 +507,7 @@ const PaperSketchTracker& PlotsSketchPaper::tracker() const {
 namespace registrars {
 
 void register_sketch_paper_agent(Registry& registry) {
-  registry.add(AgentEntry{
+  AgentEntry entry{
       "sketch-paper",
       "PLOTS-Sketch exactly as the paper's Algorithm 1 states it: the paper's row of Table 1 (needs a sketch)",
       [](const Parameters& parameters) {
@@ -517,7 +517,10 @@ void register_sketch_paper_agent(Registry& registry) {
       },
       {unsigned_parameter("hypotheses", PaperSketchTracker::kDefaultActiveHypotheses, "active hypotheses N1")},
       AgentNeeds{/*sketch=*/true, /*alignment=*/false}, /*table1_column=*/1,
-      /*benchmarked_by_default=*/true, AgentFamily::plan_search});
+      /*benchmarked_by_default=*/true, AgentFamily::plan_search};
+  entry.reads = DemonstrationUse::sketch;
+  entry.paper_column = "sketch";  // the paper's PLOTS-Sketch column is this algorithm's
+  registry.add(std::move(entry));
 }
 
 }  // namespace registrars

@@ -171,7 +171,7 @@ namespace registrars {
 
 void register_modular_baseline(Registry& registry) {
   const auto& table = ModularParameters::table();
-  registry.add(AgentEntry{"modular",
+  AgentEntry entry{"modular",
                           "Modular (paper baseline, Andreas et al.'s policy sketches): one actor-critic module per "
                           "sketch label plus a stop action, run in the sketch's order, dense per-step reward",
                           [&table](const Parameters& parameters) {
@@ -179,7 +179,9 @@ void register_modular_baseline(Registry& registry) {
                           },
                           registry_parameters(table, ModularParameters{}), AgentNeeds{/*sketch=*/true},
                           /*table1_column=*/std::nullopt, /*benchmarked_by_default=*/false,
-                          AgentFamily::policy_gradient});
+                          AgentFamily::policy_gradient};
+  entry.reads = DemonstrationUse::sketch;
+  registry.add(std::move(entry));
 }
 
 }  // namespace registrars

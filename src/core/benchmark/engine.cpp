@@ -36,6 +36,7 @@ struct PreparedEnvironment {
   Demonstration demo;
   std::string demo_sha256;
   std::optional<PaperTableRow> table1;
+  std::optional<double> information_bound;
 };
 
 PreparedEnvironment prepare_environment(const Registry& registry, const std::string& spec) {
@@ -44,6 +45,10 @@ PreparedEnvironment prepare_environment(const Registry& registry, const std::str
   prepared.demo = prepared.choice.demo();
   prepared.demo_sha256 = demonstration_sha256(prepared.demo);
   prepared.table1 = registry.environment(prepared.choice.name).table1;
+  if (prepared.demo.structure.alignment) {
+    prepared.information_bound =
+        information_bound(prepared.demo.structure, prepared.demo.horizon(), prepared.choice.make()->num_actions());
+  }
   return prepared;
 }
 
@@ -58,8 +63,9 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
   record.horizon = environment.demo.horizon();
   record.demo_source = environment.demo.source;
   record.demo_sha256 = environment.demo_sha256;
+  record.information_bound = environment.information_bound;
   if (environment.table1) {
-    auto it = environment.table1->episodes.find(agent.name);
+    auto it = environment.table1->episodes.find(agent.paper_column);
     if (it != environment.table1->episodes.end()) record.paper = it->second;
   }
   if (auto unmet = agent.needs.unmet(environment.demo.structure, environment.demo.source)) {
@@ -175,6 +181,7 @@ std::vector<PairSummary> summarize(const std::vector<RunRecord>& records) {
     if (!record.environment.empty()) {
       pair.horizon = record.horizon;
       pair.paper = record.paper;
+      pair.information_bound = record.information_bound;
     }
     if (record.not_applicable && !pair.not_applicable) pair.not_applicable = record.not_applicable;
     if (record.ran) runs_of[it->second].push_back(&record);

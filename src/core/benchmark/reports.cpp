@@ -8,6 +8,7 @@
 
 #include "detail/run_bookkeeping.h"
 #include "plots/benchmark.h"
+#include "plots/registry.h"
 #include "plots/version.h"
 
 namespace plots {
@@ -77,19 +78,64 @@ nlohmann::json run_json(const RunRecord& run) {
 
 }  // namespace
 
-std::string benchmark_table(const std::vector<PairSummary>& summaries) {
-  const std::vector<std::string> header = {"environment", "agent", "H", "learned", "episodes (mean ± sd)", "paper",
-                                           "steps (mean)", "wall s (mean)"};
-  std::vector<std::vector<std::string>> rows;
+namespace {
+
+DemonstrationUse reads_of(const Registry& registry, const PairSummary& pair) {
+  return registry.choose_agent(pair.agent).reads;
+}
+
+// "observations only", "observations + sketch", ...: a level in a sentence.
+std::string level_phrase(DemonstrationUse reads) {
+  return reads == DemonstrationUse::observations ? "observations only" : "observations " + demonstration_use_label(reads);
+}
+
+// The environments in the order the summaries first name them.
+std::vector<std::string> environment_order(const std::vector<PairSummary>& summaries) {
+  std::vector<std::string> order;
   for (const PairSummary& pair : summaries) {
+    if (std::find(order.begin(), order.end(), pair.environment) == order.end()) order.push_back(pair.environment);
+  }
+  return order;
+}
+
+std::string mean_label(const PairSummary& pair) {
+  return format_fixed(pair.episodes_mean, 1) + (pair.censored ? "+" : "");
+}
+
+}  // namespace
+
+std::string benchmark_table(const Registry& registry, const std::vector<PairSummary>& summaries) {
+  const std::vector<std::string> header = {"environment", "agent", "reads", "H", "learned", "episodes (mean ± sd)",
+                                           "paper", "episodes / B_p", "steps (mean)", "wall s (mean)"};
+  // Each environment's pairs grouped by what the agents read, in the
+  // summaries' order within a group.
+  std::vector<const PairSummary*> ordered;
+  for (const std::string& environment : environment_order(summaries)) {
+    std::vector<const PairSummary*> group;
+    for (const PairSummary& pair : summaries) {
+      if (pair.environment == environment) group.push_back(&pair);
+    }
+    std::stable_sort(group.begin(), group.end(), [&](const PairSummary* a, const PairSummary* b) {
+      return reads_of(registry, *a) < reads_of(registry, *b);
+    });
+    ordered.insert(ordered.end(), group.begin(), group.end());
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const PairSummary* summary : ordered) {
+    const PairSummary& pair = *summary;
+    const std::string reads = demonstration_use_label(reads_of(registry, pair));
     if (pair.not_applicable) {
-      rows.push_back({pair.environment, pair.agent, std::to_string(pair.horizon), "n/a", "n/a (see below)",
-                      paper_label(pair.paper), "", ""});
+      rows.push_back({pair.environment, pair.agent, reads, std::to_string(pair.horizon), "n/a", "n/a (see below)",
+                      paper_label(pair.paper), "", "", ""});
       continue;
     }
-    rows.push_back({pair.environment, pair.agent, std::to_string(pair.horizon),
+    const std::string over_bound =
+        pair.information_bound ? format_fixed(pair.episodes_mean / *pair.information_bound, 3) + (pair.censored ? "+" : "")
+                               : "-";
+    rows.push_back({pair.environment, pair.agent, reads, std::to_string(pair.horizon),
                     std::to_string(pair.learned) + "/" + std::to_string(pair.runs), episodes_label(pair),
-                    paper_label(pair.paper), format_fixed(pair.steps_mean, 0), format_fixed(pair.wall_mean, 4)});
+                    paper_label(pair.paper), over_bound, format_fixed(pair.steps_mean, 0),
+                    format_fixed(pair.wall_mean, 4)});
   }
   std::vector<std::size_t> widths(header.size());
   for (std::size_t c = 0; c < header.size(); ++c) {
@@ -100,7 +146,7 @@ std::string benchmark_table(const std::vector<PairSummary>& summaries) {
   auto add_row = [&](const std::vector<std::string>& cells) {
     std::string line;
     for (std::size_t c = 0; c < cells.size(); ++c) {
-      const bool numeric = c == 2 || c >= 5;
+      const bool numeric = c == 3 || c >= 6;
       const std::size_t width = display_width(cells[c]);
       const std::string pad(widths[c] > width ? widths[c] - width : 0, ' ');
       line += numeric ? pad + cells[c] : cells[c] + pad;
@@ -115,51 +161,70 @@ std::string benchmark_table(const std::vector<PairSummary>& summaries) {
     table += "+ some runs were not learned within the budget; they count as the budget, so the mean is a lower bound "
              "(as the paper's \"30000+\")\n";
   }
-  for (const PairSummary& pair : summaries) {
-    if (pair.not_applicable) table += "n/a: " + pair.agent + " on " + pair.environment + ": " + *pair.not_applicable + "\n";
+  if (std::any_of(summaries.begin(), summaries.end(), [](const PairSummary& p) { return p.information_bound.has_value(); })) {
+    table += "B_p = 1 + U_p (k - 1) / 2, U_p the steps in the first instance of each subtask under the demo's "
+             "alignment: no agent beats it in expectation when first instances are drawn at random (a real one's "
+             "own repeats let agents go below)\n";
+  }
+  for (const PairSummary* pair : ordered) {
+    if (pair->not_applicable) table += "n/a: " + pair->agent + " on " + pair->environment + ": " + *pair->not_applicable + "\n";
   }
   return table;
 }
 
 std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries) {
-  // The best pair of each family per environment, environments in the
-  // order they first appear.
+  // Per environment and level: the best pair of each family, and the pairs
+  // that ran, best first.
   struct Best {
     const PairSummary* plan_search = nullptr;
     const PairSummary* policy_gradient = nullptr;
+    std::vector<const PairSummary*> ran;
   };
-  std::vector<std::string> order;
-  std::map<std::string, Best> best;
+  std::map<std::pair<std::string, DemonstrationUse>, Best> best;
   for (const PairSummary& pair : summaries) {
     if (pair.not_applicable || pair.runs == 0) continue;
-    const AgentFamily family = registry.agent(parse_spec(pair.agent, "agent").name).family;
+    const AgentChoice agent = registry.choose_agent(pair.agent);
+    Best& slot = best[{pair.environment, agent.reads}];
+    slot.ran.push_back(&pair);
+    const AgentFamily family = registry.agent(agent.name).family;
     if (family != AgentFamily::plan_search && family != AgentFamily::policy_gradient) continue;
-    if (!best.count(pair.environment)) order.push_back(pair.environment);
-    const PairSummary*& slot =
-        family == AgentFamily::plan_search ? best[pair.environment].plan_search : best[pair.environment].policy_gradient;
-    if (!slot || pair.episodes_mean < slot->episodes_mean) slot = &pair;
+    const PairSummary*& of_family = family == AgentFamily::plan_search ? slot.plan_search : slot.policy_gradient;
+    if (!of_family || pair.episodes_mean < of_family->episodes_mean) of_family = &pair;
   }
+  const std::vector<DemonstrationUse> levels = {DemonstrationUse::observations, DemonstrationUse::sketch,
+                                                DemonstrationUse::alignment};
   std::string lines;
-  for (const std::string& environment : order) {
-    const Best& b = best[environment];
-    if (!b.plan_search || !b.policy_gradient) continue;
-    const PairSummary& plan = *b.plan_search;
-    const PairSummary& gradient = *b.policy_gradient;
-    auto episodes = [](const PairSummary& pair) {
-      return format_fixed(pair.episodes_mean, 1) + (pair.censored ? "+" : "");
-    };
-    const double ratio = gradient.episodes_mean / std::max(plan.episodes_mean, 1.0);
-    // A censored mean is a lower bound: on the policy-gradient side it makes
-    // the ratio one too; on the plan-search side the ratio is only an estimate.
-    std::string verdict = format_fixed(ratio, ratio < 10 ? 1 : 0) + "x fewer episodes";
-    if (plan.censored) {
-      verdict += " (the plan-search mean is a lower bound)";
-    } else if (gradient.censored) {
-      verdict = "at least " + verdict;
+  for (const std::string& environment : environment_order(summaries)) {
+    for (DemonstrationUse level : levels) {
+      const auto found = best.find({environment, level});
+      if (found == best.end() || !found->second.plan_search || !found->second.policy_gradient) continue;
+      const PairSummary& plan = *found->second.plan_search;
+      const PairSummary& gradient = *found->second.policy_gradient;
+      const double ratio = gradient.episodes_mean / std::max(plan.episodes_mean, 1.0);
+      // A censored mean is a lower bound: on the policy-gradient side it makes
+      // the ratio one too; on the plan-search side the ratio is only an estimate.
+      std::string verdict = format_fixed(ratio, ratio < 10 ? 1 : 0) + "x fewer episodes";
+      if (plan.censored) {
+        verdict += " (the plan-search mean is a lower bound)";
+      } else if (gradient.censored) {
+        verdict = "at least " + verdict;
+      }
+      lines += "headline " + environment + ", reading " + level_phrase(level) + ": best plan-search agent " +
+               plan.agent + " " + mean_label(plan) + " episodes, best policy-gradient baseline " + gradient.agent + " " +
+               mean_label(gradient) + ": " + verdict + "\n";
     }
-    lines += "headline " + environment + ": best plan-search agent " + plan.agent + " " + episodes(plan) +
-             " episodes, best policy-gradient baseline " + gradient.agent + " " + episodes(gradient) + ": " + verdict +
-             "\n";
+  }
+  for (const std::string& environment : environment_order(summaries)) {
+    for (DemonstrationUse level : levels) {
+      const auto found = best.find({environment, level});
+      if (found == best.end() || found->second.ran.size() < 2) continue;
+      std::vector<const PairSummary*> ran = found->second.ran;
+      std::stable_sort(ran.begin(), ran.end(), [](const PairSummary* a, const PairSummary* b) {
+        return a->episodes_mean < b->episodes_mean;
+      });
+      lines += "best " + environment + ", reading " + level_phrase(level) + ": " + ran[0]->agent + " " +
+               mean_label(*ran[0]) + " episodes, next " + ran[1]->agent + " " + mean_label(*ran[1]) + "\n";
+    }
   }
   return lines;
 }
@@ -212,6 +277,7 @@ std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<Pa
     nlohmann::json entry = {{"environment", pair.environment}, {"agent", pair.agent}, {"horizon", pair.horizon}};
     entry["paper_episodes"] = figure_json(pair.paper);
     entry["paper_lower_bound"] = pair.paper ? pair.paper->at_least : false;
+    entry["information_bound"] = pair.information_bound ? nlohmann::json(*pair.information_bound) : nlohmann::json(nullptr);
     if (pair.not_applicable) {
       entry["not_applicable"] = *pair.not_applicable;
     } else {
@@ -221,6 +287,9 @@ std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<Pa
                     {"episodes_mean", pair.episodes_mean},
                     {"episodes_sd", pair.episodes_sd},
                     {"episodes_lower_bound", pair.censored},
+                    {"episodes_over_bound", pair.information_bound
+                                                ? nlohmann::json(pair.episodes_mean / *pair.information_bound)
+                                                : nlohmann::json(nullptr)},
                     {"steps_mean", pair.steps_mean},
                     {"wall_seconds_mean", pair.wall_mean}});
     }

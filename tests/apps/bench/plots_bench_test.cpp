@@ -153,11 +153,32 @@ TEST_CASE("plots-bench: the policy-gradient baselines give the same CSV on 1 and
 TEST_CASE("plots-bench prints the headline when a run holds plan-search and policy-gradient agents") {
   const auto both = run_command(kBench + " --envs 'chain(horizon=5)' --agents bps,pg --seeds 2 --max-episodes 2000");
   REQUIRE(both.exit_code == 0);
-  CHECK_THAT(both.output, Contains("headline chain(horizon=5): best plan-search agent bps ") &&
+  CHECK_THAT(both.output, Contains("headline chain(horizon=5), reading observations only: best plan-search agent bps ") &&
                               Contains("best policy-gradient baseline pg ") && Contains("x fewer episodes"));
   const auto one_family = run_command(kBench + " --envs 'chain(horizon=5)' --agents bps,rmax --seeds 1");
   REQUIRE(one_family.exit_code == 0);
   CHECK_THAT(one_family.output, !Contains("headline"));
+  // sketch reads the sketch, pg does not: no headline compares them.
+  const auto levels = run_command(kBench + " --envs chain-sketch --agents sketch,pg --seeds 1 --max-episodes 200");
+  REQUIRE(levels.exit_code == 0);
+  CHECK_THAT(levels.output, !Contains("headline") && !Contains("best chain-sketch"));
+}
+
+TEST_CASE("plots-bench groups each environment's agents by what they read and divides by B_p") {
+  const auto result = run_command(kBench + " --envs chain-sketch --agents oracle,bps,sketch,sketch-paper --seeds 2");
+  REQUIRE(result.exit_code == 0);
+  const std::string bps = table_row(result.output, "chain-sketch", "bps");
+  const std::string sketch = table_row(result.output, "chain-sketch", "sketch");
+  const std::string oracle = table_row(result.output, "chain-sketch", "oracle");
+  CHECK_THAT(bps, Contains("observations"));
+  CHECK_THAT(sketch, Contains("+ sketch"));
+  CHECK_THAT(oracle, Contains("+ sketch + alignment"));
+  // Listed by level, whatever order --agents gave.
+  CHECK(result.output.find(bps) < result.output.find(sketch));
+  CHECK(result.output.find(sketch) < result.output.find(oracle));
+  CHECK_THAT(result.output, Contains("B_p = 1 + U_p (k - 1) / 2"));
+  CHECK_THAT(result.output, Contains("best chain-sketch, reading observations + sketch: "));
+  CHECK_THAT(result.output, !Contains("best chain-sketch, reading observations only"));  // bps alone
 }
 
 TEST_CASE("plots-bench: the paper's figure is shown beside ours and budgets are reported honestly") {

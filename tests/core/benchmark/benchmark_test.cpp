@@ -84,7 +84,8 @@ TEST_CASE("Summaries are the mean, sample sd, success and censoring of the recor
   CHECK(cut.censored);
   CHECK(cut.learned == 0);
   CHECK(cut.episodes_mean == 1.0);
-  CHECK_THAT(benchmark_table({cut}), Contains("1.0+ ± 0.0") && Contains("mean is a lower bound"));
+  CHECK_THAT(benchmark_table(Registry::builtin(), {cut}), Contains("1.0+ ± 0.0") && Contains("mean is a lower bound"));
+  CHECK(!cut.information_bound);  // the plain chain's demo has no alignment
 }
 
 TEST_CASE("An agent whose needs the demo lacks is not applicable, decided from metadata without running") {
@@ -96,7 +97,7 @@ TEST_CASE("An agent whose needs the demo lacks is not applicable, decided from m
   CHECK(record.episodes == 0);
   const PairSummary pair = summarize({record})[0];
   CHECK(pair.not_applicable);
-  CHECK_THAT(benchmark_table({pair}), Contains("n/a (see below)") && Contains("n/a: oracle on chain"));
+  CHECK_THAT(benchmark_table(Registry::builtin(), {pair}), Contains("n/a (see below)") && Contains("n/a: oracle on chain"));
   // The paper's figure comes with the record, from the environment's metadata.
   const RunRecord island = run_benchmark_job(registry, BenchmarkJob{"island", "rmax", 1}, BenchmarkOptions{});
   REQUIRE(island.paper);
@@ -109,7 +110,8 @@ TEST_CASE("Default choices come from metadata: Table 1 rows and columns") {
   const auto all = all_environments(registry);
   CHECK(std::vector<std::string>(all.begin(), all.begin() + 4) == paper_environments(registry));
   CHECK(all.size() == registry.environment_names().size());
-  CHECK(benchmark_agents(registry) == std::vector<std::string>{"sketch", "nosketch", "bps", "oracle", "rmax", "ucb"});
+  CHECK(benchmark_agents(registry) ==
+        std::vector<std::string>{"sketch", "sketch-paper", "nosketch", "bps", "oracle", "rmax", "ucb"});
 }
 
 TEST_CASE("Spec lists split on commas outside parentheses") {
@@ -168,7 +170,7 @@ TEST_CASE("A stop request leaves unstarted jobs unrun and returns the finished o
   CHECK(summarize(records)[0].runs == 0);
 }
 
-TEST_CASE("The headline compares the best plan-search and the best policy-gradient agent per environment") {
+TEST_CASE("The headline compares the best plan-search and policy-gradient agents per environment and information level") {
   const Registry& registry = Registry::builtin();
   auto pair = [](const std::string& environment, const std::string& agent, double mean, bool censored) {
     PairSummary summary;
@@ -190,10 +192,41 @@ TEST_CASE("The headline compares the best plan-search and the best policy-gradie
       not_run,                                 pair("cpr", "sketch", 300, false),  // no policy-gradient agent
   };
   const std::string lines = headline_lines(registry, summaries);
+  // sketch reads the sketch, which gail and pg are not given: the headline
+  // on island is bps's. Among the agents reading observations only, rmax
+  // (model-based, in neither family) is the best agent.
   CHECK(lines ==
-        "headline island: best plan-search agent sketch 90.0 episodes, best policy-gradient baseline gail 18000.0: "
-        "200x fewer episodes\n"
-        "headline gem: best plan-search agent bps 44.0 episodes, best policy-gradient baseline pg 30000.0+: at least "
-        "682x fewer episodes\n");
+        "headline island, reading observations only: best plan-search agent bps 140.0 episodes, best policy-gradient "
+        "baseline gail 18000.0: 129x fewer episodes\n"
+        "headline gem, reading observations only: best plan-search agent bps 44.0 episodes, best policy-gradient "
+        "baseline pg 30000.0+: at least 682x fewer episodes\n"
+        "best island, reading observations only: rmax 60.0 episodes, next bps 140.0\n"
+        "best gem, reading observations only: bps 44.0 episodes, next pg 30000.0+\n");
   CHECK(headline_lines(registry, {pair("island", "sketch", 90, false)}).empty());
+  // sketch and oracle read different parts of the demo: never compared.
+  CHECK(headline_lines(registry, {pair("island", "sketch", 90, false), pair("island", "oracle", 70, false)}).empty());
+  CHECK(headline_lines(registry, {pair("island", "sketch", 90, false), pair("island", "sketch-paper", 70, false)}) ==
+        "best island, reading observations + sketch: sketch-paper 70.0 episodes, next sketch 90.0\n");
+  // auto without the alignment source is the sketch agents' peer.
+  CHECK(headline_lines(registry, {pair("island", "sketch", 90, false),
+                                  pair("island", "auto(sources=sketch.repeats.memory)", 80, false)}) ==
+        "best island, reading observations + sketch: auto(sources=sketch.repeats.memory) 80.0 episodes, next sketch "
+        "90.0\n");
+}
+
+TEST_CASE("B_p counts the steps no earlier instance of the same subtask shows") {
+  SketchAnnotation structure;
+  // a b a c over H = 12: one step before the first element, a = [1, 3),
+  // b = [3, 6), a again [6, 8), c = [8, 12). Unseen: 1 + 2 + 3 + 0 + 4 = 10.
+  structure.sketch = std::vector<std::string>{"a", "b", "a", "c"};
+  structure.alignment = std::vector<std::size_t>{1, 3, 6, 8};
+  CHECK(*information_bound(structure, 12, 5) == Approx(1.0 + 10 * 4 / 2.0));
+  // A later instance longer than the first adds what it has beyond: a = [6, 9).
+  structure.alignment = std::vector<std::size_t>{1, 3, 6, 9};
+  CHECK(*information_bound(structure, 12, 5) == Approx(1.0 + (1 + 2 + 3 + 1 + 3) * 2.0));
+  structure.alignment.reset();
+  CHECK(!information_bound(structure, 12, 5));
+  // CPR: a check of 2 steps and five cycles of 39, k = 23: 1 + 41 * 11.
+  const Demonstration cpr = Registry::builtin().default_demo("cpr");
+  CHECK(*information_bound(cpr.structure, cpr.horizon(), 23) == Approx(452.0));
 }
