@@ -140,12 +140,12 @@ struct BasicAgentEntry {
   // checks). `reads_with`, when set, gives it for the chosen parameters (an
   // agent whose parameters switch sources on and off).
   DemonstrationUse reads = DemonstrationUse::observations;
-  std::function<DemonstrationUse(const Parameters& parameters)> reads_with;
+  std::function<DemonstrationUse(const Parameters& parameters)> reads_with = nullptr;
   // The key of its figures in each environment's PaperTableRow::episodes;
   // empty: its own name. Two agents may share a column (`sketch-paper`, the
   // paper's algorithm, and `sketch`, which extends it, both show the paper's
   // PLOTS-Sketch figures).
-  std::string paper_column;
+  std::string paper_column = "";
 
   // The agent with every parameter at its default. (Calling `make` with an
   // empty Parameters fails for an agent that declares some.)

@@ -219,10 +219,12 @@ void PaperSketchTracker::create_children(const Hypothesis& parent, std::vector<H
   }
   for (std::size_t length = 1; parent.start + before_min + 2 * length + gap_min <= n; ++length) {
     const std::size_t second = n - length;
-    const std::size_t lowest = parent.start + before_min, highest = second - gap_min - length;
+    // The first instance's start p: where the stretches before and between
+    // the instances leave room; an all-assigned stretch fixes it.
+    const std::size_t earliest = parent.start + before_min, latest = second - gap_min - length;
+    const std::size_t lowest = gap_fixed ? std::max(earliest, latest) : earliest;
+    const std::size_t highest = before_fixed ? std::min(latest, earliest) : latest;
     for (std::size_t p = highest + 1; p-- > lowest;) {
-      if (before_fixed && p != lowest) continue;
-      if (gap_fixed && p != highest) continue;
       if (plan_[p + length - 1] != plan_[n - 1] || !same_actions(p, second, length)) continue;
       Hypothesis child;
       child.assignment = parent.assignment;

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,13 +37,11 @@ std::vector<Assignment> assignments(const PaperSketchTracker& tracker) {
   return out;
 }
 
-const PaperSketchHypothesis* find(const PaperSketchTracker& tracker, const Assignment& assignment) {
-  static std::vector<PaperSketchHypothesis> keep;
-  keep = tracker.hypotheses();
-  for (const auto& hypothesis : keep) {
-    if (hypothesis.assignment == assignment) return &hypothesis;
+std::optional<PaperSketchHypothesis> find(const PaperSketchTracker& tracker, const Assignment& assignment) {
+  for (const auto& hypothesis : tracker.hypotheses()) {
+    if (hypothesis.assignment == assignment) return hypothesis;
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -52,7 +51,7 @@ TEST_CASE("Paper example at t = 4: only [b1 = e, b2 = f g] is created, and the e
   // "we do not instantiate M1 = [b1 = {e, f}, b2 = {g}] [...] because at t = 4
   // we have not yet seen those sequences for b1 repeating".
   CHECK(assignments(tracker) == std::vector<Assignment>{Assignment{{"b1", {e}}, {"b2", {f, g}}}, Assignment{}});
-  const auto* m2 = find(tracker, {{"b1", {e}}, {"b2", {f, g}}});
+  const auto m2 = find(tracker, {{"b1", {e}}, {"b2", {f, g}}});
   REQUIRE(m2);
   CHECK(m2->element == 3);  // b1 b2 b1 cover e f g e
   CHECK(m2->start == 4);
@@ -66,8 +65,8 @@ TEST_CASE("Paper example at t = 4: only [b1 = e, b2 = f g] is created, and the e
 
 TEST_CASE("Paper example at t = 5: [b1 = e f, b2 = g] joins with C = 2; M2 scores 1") {
   const auto tracker = fed(kExample, 8, 8, {e, f, g, e, f});
-  const auto* m1 = find(tracker, {{"b1", {e, f}}, {"b2", {g}}});
-  const auto* m2 = find(tracker, {{"b1", {e}}, {"b2", {f, g}}});
+  const auto m1 = find(tracker, {{"b1", {e, f}}, {"b2", {g}}});
+  const auto m2 = find(tracker, {{"b1", {e}}, {"b2", {f, g}}});
   REQUIRE(m1);
   REQUIRE(m2);
   CHECK(m1->score == 2);  // the paper's C(M1, t = 5) = N(b1) l({e, f}) + N(b3) l() = 2
@@ -139,7 +138,7 @@ TEST_CASE("A unique subtask before the main one: the latest copy of the repeat, 
 
 TEST_CASE("Two unassigned subtasks between the repeats are not implied, only the main one is assigned") {
   const auto tracker = fed({"a", "b", "c", "a", "b"}, 6, 8, {0, 1, 2, 0});
-  const auto* child = find(tracker, {{"a", {0}}});
+  const auto child = find(tracker, {{"a", {0}}});
   REQUIRE(child);
   CHECK(child->element == 4);
   CHECK(child->start == 4);
