@@ -130,7 +130,7 @@ void write_outputs(const Options& options, const Registry& registry, BenchmarkSe
   setting.complete = std::all_of(records.begin(), records.end(),
                                  [](const RunRecord& record) { return record.ran || record.not_applicable; });
   const std::vector<PairSummary> summaries = summarize(records);
-  std::cout << benchmark_table(summaries);
+  std::cout << benchmark_table(registry, summaries);
   std::cout << headline_lines(registry, summaries);
   std::cout << "total wall time " << format_seconds(setting.total_wall_seconds) << " s (" << setting.threads
             << (setting.threads == 1 ? " thread" : " threads") << ")\n";
