@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev catch2 libcli11-dev nlohmann-json3-dev
   libbox2d-dev libnlopt-cxx-dev libbenchmark-dev
   python3 python3-matplotlib
-  # --- Python package (issue 13): .venv and the headers its module builds with
+  # --- Python package: .venv and the headers its extension module builds with
   python3-venv python3-dev
   # --- end Python package
 )

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package's environments (issue 13), after scripts/setup.sh has
+# The Python package's virtual environments, after scripts/setup.sh has
 # installed the distribution packages (python3-venv, python3-dev among them).
 # Safe to run again: it installs only what is missing.
 #   scripts/setup_python.sh             .venv: what the package builds with

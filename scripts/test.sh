@@ -22,7 +22,7 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/d
 cmake --build "$build_dir" --parallel "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
 
-# --- Python package (issue 13) ---------------------------------------------
+# --- Python package: the wheel, and pytest in each virtual environment -----
 # Not under --sanitize: an instrumented library cannot be loaded into the
 # distribution's uninstrumented python3 without preloading the sanitizer
 # runtime, whose leak report would then be CPython's own allocations.

@@ -1,7 +1,7 @@
 target_sources(plots PRIVATE bps.cpp)
 plots_add_registrar(register_bps_agent)
 
-# The structure-exploiting agents (issue 3): PLOTS-Sketch, PLOTS-NoSketch, BPSOSA.
+# The structure-exploiting agents: PLOTS-Sketch, PLOTS-NoSketch, BPSOSA.
 # PLOTS-Sketch is four pieces: alignment fitting, the evidence rules, the
 # hypothesis set (the tracker) and the agent.
 target_sources(plots PRIVATE
@@ -17,7 +17,7 @@ plots_add_registrar(register_sketch_agent)
 plots_add_registrar(register_nosketch_agent)
 plots_add_registrar(register_oracle_agent)
 
-# PLOTS-Auto (issue 15): every source above plus the simulator's earlier
+# PLOTS-Auto: every source above plus the simulator's earlier
 # answers, arbitrated by their hit rates in the run.
 target_sources(plots PRIVATE plots_auto.cpp)
 plots_add_registrar(register_auto_agent)
