@@ -41,6 +41,20 @@ find_package(CLI11 REQUIRED)
 if(PLOTS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # The code and its tests ask __SANITIZE_ADDRESS__ whether ASan is on, to
+  # leave out what cannot work under it (the memory limit, whose address
+  # space ASan's shadow needs; counting malloc calls). gcc defines it; clang
+  # before 15 only answers __has_feature(address_sanitizer), so define it.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -fsanitize=address)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=address)
+  check_cxx_source_compiles("#ifndef __SANITIZE_ADDRESS__\n#error\n#endif\nint main() { return 0; }"
+                            PLOTS_COMPILER_DEFINES_SANITIZE_ADDRESS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(NOT PLOTS_COMPILER_DEFINES_SANITIZE_ADDRESS)
+    add_compile_definitions(__SANITIZE_ADDRESS__=1)
+  endif()
 endif()
 if(PLOTS_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -49,6 +49,15 @@ make_venv() {
     echo "setup_python: installing $* into $venv"
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"
   fi
+  # scripts/test.sh runs the environment's own bin/pytest. With
+  # --system-site-packages, a pytest the distribution installed
+  # (python3-pytest) imports and satisfies pip, yet leaves no script in the
+  # environment: --ignore-installed puts pytest itself there, so the test
+  # command does not depend on what else the machine has.
+  if [ ! -x "$venv/bin/pytest" ]; then
+    echo "setup_python: installing pytest into $venv"
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --ignore-installed pytest
+  fi
 }
 
 make_venv .venv --modules nanobind scikit_build_core gymnasium pytest distributed \

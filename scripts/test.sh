@@ -2,23 +2,26 @@
 # Quick start, step 2: build and run the whole test suite through ctest
 # (and, in the delimited block below, the Python package's with pytest).
 #   scripts/test.sh              Release build in build/, then the Python package
-#   scripts/test.sh --sanitize   AddressSanitizer + UBSan build in build-sanitize/
+#   scripts/test.sh --sanitize   clang AddressSanitizer + UBSan build in
+#                                build-sanitize/ (scripts/sanitize_tree.sh), which
+#                                also builds the fuzzers tests/fuzzing/run.sh runs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+bash scripts/setup.sh
 build_dir=${PLOTS_BUILD_DIR:-build}
-extra=()
+options=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
-  build_dir=${PLOTS_BUILD_DIR:-build-sanitize}
-  # -O1 -g1: enough for ASan's reports (functions and lines), and less than
-  # half the compile time of RelWithDebInfo on two cores.
-  extra=(-DPLOTS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DPLOTS_BUILD_BENCHMARKS=OFF)
+  source scripts/sanitize_tree.sh
+  build_dir=$sanitize_build_dir
+  options=("${sanitize_cmake_options[@]}")
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
 
-bash scripts/setup.sh
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/dev/null
+cmake -S . -B "$build_dir" -G Ninja "${options[@]}" >/dev/null
+# Everything: after scripts/run.sh built plots-run alone, the tests, the
+# benchmarks and the other tools.
 cmake --build "$build_dir" --parallel "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
 

@@ -2,11 +2,14 @@
 # Builds plots' libFuzzer harnesses with clang under ASan + UBSan and runs
 # each for a given time on a seed corpus made from data/.
 #   tests/fuzzing/run.sh [SECONDS] [HARNESS...]   (default: 60 s, every harness)
-# Builds in build-fuzz/ (PLOTS_BUILD_DIR to change), keeps each harness's
-# growing corpus in build-fuzz/corpus/HARNESS/ and any crash in
-# build-fuzz/findings/HARNESS/. Prints executions and coverage per harness;
-# exits non-zero if any harness found a crash, a leak, a sanitizer report or
-# a timeout.
+# Builds in the sanitizer tree `scripts/test.sh --sanitize` builds the C++
+# tests in, build-sanitize/ (scripts/sanitize_tree.sh; PLOTS_BUILD_DIR to
+# change), so after that script it compiles nothing. Keeps each harness's
+# growing corpus in build-sanitize/fuzz/corpus/HARNESS/ and any crash in
+# build-sanitize/fuzz/findings/HARNESS/. Runs as many harnesses at a time as
+# there are cores (PLOTS_FUZZ_JOBS to change; each uses one), each for the
+# full time. Prints executions and coverage per harness; exits non-zero if
+# any harness found a crash, a leak, a sanitizer report or a timeout.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-60}
@@ -15,19 +18,19 @@ harnesses=("$@")
 if [ ${#harnesses[@]} -eq 0 ]; then
   harnesses=(demo_fuzzer continuous_demo_fuzzer craft_recipes_fuzzer craft_task_fuzzer plan_file_fuzzer learn_fuzzer)
 fi
-build_dir=${PLOTS_BUILD_DIR:-build-fuzz}
+jobs=${PLOTS_FUZZ_JOBS:-$(nproc)}
 
-command -v clang++ >/dev/null || { echo "fuzz: clang++ not found; run scripts/setup.sh" >&2; exit 2; }
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DPLOTS_SANITIZE=ON -DPLOTS_FUZZ=ON \
-  -DPLOTS_BUILD_TESTS=OFF -DPLOTS_BUILD_BENCHMARKS=OFF >/dev/null
+source scripts/sanitize_tree.sh
+build_dir=$sanitize_build_dir
+cmake -S . -B "$build_dir" -G Ninja "${sanitize_cmake_options[@]}" >/dev/null
 nice -n 10 cmake --build "$build_dir" --target "${harnesses[@]}" --parallel "$(nproc)"
+fuzz_dir=$build_dir/fuzz
 
 # The seed corpus: every JSON file the project ships, and a plan file. The
 # learn harness reads one byte (agent and seed) before the demo, so its
 # seeds are the demos behind each agent's byte.
-seeds=$build_dir/seeds
-learn_seeds=$build_dir/learn_seeds
+seeds=$fuzz_dir/seeds
+learn_seeds=$fuzz_dir/learn_seeds
 rm -rf "$seeds" "$learn_seeds" && mkdir -p "$seeds" "$learn_seeds"
 find data -name '*.json' -exec cp {} "$seeds"/ \;
 cp tests/fuzzing/seeds/* "$seeds"/
@@ -40,17 +43,36 @@ done
 export PLOTS_DATA_DIR=$PWD/data
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+# One harness: its log, and its exit status in a file for the summary.
+run_harness() {
+  local harness=$1
+  local corpus=$fuzz_dir/corpus/$harness findings=$fuzz_dir/findings/$harness
+  local seed_dir=$seeds
+  [ "$harness" = learn_fuzzer ] && seed_dir=$learn_seeds
+  rm -f "$fuzz_dir/$harness.status"
+  mkdir -p "$corpus" "$findings"
+  local status=0
+  "$build_dir/tests/fuzzing/$harness" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+    -max_len=16384 -dict=tests/fuzzing/plots.dict -artifact_prefix="$findings/" -print_final_stats=1 \
+    "$corpus" "$seed_dir" >"$fuzz_dir/$harness.log" 2>&1 || status=$?
+  echo "$status" >"$fuzz_dir/$harness.status"
+}
+
+running=0
+for harness in "${harnesses[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then wait -n || true; running=$((running - 1)); fi
+  echo "fuzz: $harness for $seconds s"
+  run_harness "$harness" &
+  running=$((running + 1))
+done
+wait
+
 status=0
 for harness in "${harnesses[@]}"; do
-  corpus=$build_dir/corpus/$harness
-  findings=$build_dir/findings/$harness
-  mkdir -p "$corpus" "$findings"
-  log=$build_dir/$harness.log
-  echo "fuzz: $harness for $seconds s"
-  if ! "$build_dir/tests/fuzzing/$harness" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
-       -max_len=16384 -dict=tests/fuzzing/plots.dict -artifact_prefix="$findings/" -print_final_stats=1 \
-       "$corpus" "$([ "$harness" = learn_fuzzer ] && echo "$learn_seeds" || echo "$seeds")" >"$log" 2>&1; then
-    echo "fuzz: $harness FAILED (see $log and $findings/)" >&2
+  log=$fuzz_dir/$harness.log
+  if [ "$(cat "$fuzz_dir/$harness.status")" != 0 ]; then
+    echo "fuzz: $harness FAILED (see $log and $fuzz_dir/findings/$harness/)" >&2
     tail -40 "$log" >&2
     status=1
   fi
