@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package's environments (issue 13), after scripts/setup.sh has
+# The Python package's virtual environments, after scripts/setup.sh has
 # installed the distribution packages (python3-venv, python3-dev among them).
 # Safe to run again: it installs only what is missing.
 #   scripts/setup_python.sh             .venv: what the package builds with
@@ -48,6 +48,15 @@ make_venv() {
   else
     echo "setup_python: installing $* into $venv"
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"
+  fi
+  # scripts/test.sh runs the environment's own bin/pytest. With
+  # --system-site-packages, a pytest the distribution installed
+  # (python3-pytest) imports and satisfies pip, yet leaves no script in the
+  # environment: --ignore-installed puts pytest itself there, so the test
+  # command does not depend on what else the machine has.
+  if [ ! -x "$venv/bin/pytest" ]; then
+    echo "setup_python: installing pytest into $venv"
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --ignore-installed pytest
   fi
 }
 

@@ -6,23 +6,28 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+bash scripts/setup.sh
 build_dir=${PLOTS_BUILD_DIR:-build}
-extra=()
+options=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir=${PLOTS_BUILD_DIR:-build-sanitize}
-  # -O1 -g1: enough for ASan's reports (functions and lines), and less than
-  # half the compile time of RelWithDebInfo on two cores.
-  extra=(-DPLOTS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DPLOTS_BUILD_BENCHMARKS=OFF)
+  # gcc, -O1 -g1: enough for ASan's reports (functions and lines), and less
+  # than half the compile time of RelWithDebInfo on two cores. (A clang tree
+  # shared with the fuzzers compiles once, but carries libFuzzer's coverage
+  # counters into every test: the slowest test then passed its ctest
+  # timeout on this machine.)
+  options=(-DPLOTS_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DPLOTS_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
 
-bash scripts/setup.sh
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/dev/null
+cmake -S . -B "$build_dir" -G Ninja "${options[@]}" >/dev/null
+# Everything: after scripts/run.sh built plots-run alone, the tests, the
+# benchmarks and the other tools.
 cmake --build "$build_dir" --parallel "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
 
-# --- Python package (issue 13) ---------------------------------------------
+# --- Python package: the wheel, and pytest in each virtual environment -----
 # Not under --sanitize: an instrumented library cannot be loaded into the
 # distribution's uninstrumented python3 without preloading the sanitizer
 # runtime, whose leak report would then be CPython's own allocations.
