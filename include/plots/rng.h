@@ -28,10 +28,40 @@ inline Rng make_rng(std::uint64_t seed, std::uint64_t stream) {
 inline constexpr std::uint64_t kAgentStream = 0x6167656e74ull;        // "agent"
 inline constexpr std::uint64_t kEnvironmentStream = 0x656e76ull;      // "env"
 
-// Uniform integer in [0, n), n > 0, by rejection (no modulo bias).
-inline std::size_t uniform_index(Rng& rng, std::size_t n) {
+// A generator whose state is a counter: SplitMix64 (Steele, Lea and Flood,
+// "Fast splittable pseudorandom number generators", OOPSLA 2014), the draw
+// at position i being a fixed mix of key + (i + 1) * gamma. Skipping n draws
+// is one addition, where std::mt19937_64 must run its recurrence n times
+// (discard() is O(n)). An agent that owes the stream draws it did not make
+// (RMax+/UCB+ on steps the runner repeats for it) keeps its choices a pure
+// function of the seed at O(1) a skip. Satisfies UniformRandomBitGenerator.
+class CounterRng {
+ public:
+  using result_type = std::uint64_t;
+  explicit CounterRng(std::uint64_t key = 0) : state_(key) {}
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~result_type{0}; }
+  result_type operator()() {
+    state_ += kGamma;
+    std::uint64_t z = state_;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  void discard(std::uint64_t draws) { state_ += draws * kGamma; }  // wraps modulo 2^64, as the draws would
+
+ private:
+  static constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ull;
+  std::uint64_t state_;
+};
+
+// Uniform integer in [0, n), n > 0, by rejection (no modulo bias), from Rng
+// or CounterRng (any generator of 64 random bits a call).
+template <class Generator>
+std::size_t uniform_index(Generator& rng, std::size_t n) {
+  static_assert(Generator::min() == 0 && Generator::max() == ~std::uint64_t{0}, "needs 64 random bits a call");
   const std::uint64_t range = static_cast<std::uint64_t>(n);
-  const std::uint64_t limit = Rng::max() - (Rng::max() % range + 1) % range;
+  const std::uint64_t limit = Generator::max() - (Generator::max() % range + 1) % range;
   std::uint64_t draw = rng();
   while (draw > limit) draw = rng();
   return static_cast<std::size_t>(draw % range);

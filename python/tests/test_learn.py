@@ -249,9 +249,10 @@ def test_learning_releases_the_gil_so_another_thread_can_stop_it():
             running.set()
 
     def run():
-        # rmax: its CPU grows as H^2 (about 20 s at this H), where bps,
-        # linear since snapshots, would learn before the stop arrives.
-        results.append(plots.learn("chain(horizon=50000,actions=5)", agent="rmax", seed=1,
+        # pg: the policy-gradient baseline does not learn this chain within
+        # the budget, where the search agents and rmax, linear in H, would
+        # learn before the stop arrives.
+        results.append(plots.learn("chain(horizon=50000,actions=5)", agent="pg", seed=1,
                                    max_episodes=10**12, stop=stop, progress=on_progress))
 
     thread = threading.Thread(target=run)

@@ -249,12 +249,13 @@ TEST_CASE("plots-run --plugin adds a plugin's entries; a bad plugin is a usage e
 }
 
 TEST_CASE("plots-run shows progress on a terminal, and Ctrl-C stops learning with exit 1") {
-  // `script` gives plots-run a terminal; a 100000-step chain takes RMax+
-  // (which draws for every repeated step) far longer than the second after
-  // which one SIGINT arrives (timeout --foreground sends it to plots-run
-  // alone, as one Ctrl-C would). BPS, with snapshots, would be done first.
+  // `script` gives plots-run a terminal; the policy-gradient baseline does
+  // not learn a 100000-step chain within a budget of 10^9 episodes, so it is
+  // still running after the second after which one SIGINT arrives (timeout
+  // --foreground sends it to plots-run alone, as one Ctrl-C would). The
+  // search agents and RMax+, linear in H, could be done first.
   const std::string interrupt = "timeout --foreground --preserve-status -s INT 1 ";
-  const std::string long_chain = " --env 'chain(horizon=100000)' --agent rmax";
+  const std::string long_chain = " --env 'chain(horizon=100000)' --agent pg --max-episodes 1000000000";
   const auto stopped = run_command("script -qec \"" + interrupt + kRun + long_chain + "\" /dev/null");
   CHECK(stopped.exit_code == 1);
   CHECK_THAT(stopped.output, Contains("episodes, ") && Contains("longest match ") && Contains("of 100000 steps,"));

@@ -42,6 +42,12 @@
 // Under the action-history key a contradiction means the environment broke
 // determinism (EnvironmentContractError), and an exhausted model means no
 // plan reproduces the demonstration.
+//
+// Randomness: ties are broken by a SplitMix64 counter stream (CounterRng)
+// keyed by one draw from the runner's generator at the first step, so a
+// seed fixes the run. A step the runner repeats for the agent still
+// advances that stream by the draw choosing it would have made, in O(1),
+// so a run is the same with or without snapshots.
 #pragma once
 
 #include <memory>

@@ -127,6 +127,13 @@ struct TabularAgent::Model {
   std::vector<long long> path_contradictions;
   std::size_t forced_depth = 0;
   std::size_t skipped_draws = 0;
+  // Every choice draws from `draws`, keyed by one draw from the runner's
+  // generator at the run's first step, so a seed still fixes the run. A
+  // repeated step owes the stream the draw choosing it would have made;
+  // CounterRng skips them in O(1), where the runner's std::mt19937_64 takes
+  // O(n) for n (about (k-1) H^2 / 2 over a run: quadratic CPU in H).
+  CounterRng draws;
+  bool draws_keyed = false;
   bool path_known = false;  // false from a rebuild until the next episode's reset
 
   long long refinements = 0;
@@ -335,7 +342,7 @@ struct TabularAgent::Model {
 
   // Whether `state` leaves no choice: every action tried and exactly one
   // matched. choose() then takes that action with a single draw of
-  // uniform_index(rng, 1), which is one rng() call.
+  // uniform_index(draws, 1), which is one draws() call.
   bool forced(std::int32_t state) const {
     const StateRow& row = states[static_cast<std::size_t>(state)];
     if (row.untried > 0) return false;
@@ -344,7 +351,7 @@ struct TabularAgent::Model {
     return matching == 1;
   }
 
-  Action choose(std::size_t step, Rng& rng) {
+  Action choose(std::size_t step, CounterRng& rng) {
     const StateRow& row = states[static_cast<std::size_t>(current)];
     candidates.clear();
     if (row.untried > 0) {
@@ -453,6 +460,10 @@ std::size_t TabularAgent::repeated_steps() {
 
 Action TabularAgent::propose(std::size_t step, const Observation& observation, Rng& rng) {
   Model& m = *model_;
+  if (!m.draws_keyed) {
+    m.draws = CounterRng(rng());
+    m.draws_keyed = true;
+  }
   if (step == 0) {
     if (m.logging && !m.trajectory_known[0]) {
       m.trajectory[0] = observation;
@@ -468,10 +479,10 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
     // The runner took the forced steps for us: stand where they lead and
     // draw what choosing them would have drawn, so the run is the same.
     m.current = m.path_states[step];
-    rng.discard(m.skipped_draws);
+    m.draws.discard(m.skipped_draws);
   }
   m.skipped_draws = 0;
-  return m.choose(step, rng);
+  return m.choose(step, m.draws);
 }
 
 void TabularAgent::observe(std::size_t step, Action action, const Observation& next, bool matched) {

@@ -234,15 +234,14 @@ TEST_CASE("plots-bench runs a plugin's environments and agents") {
 }
 
 TEST_CASE("plots-bench: Ctrl-C keeps the finished runs, marked incomplete, and exits 1") {
-  // RMax+ on a 10000-step chain repeats thousands of matched prefixes and
-  // draws for every repeated step (about a second a run), so 50 runs take
-  // far longer than the second after which SIGINT arrives. (BPS no longer
-  // would: with snapshots it simulates only what is new.)
+  // RMax+ learns a 100000-step chain in 400000 episodes (a fifth of a CPU
+  // second or more a run), so 50 runs take far longer than the second after
+  // which SIGINT arrives.
   const std::string csv = scratch_path("bench_interrupted.csv");
   const std::string json = scratch_path("bench_interrupted.json");
   std::remove(csv.c_str());
   const auto result = run_command("timeout --foreground --preserve-status -s INT 1 " + kBench +
-                                  " --envs 'chain(horizon=10000)' --agents rmax --seeds 50 --jobs 1 --csv " + csv +
+                                  " --envs 'chain(horizon=100000)' --agents rmax --seeds 50 --max-episodes 1000000 --jobs 1 --csv " + csv +
                                   " --json " + json);
   CHECK(result.exit_code == 1);
   CHECK_THAT(result.output, Contains("interrupted: "));

@@ -6,10 +6,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <set>
+#include <vector>
 
 #include "plots/agents/baselines.h"
 #include "plots/domains/synthetic_chain.h"
+#include "plots/rng.h"
 #include "support/test_support.h"
 
 using namespace plots;
@@ -314,4 +317,25 @@ TEST_CASE("In every registered Markov environment no failure is repeated") {
       CHECK(known - failures <= matching);
     }
   }
+}
+
+TEST_CASE("CounterRng: discard(n) lands where n draws do, and its draws look uniform") {
+  // The tabular baselines owe their stream one draw per repeated step and
+  // skip them with discard(); a skip that landed elsewhere would change
+  // which actions they try.
+  for (std::uint64_t skip : {0ull, 1ull, 7ull, 1000ull, 123457ull}) {
+    CounterRng drawn(42), skipped(42);
+    for (std::uint64_t i = 0; i < skip; ++i) drawn();
+    skipped.discard(skip);
+    for (int i = 0; i < 5; ++i) REQUIRE(drawn() == skipped());
+  }
+  // uniform_index over 5 from it: 50000 draws, each count's sd is
+  // sqrt(50000 * 0.2 * 0.8) = 89; 5 sd either side.
+  CounterRng rng(7);
+  std::vector<int> counts(5, 0);
+  for (int i = 0; i < 50000; ++i) ++counts[uniform_index(rng, 5)];
+  for (int c : counts) CHECK(std::abs(c - 10000) < 5 * 89);
+  // Different keys, different streams.
+  CounterRng a(1), b(2);
+  CHECK(a() != b());
 }
