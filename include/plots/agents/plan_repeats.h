@@ -15,6 +15,11 @@
 //    how far back each one agrees with the plan's end (the common-suffix
 //    lengths of the current end), updated from the previous end in time
 //    proportional to their number, for the longer suffixes.
+//
+// A user that only compares stretches of the plan (PLOTS-NoSketch) builds it
+// with Lookups::comparisons_only: then push() keeps the hashes alone, and
+// the suffix queries are not available. RepeatedSuffixes, below, answers
+// the two questions NoSketch asks about the plan's end.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +37,12 @@ class PlanRepeatIndex {
   // Suffixes up to this length are found through the per-length position
   // lists; longer ones through the occurrences of the last kGramLength actions.
   static constexpr std::size_t kGramLength = 4;
+
+  enum class Lookups {
+    all,               // comparisons and every suffix query
+    comparisons_only,  // same() and the plan itself; no position lists are kept
+  };
+  explicit PlanRepeatIndex(Lookups lookups = Lookups::all) : lookups_(lookups) {}
 
   // The plan grew by `action`.
   void push(Action action);
@@ -91,6 +102,7 @@ class PlanRepeatIndex {
   // Longest common suffix of p[0..x) and p[0..y), counted up to `limit`.
   std::size_t common_suffix_up_to(std::size_t x, std::size_t y, std::size_t limit) const;
 
+  Lookups lookups_;
   std::vector<Action> plan_;
   std::vector<std::uint64_t> prefix_hash_{0};  // prefix_hash_[i]: hash of p[0..i)
   std::vector<std::uint64_t> power_{1};        // power_[i]: base^i
@@ -106,6 +118,71 @@ class PlanRepeatIndex {
   mutable std::vector<LongMatch> long_matches_;
   mutable std::uint64_t long_matches_stamp_ = 0;  // push_stamp_ of the end it was computed for; 0: none
   mutable std::vector<LongMatch> scratch_;
+};
+
+// The repeated suffixes of a plan that grows and shrinks at its end, kept as
+// a suffix automaton (Blumer et al. 1985; the online construction) whose
+// every push is logged and undone exactly by pop(). A push costs amortised
+// O(1) transitions along a run of pushes (a pop restores the automaton as
+// it was, so pushing and popping the same action alternately repeats one
+// push's cost); memory is O(n) states. Every state records the end of its
+// strings' first occurrence, which is what the non-overlap question needs.
+class RepeatedSuffixes {
+ public:
+  RepeatedSuffixes();
+
+  void push(Action action);
+  // Requires size() > 0.
+  void pop();
+  void clear();
+  std::size_t size() const { return undo_.size(); }
+
+  // The longest l such that the plan's last l actions also occur ending
+  // before its end; 0 if none. O(1). Equals
+  // PlanRepeatIndex::longest_suffix_ending_in(1, n) for n >= 2.
+  std::size_t longest_repeated_suffix() const;
+  // The longest l such that the last l actions also occur ending at some
+  // x <= n - l (without overlapping them); 0 if none. As
+  // PlanRepeatIndex::longest_nonoverlapping_repeat(). It walks the suffix
+  // links from the longest repeated suffix to the first whose earliest
+  // occurrence lies far enough back: one or two states on a plan without
+  // short periods, about n / (2p) on a plan of period p.
+  std::size_t longest_nonoverlapping_repeat() const;
+
+ private:
+  struct Transition {
+    Action action;
+    std::uint32_t target;
+  };
+  struct State {
+    std::uint32_t length;       // of the longest string it stands for
+    std::uint32_t link;         // suffix link; kNone for the root
+    std::uint32_t first_end;    // where its strings first end (a plan length)
+    std::vector<Transition> out;
+  };
+  // What one push changed, to undo it: the state that was last, how many
+  // states there were, and where the changes start in changes_.
+  struct PushLog {
+    std::uint32_t last;
+    std::uint32_t states;
+    std::size_t changes;
+  };
+  // A transition added (old_target == kNone), redirected, or a suffix link
+  // changed (action == kLinkChange).
+  struct Change {
+    std::uint32_t state;
+    Action action;
+    std::uint32_t old_target;
+  };
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  static constexpr Action kLinkChange = -1;
+
+  std::uint32_t* transition(std::uint32_t state, Action action);
+
+  std::vector<State> states_;
+  std::uint32_t last_ = 0;
+  std::vector<PushLog> undo_;
+  std::vector<Change> changes_;
 };
 
 }  // namespace plots

@@ -54,14 +54,15 @@ void PlanRepeatIndex::push(Action action) {
   const std::size_t n = plan_.size();
   prefix_hash_.push_back(add(multiply(prefix_hash_.back(), kBase), symbol(action)));
   if (power_.size() <= n) power_.push_back(multiply(power_.back(), kBase));
-  for (std::size_t q = 1; q <= kGramLength && q <= n; ++q) gram_ends_[q - 1][hash(n - q, q)].push_back(static_cast<std::uint32_t>(n));
   push_stamp_.push_back(++pushes_);
+  if (lookups_ == Lookups::comparisons_only) return;
+  for (std::size_t q = 1; q <= kGramLength && q <= n; ++q) gram_ends_[q - 1][hash(n - q, q)].push_back(static_cast<std::uint32_t>(n));
 }
 
 void PlanRepeatIndex::pop() {
   assert(!plan_.empty());
   const std::size_t n = plan_.size();
-  for (std::size_t q = 1; q <= kGramLength && q <= n; ++q) {
+  for (std::size_t q = 1; lookups_ == Lookups::all && q <= kGramLength && q <= n; ++q) {
     auto it = gram_ends_[q - 1].find(hash(n - q, q));
     it->second.pop_back();
     if (it->second.empty()) gram_ends_[q - 1].erase(it);
@@ -81,7 +82,7 @@ void PlanRepeatIndex::clear() {
 }
 
 const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of(std::size_t length, std::size_t start) const {
-  assert(length >= 1 && length <= kGramLength);
+  assert(length >= 1 && length <= kGramLength && lookups_ == Lookups::all);
   const auto& lists = gram_ends_[length - 1];
   auto it = lists.find(hash(start, length));
   return it == lists.end() ? nullptr : &it->second;
@@ -221,6 +222,99 @@ std::size_t PlanRepeatIndex::next_occurrence(std::size_t start, std::size_t leng
     if (same(start, y, length)) return y;
   }
   return npos;
+}
+
+RepeatedSuffixes::RepeatedSuffixes() { clear(); }
+
+void RepeatedSuffixes::clear() {
+  states_.assign(1, State{0, kNone, 0, {}});
+  last_ = 0;
+  undo_.clear();
+  changes_.clear();
+}
+
+std::uint32_t* RepeatedSuffixes::transition(std::uint32_t state, Action action) {
+  for (Transition& t : states_[state].out) {
+    if (t.action == action) return &t.target;
+  }
+  return nullptr;
+}
+
+void RepeatedSuffixes::push(Action action) {
+  undo_.push_back(PushLog{last_, static_cast<std::uint32_t>(states_.size()), changes_.size()});
+  const std::uint32_t length = states_[last_].length + 1;
+  const auto current = static_cast<std::uint32_t>(states_.size());
+  states_.push_back(State{length, 0, length, {}});
+  std::uint32_t p = last_;
+  for (; p != kNone && transition(p, action) == nullptr; p = states_[p].link) {
+    states_[p].out.push_back(Transition{action, current});
+    changes_.push_back(Change{p, action, kNone});
+  }
+  if (p != kNone) {
+    const std::uint32_t q = *transition(p, action);
+    if (states_[p].length + 1 == states_[q].length) {
+      states_[current].link = q;
+    } else {
+      // q also stands for longer strings that do not end here: split off
+      // the ones that do into a clone with q's transitions and first end.
+      const auto clone = static_cast<std::uint32_t>(states_.size());
+      State copy = states_[q];
+      copy.length = states_[p].length + 1;
+      states_.push_back(std::move(copy));
+      for (; p != kNone; p = states_[p].link) {
+        std::uint32_t* target = transition(p, action);
+        if (target == nullptr || *target != q) break;
+        *target = clone;
+        changes_.push_back(Change{p, action, q});
+      }
+      changes_.push_back(Change{q, kLinkChange, states_[q].link});
+      states_[q].link = clone;
+      states_[current].link = clone;
+    }
+  }
+  last_ = current;
+}
+
+void RepeatedSuffixes::pop() {
+  assert(!undo_.empty());
+  const PushLog log = undo_.back();
+  undo_.pop_back();
+  // Undone newest first, so an added transition is its state's last.
+  for (std::size_t i = changes_.size(); i-- > log.changes;) {
+    const Change& change = changes_[i];
+    State& state = states_[change.state];
+    if (change.action == kLinkChange) {
+      state.link = change.old_target;
+    } else if (change.old_target == kNone) {
+      assert(!state.out.empty() && state.out.back().action == change.action);
+      state.out.pop_back();
+    } else {
+      *transition(change.state, change.action) = change.old_target;
+    }
+  }
+  changes_.resize(log.changes);
+  states_.resize(log.states);
+  last_ = log.last;
+}
+
+std::size_t RepeatedSuffixes::longest_repeated_suffix() const {
+  const std::uint32_t link = states_[last_].link;
+  return link == kNone ? 0 : states_[link].length;
+}
+
+std::size_t RepeatedSuffixes::longest_nonoverlapping_repeat() const {
+  const std::size_t n = size();
+  // A state stands for the suffixes of lengths (its link's length, its
+  // length], all first ending at first_end; the longest of them that ends
+  // by n - l there is min(length, n - first_end). Further down the links
+  // lengths only shrink, so the first state where that exceeds its link's
+  // length holds the answer.
+  for (std::uint32_t v = states_[last_].link; v != kNone && v != 0; v = states_[v].link) {
+    const State& state = states_[v];
+    const std::size_t fits = std::min<std::size_t>(state.length, n - state.first_end);
+    if (fits > states_[state.link].length) return fits;
+  }
+  return 0;
 }
 
 }  // namespace plots

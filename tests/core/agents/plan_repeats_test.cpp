@@ -116,3 +116,71 @@ TEST_CASE("PlanRepeatIndex answers every query as a direct scan does, through pu
     }
   }
 }
+
+TEST_CASE("RepeatedSuffixes answers as a direct scan does, through pushes and pops") {
+  // The same kind of plans as above, including long periodic stretches
+  // (long suffix-link chains, clones) and runs of pops that undo clones.
+  for (int actions : {1, 2, 3, 5}) {
+    INFO("actions " << actions);
+    Rng rng = make_rng(static_cast<std::uint64_t>(actions), 0x7375);
+    RepeatedSuffixes suffixes;
+    std::vector<Action> plan;
+    const std::vector<Action> period = {0, 1, 1, 0, static_cast<Action>(actions - 1), 1};
+    for (int op = 0; op < 1500; ++op) {
+      const bool pop = !plan.empty() && (plan.size() >= 200 || uniform_unit(rng) < 0.3);
+      if (pop) {
+        const std::size_t run = 1 + uniform_index(rng, std::min<std::size_t>(plan.size(), 6));
+        for (std::size_t k = 0; k < run; ++k) {
+          plan.pop_back();
+          suffixes.pop();
+        }
+      } else {
+        Action action = uniform_unit(rng) < 0.6 ? period[plan.size() % period.size()]
+                                                : static_cast<Action>(uniform_index(rng, static_cast<std::size_t>(actions)));
+        action = std::min(action, static_cast<Action>(actions - 1));
+        plan.push_back(action);
+        suffixes.push(action);
+      }
+      const std::size_t n = plan.size();
+      REQUIRE(suffixes.size() == n);
+      std::size_t repeated = 0;
+      std::size_t nonoverlapping = 0;
+      for (std::size_t x = 1; x < n; ++x) {
+        repeated = std::max(repeated, suffix_match_direct(plan, x));
+        nonoverlapping = std::max(nonoverlapping, std::min(suffix_match_direct(plan, x), n - x));
+      }
+      REQUIRE(suffixes.longest_repeated_suffix() == repeated);
+      REQUIRE(suffixes.longest_nonoverlapping_repeat() == nonoverlapping);
+    }
+    suffixes.clear();
+    REQUIRE(suffixes.size() == 0);
+    REQUIRE(suffixes.longest_repeated_suffix() == 0);
+  }
+}
+
+TEST_CASE("PlanRepeatIndex for comparisons only compares as the full index does") {
+  Rng rng = make_rng(3, 0x636f);
+  PlanRepeatIndex full;
+  PlanRepeatIndex comparisons(PlanRepeatIndex::Lookups::comparisons_only);
+  std::vector<Action> plan;
+  for (int op = 0; op < 800; ++op) {
+    if (!plan.empty() && uniform_unit(rng) < 0.3) {
+      plan.pop_back();
+      full.pop();
+      comparisons.pop();
+    } else {
+      const auto action = static_cast<Action>(uniform_index(rng, 3));
+      plan.push_back(action);
+      full.push(action);
+      comparisons.push(action);
+    }
+    REQUIRE(comparisons.plan() == plan);
+    const std::size_t n = plan.size();
+    for (int trial = 0; trial < 10 && n > 0; ++trial) {
+      const std::size_t length = 1 + uniform_index(rng, n);
+      const std::size_t x = uniform_index(rng, n - length + 1);
+      const std::size_t y = uniform_index(rng, n - length + 1);
+      REQUIRE(comparisons.same(x, y, length) == same_direct(plan, x, y, length));
+    }
+  }
+}
