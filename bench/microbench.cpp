@@ -5,7 +5,9 @@
 //   env_step/ENV            reset + replay of a matching plan: simulator
 //                           throughput on the demonstrated trajectory
 //   learn/ENV/AGENT         one whole learning run (the paper's budget of
-//                           30000 episodes), seeds 1..10 in turn
+//                           30000 episodes), seeds 1..10 in turn; step_ratio
+//                           is its CPU time per counted step over a raw
+//                           env_step's, measured just before it
 //   chain_scaling/AGENT/H/k one learning run on a synthetic chain of H
 //                           steps and k actions
 //   sketch_tracker/H        PLOTS-Sketch's hypothesis tracker fed the expert
@@ -67,12 +69,40 @@ void register_environment_steps(const plots::Registry& registry) {
   }
 }
 
+// CPU seconds of one raw environment step on the demonstrated trajectory:
+// reset and the matching plan, stepped into one buffer as the runner steps,
+// repeated for at least 20 ms of CPU time. The unit of the learning runs'
+// step_ratio, measured in the same process just before them.
+double raw_step_cpu_seconds(const plots::EnvironmentEntry& entry, const plots::Demonstration& demo) {
+  const std::vector<plots::Action> plan = matching_plan(entry, demo);
+  auto environment = entry.make();
+  plots::Observation next;
+  std::uint64_t steps = 0;
+  const double begin = plots::bench::thread_cpu_seconds();
+  double elapsed = 0;
+  do {
+    benchmark::DoNotOptimize(environment->reset());
+    for (plots::Action action : plan) {
+      environment->step_into(action, next);
+      benchmark::DoNotOptimize(next.data());
+    }
+    steps += plan.size();
+    elapsed = plots::bench::thread_cpu_seconds() - begin;
+  } while (elapsed < 0.02);
+  return elapsed / static_cast<double>(steps);
+}
+
 // Runs learn() once per iteration, cycling through seeds, and reports the
-// mean episodes and steps per run and the step rate.
+// mean episodes and steps per run and the step rate. With a raw step's CPU
+// time it also reports the run's CPU time per counted step in raw steps
+// (step_ratio): what the agent and the runner add per step the paper
+// counts (below 1 where snapshots spare the simulator repeated steps).
 void time_learning(benchmark::State& state, const plots::EnvironmentFactory& make, const plots::Demonstration& demo,
-                   const plots::AgentEntry& agent_entry) {
+                   const plots::AgentEntry& agent_entry, double raw_step_seconds = 0) {
   std::uint64_t episodes = 0, steps = 0, runs = 0;
+  double cpu_seconds = 0;
   for (auto _ : state) {
+    const double begin = plots::bench::thread_cpu_seconds();
     plots::RunnerOptions options;
     options.seed = 1 + runs % kSeedCycle;
     options.max_episodes = kBudget;
@@ -80,9 +110,16 @@ void time_learning(benchmark::State& state, const plots::EnvironmentFactory& mak
     plots::EpisodeRunner runner(make, demo, options);
     auto agent = agent_entry.make_default();
     const plots::LearnResult result = runner.learn(*agent, agent_entry.name);
+    cpu_seconds += plots::bench::thread_cpu_seconds() - begin;
     episodes += result.episodes;
     steps += result.steps;
     ++runs;
+  }
+  if (raw_step_seconds > 0 && steps > 0) {
+    const double per_step = cpu_seconds / static_cast<double>(steps);
+    state.counters["raw_step_ns"] = benchmark::Counter(1e9 * raw_step_seconds);
+    state.counters["cpu_per_step_ns"] = benchmark::Counter(1e9 * per_step);
+    state.counters["step_ratio"] = benchmark::Counter(per_step / raw_step_seconds);
   }
   state.counters["episodes"] = benchmark::Counter(static_cast<double>(episodes) / static_cast<double>(runs));
   state.counters["steps"] = benchmark::Counter(static_cast<double>(steps) / static_cast<double>(runs));
@@ -105,7 +142,8 @@ void register_learning(const plots::Registry& registry) {
                                        state.SkipWithError(unmet->c_str());
                                        return;
                                      }
-                                     time_learning(state, entry.make, demo, agent_entry);
+                                     time_learning(state, entry.make, demo, agent_entry,
+                                                   raw_step_cpu_seconds(entry, demo));
                                    })
           ->Unit(benchmark::kMillisecond);
     }

@@ -4,7 +4,9 @@
 // Prints one JSON line: H, episodes, steps (the paper's count), the steps
 // the simulator executed, the CPU seconds of the whole run and of the
 // agent's exploration strategy alone (the tracker, the repeat table or the
-// oracle's lookups), the wall time against a bare loop of as many
+// oracle's lookups; only with --time-strategy, whose clock reads around
+// every strategy call are system calls that inflate the run's own CPU time,
+// or --tracker-only), the wall time against a bare loop of as many
 // simulator steps (how close the run is to the simulator's own cost), and
 // the process's peak RSS. Run one agent per process so peak RSS is its own:
 //
@@ -109,6 +111,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--tracker-only", tracker_only, "feed the expert plan to the strategy instead of learning");
   app.add_flag("--plain", plain, "a plain chain of --horizon steps (no sketch), for bps, rmax and ucb");
+  bool time_strategy = false;
+  app.add_flag("--time-strategy", time_strategy,
+               "also time the strategy alone (strategy_cpu_seconds); its clock reads are system calls that add "
+               "to cpu_seconds");
   app.add_flag("--no-snapshots", no_snapshots, "reset and replay the matched prefix every episode, as before snapshots");
   try {
     app.parse(argc, argv);
@@ -160,8 +166,10 @@ int main(int argc, char** argv) {
       if (is_tabular(agent)) {
         learner = plots::Registry::builtin().choose_agent(agent).make();
       } else {
-        learner = std::make_unique<plots::PlanSearchAgent>(
-            strategy ? std::make_unique<plots::bench::TimedStrategy>(std::move(strategy), strategy_seconds) : nullptr);
+        if (strategy && time_strategy) {
+          strategy = std::make_unique<plots::bench::TimedStrategy>(std::move(strategy), strategy_seconds);
+        }
+        learner = std::make_unique<plots::PlanSearchAgent>(std::move(strategy));
       }
       plots::RunnerOptions options;
       options.seed = seed;
@@ -179,6 +187,13 @@ int main(int argc, char** argv) {
     }
     const double cpu = process_cpu_seconds() - cpu_before;
     const double bare_seconds = bare_step_loop_seconds(chain, simulator_steps);
+    // null when the strategy was not timed (a learning run without --time-strategy, or bps, rmax, ucb).
+    std::string strategy_timing = "null";
+    if (tracker_only || (time_strategy && !is_tabular(agent) && agent != "bps")) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%.3f", strategy_seconds);
+      strategy_timing = buffer;
+    }
     std::string counters;
     for (const auto& [name, value] : stats) {
       counters += (counters.empty() ? "\"" : ",\"") + name + "\":" + std::to_string(value);
@@ -186,12 +201,12 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"agent\":\"%s\",\"mode\":\"%s\",\"horizon\":%zu,\"sketch_elements\":%zu,\"labels\":%zu,\"actions\":%d,"
         "\"alias_every\":%zu,\"seed\":%llu,\"snapshots\":%s,\"learned\":%s,\"episodes\":%llu,\"steps\":%llu,"
-        "\"simulator_steps\":%llu,\"cpu_seconds\":%.3f,\"strategy_cpu_seconds\":%.3f,\"wall_seconds\":%.3f,"
+        "\"simulator_steps\":%llu,\"cpu_seconds\":%.3f,\"strategy_cpu_seconds\":%s,\"wall_seconds\":%.3f,"
         "\"bare_step_loop_seconds\":%.7f,\"peak_rss_mb\":%.1f,\"agent_stats\":{%s}}\n",
         agent.c_str(), tracker_only ? "tracker-only" : "learn", demo.horizon(), spec.sketch.size(), plain ? 0 : labels,
         actions, alias_every, static_cast<unsigned long long>(seed), no_snapshots ? "false" : "true",
         learned ? "true" : "false", static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(steps),
-        static_cast<unsigned long long>(simulator_steps), cpu, strategy_seconds, wall_seconds, bare_seconds,
+        static_cast<unsigned long long>(simulator_steps), cpu, strategy_timing.c_str(), wall_seconds, bare_seconds,
         peak_rss_megabytes(), counters.c_str());
     return learned ? 0 : 1;
   } catch (const plots::InputError& e) {
