@@ -38,7 +38,8 @@ inline constexpr std::uint64_t kEnvironmentStream = 0x656e76ull;      // "env"
 class CounterRng {
  public:
   using result_type = std::uint64_t;
-  explicit CounterRng(std::uint64_t key = 0) : state_(key) {}
+  CounterRng() = default;
+  explicit CounterRng(std::uint64_t key) : state_(key) {}
   static constexpr result_type min() { return 0; }
   static constexpr result_type max() { return ~result_type{0}; }
   result_type operator()() {
@@ -52,7 +53,7 @@ class CounterRng {
 
  private:
   static constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ull;
-  std::uint64_t state_;
+  std::uint64_t state_ = 0;
 };
 
 // Uniform integer in [0, n), n > 0, by rejection (no modulo bias), from Rng

@@ -49,6 +49,13 @@ struct TabularAgent::Model {
   std::unordered_map<Observation, std::int32_t, ObservationHash> state_of_observation;  // key: observation
   std::vector<const Observation*> observation_of_state;  // key: observation; points into the map's keys
   std::vector<std::int32_t> state_of_step;                                            // key: step
+  // Key observation: the state of the trajectory's observation at each
+  // step, once seen (-1: not yet). Every episode that reaches step t on the
+  // trajectory sees the same observation there (a match is the
+  // demonstration's observation, by the runner's verdict), so after the
+  // first time the step's state needs no hashing of the observation, and a
+  // known successor no comparison of it.
+  std::vector<std::int32_t> state_at_step;
   std::int32_t root = -1;     // the state at step 0, once known
   std::int32_t current = -1;  // the state the current episode stands in
 
@@ -149,12 +156,14 @@ struct TabularAgent::Model {
   // `observation`, under the observation or step key; created if new.
   std::int32_t trajectory_state(std::size_t step, const Observation& observation) {
     if (key == StateKey::observation) {
+      if (state_at_step[step] >= 0) return state_at_step[step];
       auto [it, fresh] = state_of_observation.try_emplace(observation, -1);
       if (fresh) {
         it->second = new_state();
         observation_of_state.resize(states.size(), nullptr);
         observation_of_state[static_cast<std::size_t>(it->second)] = &it->first;  // map nodes do not move
       }
+      state_at_step[step] = it->second;
       return it->second;
     }
     if (state_of_step[step] < 0) state_of_step[step] = new_state();
@@ -188,8 +197,14 @@ struct TabularAgent::Model {
     }
     if (!matched) return {known == kTerminal ? Fit::consistent : Fit::contradiction, kTerminal};
     if (known == kTerminal) return {Fit::contradiction, kTerminal};
-    if (key == StateKey::observation && *observation_of_state[static_cast<std::size_t>(known)] != next) {
-      return {Fit::contradiction, kTerminal};  // the same observation and action led elsewhere
+    if (key == StateKey::observation) {
+      // The same observation and action led elsewhere? The state of the
+      // trajectory's observation at this step, once known, answers without
+      // comparing observations.
+      const std::int32_t expected = state_at_step[step + 1];
+      const bool differs = expected >= 0 ? known != expected
+                                         : *observation_of_state[static_cast<std::size_t>(known)] != next;
+      if (differs) return {Fit::contradiction, kTerminal};
     }
     return {Fit::consistent, known};
   }
@@ -202,6 +217,7 @@ struct TabularAgent::Model {
       states.clear();
       state_of_observation.clear();
       observation_of_state.clear();
+      state_at_step.assign(horizon + 1, -1);
       state_of_step.assign(horizon + 1, -1);
       value_cache.clear();
       ++model_version;
@@ -418,6 +434,7 @@ void TabularAgent::start(const Task& task) {
   m.num_actions = task.num_actions;
   m.horizon = task.horizon;
   m.state_of_step.assign(m.horizon + 1, -1);
+  m.state_at_step.assign(m.horizon + 1, -1);
   m.trajectory.assign(m.horizon + 1, Observation{});
   m.trajectory_known.assign(m.horizon + 1, false);
   // Under the observation key the root waits for the first observation.
