@@ -62,6 +62,10 @@ template <class Generator>
 std::size_t uniform_index(Generator& rng, std::size_t n) {
   static_assert(Generator::min() == 0 && Generator::max() == ~std::uint64_t{0}, "needs 64 random bits a call");
   const std::uint64_t range = static_cast<std::uint64_t>(n);
+  // A power of two (1 included) divides 2^64, so nothing is rejected and the
+  // remainder is a mask: the same draws and results as below without its
+  // three 64-bit divisions, which dominate a choice among few actions.
+  if ((range & (range - 1)) == 0) return static_cast<std::size_t>(rng() & (range - 1));
   const std::uint64_t limit = Generator::max() - (Generator::max() % range + 1) % range;
   std::uint64_t draw = rng();
   while (draw > limit) draw = rng();
