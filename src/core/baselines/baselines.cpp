@@ -49,6 +49,13 @@ struct TabularAgent::Model {
   std::unordered_map<Observation, std::int32_t, ObservationHash> state_of_observation;  // key: observation
   std::vector<const Observation*> observation_of_state;  // key: observation; points into the map's keys
   std::vector<std::int32_t> state_of_step;                                            // key: step
+  // Key observation: the state of the trajectory's observation at each
+  // step, once seen (-1: not yet). Every episode that reaches step t on the
+  // trajectory sees the same observation there (a match is the
+  // demonstration's observation, by the runner's verdict), so after the
+  // first time the step's state needs no hashing of the observation, and a
+  // known successor no comparison of it.
+  std::vector<std::int32_t> state_at_step;
   std::int32_t root = -1;     // the state at step 0, once known
   std::int32_t current = -1;  // the state the current episode stands in
 
@@ -127,6 +134,13 @@ struct TabularAgent::Model {
   std::vector<long long> path_contradictions;
   std::size_t forced_depth = 0;
   std::size_t skipped_draws = 0;
+  // Every choice draws from `draws`, keyed by one draw from the runner's
+  // generator at the run's first step, so a seed still fixes the run. A
+  // repeated step owes the stream the draw choosing it would have made;
+  // CounterRng skips them in O(1), where the runner's std::mt19937_64 takes
+  // O(n) for n (about (k-1) H^2 / 2 over a run: quadratic CPU in H).
+  CounterRng draws;
+  bool draws_keyed = false;
   bool path_known = false;  // false from a rebuild until the next episode's reset
 
   long long refinements = 0;
@@ -142,12 +156,14 @@ struct TabularAgent::Model {
   // `observation`, under the observation or step key; created if new.
   std::int32_t trajectory_state(std::size_t step, const Observation& observation) {
     if (key == StateKey::observation) {
+      if (state_at_step[step] >= 0) return state_at_step[step];
       auto [it, fresh] = state_of_observation.try_emplace(observation, -1);
       if (fresh) {
         it->second = new_state();
         observation_of_state.resize(states.size(), nullptr);
         observation_of_state[static_cast<std::size_t>(it->second)] = &it->first;  // map nodes do not move
       }
+      state_at_step[step] = it->second;
       return it->second;
     }
     if (state_of_step[step] < 0) state_of_step[step] = new_state();
@@ -181,8 +197,14 @@ struct TabularAgent::Model {
     }
     if (!matched) return {known == kTerminal ? Fit::consistent : Fit::contradiction, kTerminal};
     if (known == kTerminal) return {Fit::contradiction, kTerminal};
-    if (key == StateKey::observation && *observation_of_state[static_cast<std::size_t>(known)] != next) {
-      return {Fit::contradiction, kTerminal};  // the same observation and action led elsewhere
+    if (key == StateKey::observation) {
+      // The same observation and action led elsewhere? The state of the
+      // trajectory's observation at this step, once known, answers without
+      // comparing observations.
+      const std::int32_t expected = state_at_step[step + 1];
+      const bool differs = expected >= 0 ? known != expected
+                                         : *observation_of_state[static_cast<std::size_t>(known)] != next;
+      if (differs) return {Fit::contradiction, kTerminal};
     }
     return {Fit::consistent, known};
   }
@@ -195,6 +217,7 @@ struct TabularAgent::Model {
       states.clear();
       state_of_observation.clear();
       observation_of_state.clear();
+      state_at_step.assign(horizon + 1, -1);
       state_of_step.assign(horizon + 1, -1);
       value_cache.clear();
       ++model_version;
@@ -335,7 +358,7 @@ struct TabularAgent::Model {
 
   // Whether `state` leaves no choice: every action tried and exactly one
   // matched. choose() then takes that action with a single draw of
-  // uniform_index(rng, 1), which is one rng() call.
+  // uniform_index(draws, 1), which is one draws() call.
   bool forced(std::int32_t state) const {
     const StateRow& row = states[static_cast<std::size_t>(state)];
     if (row.untried > 0) return false;
@@ -344,7 +367,7 @@ struct TabularAgent::Model {
     return matching == 1;
   }
 
-  Action choose(std::size_t step, Rng& rng) {
+  Action choose(std::size_t step, CounterRng& rng) {
     const StateRow& row = states[static_cast<std::size_t>(current)];
     candidates.clear();
     if (row.untried > 0) {
@@ -411,6 +434,7 @@ void TabularAgent::start(const Task& task) {
   m.num_actions = task.num_actions;
   m.horizon = task.horizon;
   m.state_of_step.assign(m.horizon + 1, -1);
+  m.state_at_step.assign(m.horizon + 1, -1);
   m.trajectory.assign(m.horizon + 1, Observation{});
   m.trajectory_known.assign(m.horizon + 1, false);
   // Under the observation key the root waits for the first observation.
@@ -453,6 +477,10 @@ std::size_t TabularAgent::repeated_steps() {
 
 Action TabularAgent::propose(std::size_t step, const Observation& observation, Rng& rng) {
   Model& m = *model_;
+  if (!m.draws_keyed) {
+    m.draws = CounterRng(rng());
+    m.draws_keyed = true;
+  }
   if (step == 0) {
     if (m.logging && !m.trajectory_known[0]) {
       m.trajectory[0] = observation;
@@ -468,10 +496,10 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
     // The runner took the forced steps for us: stand where they lead and
     // draw what choosing them would have drawn, so the run is the same.
     m.current = m.path_states[step];
-    rng.discard(m.skipped_draws);
+    m.draws.discard(m.skipped_draws);
   }
   m.skipped_draws = 0;
-  return m.choose(step, rng);
+  return m.choose(step, m.draws);
 }
 
 void TabularAgent::observe(std::size_t step, Action action, const Observation& next, bool matched) {
