@@ -104,7 +104,7 @@ TEST_CASE("An isolated run's crash, abort, throw 42 or hang is its record, and t
       CHECK(pair.failed == 2);
     }
   }
-  CHECK_THAT(benchmark_table(summaries), Contains("error: 2 runs of bps on misbehaving-segfault failed"));
+  CHECK_THAT(benchmark_table(registry, summaries), Contains("error: 2 runs of bps on misbehaving-segfault failed"));
   const std::string csv = runs_csv(records);
   CHECK_THAT(csv, Contains("misbehaving-segfault,bps,1,error,") && Contains("killed by SIGSEGV") &&
                       Contains("misbehaving-good,bps,1,learned,"));
