@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 14's reference cross-check: episodes to learn a procedure, our `pg`
+"""The reference cross-check: episodes to learn a procedure, our `pg`
 and `gail` against Stable-Baselines3's PPO, sb3-contrib's TRPO and
 `imitation`'s GAIL, on the same environment and seeds.
 

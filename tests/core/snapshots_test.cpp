@@ -1,7 +1,7 @@
-// Snapshots and repeated steps (issue 11) and the runner's contract checks
-// (issue 10): starting an episode from a snapshot changes no count the
-// paper's metric rests on, only the simulator's work; a broken environment
-// is named, with where it broke.
+// Snapshots and repeated steps, and the runner's contract checks: starting
+// an episode from a snapshot changes no count the paper's metric rests on,
+// only the simulator's work; a broken environment is named, with where it
+// broke.
 #include <pthread.h>
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// PLOTS-Auto (issue 15): the agent a user picks without knowing which
+// PLOTS-Auto: the agent a user picks without knowing which
 // source of structure suits the task. It stays Backtracking Procedure
 // Search (complete; the EpisodeRunner counts its episodes) and, at every
 // frontier step, asks every source of suggestions the other agents use: the

@@ -1,4 +1,4 @@
-// The `auto` agent (PLOTS-Auto, issue 15): the transition memory, the
+// The `auto` agent (PLOTS-Auto): the transition memory, the
 // arbitration between suggestion sources by their hit rates in this run,
 // and the registration. The sources themselves are the other agents'
 // components, used as they are: the sketch hypothesis tracker, the repeated
@@ -319,8 +319,8 @@ void register_auto_agent(Registry& registry) {
        string_parameter("sources", "all",
                         "sources to use: 'all' or sketch, alignment, repeats, memory separated by '.'")},
       /*needs=*/{}, /*table1_column=*/std::nullopt,
-      // Not in the default benchmark: it misses issue 15's targets on CPR and
-      // the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.
+      // Not in the default benchmark: it misses its targets (within the best
+      // agent of its information) on CPR and the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.
       /*benchmarked_by_default=*/false, AgentFamily::plan_search};
   // With every source it reads the alignment when the demo has one, so it
   // is the oracle's peer; `sources` without alignment (sketch) lowers that.

@@ -236,7 +236,7 @@ void register_synthetic_chains(Registry& registry) {
   sketched.sketch = {"b1", "b2", "b1", "b3", "b1", "b2", "b1", "b3", "b1", "b2"};
   add_chain(registry, "chain-sketch", "synthetic chain generated from a sketch of 10 elements over 3 repeating subtasks",
             sketched);
-  // Issue 16's shapes: three distinct subtasks between two instances of the
+  // Gapped shapes: three distinct subtasks between two instances of the
   // first one, so their first instances lie in a gap of every hypothesis
   // that assigns it; and the same after a unique element of unknown length.
   ChainSpec gapped;

@@ -295,7 +295,7 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   CHECK(tracker.suggest({}) == e);
 }
 
-TEST_CASE("A subtask whose first instance lies in a gap is assigned when it repeats (issue 16's reproducer)") {
+TEST_CASE("A subtask whose first instance lies in a gap is assigned when it repeats") {
   // Sketch (a b c a b c), plan (01 23 45) x 2. Once a = 0 1 has repeated,
   // b and c lie in a gap over [2, 6) that starts with b, so b's first
   // instance starts at 2. When b's second instance (2 3 at positions 8..9)
