@@ -329,10 +329,20 @@ def record_demonstration(environment: EnvironmentArgument, plan: Optional[Sequen
 
 
 def check(environment: EnvironmentArgument, demo: DemoArgument = None, random_plans: int = 5, seed: int = 1,
-          environment_name: Optional[str] = None) -> ConformanceReport:
+          environment_name: Optional[str] = None, isolate: Optional[bool] = None,
+          step_timeout: float = 10.0) -> ConformanceReport:
     """Runs the environment contract's checks (plots-run --check) on any
     environment plots.learn takes; with a demo (a registered environment's
-    own by default), also that it fits. Returns a plots.ConformanceReport."""
+    own by default), also that it fits. Returns a plots.ConformanceReport.
+
+    An environment written in Python is checked in a child process (isolate
+    None or True; False checks it in this one): a crash in its C code, an
+    abort or a call that runs longer than step_timeout seconds (0: no limit)
+    fails the check that was running, naming the signal, the call and the
+    actions, and this interpreter goes on. Registered environments are
+    checked in this process unless isolate is True."""
+    if isinstance(step_timeout, bool) or not isinstance(step_timeout, (int, float)) or not step_timeout >= 0:
+        raise _core.InputError(f"step_timeout: {step_timeout!r} is not a number of seconds >= 0")
     _check_count("random_plans", random_plans, 1)
     _check_count("seed", seed, 0)
     _check_name("environment_name", environment_name)
@@ -340,4 +350,5 @@ def check(environment: EnvironmentArgument, demo: DemoArgument = None, random_pl
     if chosen.continuous:
         raise _core.InputError("check: runs the discrete environment contract; plots-run --check --env "
                                f"{chosen.core} checks a continuous one")
-    return _core.check(chosen.core, _demo_argument(demo, chosen), random_plans, seed, environment_name)
+    return _core.check(chosen.core, _demo_argument(demo, chosen), random_plans, seed, environment_name, isolate,
+                       float(step_timeout))

@@ -90,16 +90,31 @@ void check_python_environment(const ResolvedEnvironment& environment, const Demo
 
 namespace {
 
+// An environment written in Python is checked in a child process unless
+// `isolate` says otherwise (a registered one in this process unless it says
+// so): its segfault (a C extension's), abort or hang is then the failure of
+// the check that was running, naming the signal, the call and the actions,
+// and this interpreter goes on. The child is a fork of this one, so it
+// runs the same Python objects; it holds the GIL the caller holds.
 ConformanceReport check(const nb::handle& environment, const nb::handle& demo, std::size_t random_plans,
-                        std::uint64_t seed, const std::optional<std::string>& environment_name) {
+                        std::uint64_t seed, const std::optional<std::string>& environment_name,
+                        std::optional<bool> isolate, double step_timeout) {
+  if (!(step_timeout >= 0.0)) throw InputError("step_timeout must be a number of seconds >= 0 (0: no limit)");
   const ResolvedEnvironment resolved = resolve_environment(environment, environment_name);
   ConformanceOptions options;
   options.random_plans = random_plans;
   options.seed = seed;
   options.require_rendering = resolved.registered.has_value();
-  if (demo.is_none() && !resolved.registered) return check_environment(resolved.make, nullptr, options);
+  IsolationOptions isolation;
+  isolation.step_timeout_seconds = step_timeout;
+  const bool in_child = isolate.value_or(!resolved.registered.has_value());
+  const auto run = [&](const Demonstration* chosen) {
+    return in_child ? check_environment_isolated(resolved.make, chosen, options, isolation)
+                    : check_environment(resolved.make, chosen, options);
+  };
+  if (demo.is_none() && !resolved.registered) return run(nullptr);
   const Demonstration chosen = resolve_demo(resolved, demo);
-  return check_environment(resolved.make, &chosen, options);
+  return run(&chosen);
 }
 
 }  // namespace
@@ -126,9 +141,13 @@ void init_conformance(nb::module_& m) {
         new (&r) ConformanceReport{std::get<0>(state)};
       });
   m.def("check", &check, "environment"_a, "demo"_a = nb::none(), "random_plans"_a = 5, "seed"_a = 1,
-        "environment_name"_a = nb::none(),
+        "environment_name"_a = nb::none(), "isolate"_a = nb::none(),
+        "step_timeout"_a = IsolationOptions::kDefaultStepTimeoutSeconds,
         "Runs the environment contract's checks (plots-run --check) on a registered environment or one written "
-        "in Python; with a demo (a registered environment's own by default), also that it fits.");
+        "in Python; with a demo (a registered environment's own by default), also that it fits. An environment "
+        "written in Python is checked in a child process (isolate=None or True; False: in this one), so that its "
+        "crash or hang (one call longer than step_timeout seconds; 0: no limit) is a failed check, not the end "
+        "of this interpreter.");
 }
 
 }  // namespace plots::python

@@ -226,7 +226,7 @@ TEST_CASE("plots-run --check passes a sound environment and names the check a br
                                 Contains("reset() leaves state behind"));
 }
 
-TEST_CASE("plots-run --plugin adds a plugin's entries; a bad plugin is a usage error naming it") {
+TEST_CASE("plots-run --plugin adds a plugin's entries, a bad plugin is a usage error naming it") {
   const std::string good = plots::testing::test_plugin("good_plugin");
   const auto learned = run_command(kRun + " --plugin " + good + " --env plugin-counter --agent plugin-bps");
   CHECK(learned.exit_code == 0);
@@ -312,7 +312,7 @@ TEST_CASE("plots-run: input paths that are not regular files are refused at once
   }
 }
 
-TEST_CASE("plots-run: a task file whose recipes are /dev/zero does not hang --list; a name clash names the file") {
+TEST_CASE("plots-run: a task file whose recipes are /dev/zero does not hang --list, a name clash names the file") {
   namespace fs = std::filesystem;
   const fs::path data = plots::testing::scratch_path("run-data-dir");
   fs::remove_all(data);

@@ -78,29 +78,30 @@ TEST_CASE("plots-run --list escapes the control characters of a plugin's descrip
 }
 
 TEST_CASE("SIGTERM and SIGHUP stop plots-run like Ctrl-C: the result is reported, exit 1") {
-  // RMax+ on a 100000-step chain runs far longer than the second after
-  // which the signal arrives (see the Ctrl-C test in plots_run_test.cpp).
+  // The policy-gradient baseline on a 100000-step chain with a budget of
+  // 10^9 episodes runs far longer than the second after which the signal
+  // arrives (see the Ctrl-C test in plots_run_test.cpp).
   for (const std::string signal : {"TERM", "HUP"}) {
     INFO(signal);
     const auto stopped = run_command("timeout --preserve-status -s " + signal + " 1 " + kRun +
-                                     " --env 'chain(horizon=100000)' --agent rmax");
+                                     " --env 'chain(horizon=100000)' --agent pg --max-episodes 1000000000");
     CHECK(stopped.exit_code == 1);
     CHECK_THAT(stopped.output, Contains("SIG" + signal + ": stopping") &&
                                    Contains("result       stopped before it was learned"));
   }
 }
 
-TEST_CASE("plots-bench: SIGTERM keeps the finished runs; a second one ends at once and still writes them") {
+TEST_CASE("plots-bench: SIGTERM keeps the finished runs, a second one ends at once and still writes them") {
   const std::string csv = scratch_path("bench_terminated.csv");
   const std::string json = scratch_path("bench_terminated.json");
   std::remove(csv.c_str());
   std::remove(json.c_str());
-  // Quick runs on a short chain, then RMax+ on a 10000-step one, about a
-  // second a run (see the Ctrl-C test in plots_bench_test.cpp): far more
-  // than the two seconds after which SIGTERM arrives.
+  // Quick runs on a short chain, then the policy-gradient baseline on a
+  // 10000-step one with a budget of 10^9 episodes: far more than the two
+  // seconds after which SIGTERM arrives, which stops it between two steps.
   const auto once = run_command("timeout --preserve-status -s TERM 2 " + kBench +
-                                " --envs 'chain(horizon=20),chain(horizon=10000)' --agents rmax --seeds 30 --jobs 1 "
-                                "--csv " + csv + " --json " + json);
+                                " --envs 'chain(horizon=20),chain(horizon=10000)' --agents pg --seeds 30 --jobs 1 "
+                                "--max-episodes 1000000000 --csv " + csv + " --json " + json);
   CHECK(once.exit_code == 1);
   CHECK_THAT(once.output, Contains("SIGTERM: stopping") && Contains("interrupted: "));
   const nlohmann::json stopped = nlohmann::json::parse(read_file(json));
@@ -108,15 +109,16 @@ TEST_CASE("plots-bench: SIGTERM keeps the finished runs; a second one ends at on
   CHECK(stopped["runs"].size() < 60);
   CHECK(lines_in(csv) == 1 + stopped["runs"].size());
 
-  // Two quick runs, then one that would outlast the test many times over
-  // (RMax+ on a 10^5-step chain with a budget of 10^7 episodes): the first
-  // SIGTERM waits for it, the second ends the benchmark at once, writing the
-  // two finished runs.
+  // Two quick runs, then one whose environment hangs inside step() (in
+  // this process: --isolate off), where no stop token is read: the first
+  // SIGTERM cannot end it, the second ends the benchmark at once, writing
+  // the two finished runs.
   std::remove(csv.c_str());
   std::remove(json.c_str());
   const std::string script = scratch_path("terminate_twice.sh");
-  std::ofstream(script) << kBench << " --envs 'chain(horizon=20),chain(horizon=100000)' --agents rmax --seeds 2 --jobs 1 "
-                        << "--max-episodes 10000000 --csv " << csv << " --json " << json << " &\n"
+  std::ofstream(script) << kBench << " --plugin " << plots::testing::test_plugin("crashing_plugin")
+                        << " --envs misbehaving-good,misbehaving-hang --agents bps --seeds 2 --jobs 1 --isolate off "
+                        << "--csv " << csv << " --json " << json << " &\n"
                         << "pid=$!\nsleep 2\nkill -TERM $pid\nsleep 1\nkill -TERM $pid\nwait $pid\n";
   const auto twice = run_command("sh " + script);
   CHECK(twice.exit_code == 1);

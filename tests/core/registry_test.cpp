@@ -153,7 +153,7 @@ TEST_CASE("choose_agent: parameters from the spec or from a flag, refused where 
   CHECK(stats("sketch(hypotheses=8)") == stats("sketch"));
 }
 
-TEST_CASE("Names are unique across kinds; sections claim theirs through the registry") {
+TEST_CASE("Names are unique across kinds, sections claim theirs through the registry") {
   Registry registry = Registry::builtin();
   auto section = std::make_unique<WidgetSection>();
   WidgetSection& widgets = dynamic_cast<WidgetSection&>(registry.add_section(std::move(section)));
@@ -275,7 +275,7 @@ TEST_CASE("an environment factory that returns a null pointer or throws a non-st
   CHECK_THROWS_AS(registry.environment("refuses").make(), InputError);
 }
 
-TEST_CASE("Agents declare what they read of the demo; the registry refuses a level below their needs") {
+TEST_CASE("Agents declare what they read of the demo, the registry refuses a level below their needs") {
   const Registry& registry = Registry::builtin();
   CHECK(registry.agent("bps").reads == DemonstrationUse::observations);
   CHECK(registry.agent("nosketch").reads == DemonstrationUse::observations);

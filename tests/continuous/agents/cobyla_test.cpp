@@ -29,7 +29,7 @@ double largest_replay_distance(const ContinuousDemonstration& demo, const std::v
 
 }  // namespace
 
-TEST_CASE("cobyla and cobyla-sketch learn the arm demo; the plan replays within tolerance at every step") {
+TEST_CASE("cobyla and cobyla-sketch learn the arm demo, the plan replays within tolerance at every step") {
   const ContinuousSection& registry = continuous_section(builtin_with_continuous());
   const ContinuousDemonstration demo = registry.default_demo("arm");
   std::map<std::string, std::uint64_t> episodes;

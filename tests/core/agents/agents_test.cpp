@@ -90,7 +90,7 @@ TEST_CASE("Every agent learns random sketched procedures, Markov and aliased, an
   CHECK(backtracks > 0);  // the aliased procedures did force backtracking
 }
 
-TEST_CASE("NoSketch and auto learn procedures without a sketch; sketch and oracle refuse them") {
+TEST_CASE("NoSketch and auto learn procedures without a sketch, sketch and oracle refuse them") {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     ChainSpec spec;
     spec.seed = seed;

@@ -51,7 +51,7 @@ const std::vector<std::string> kFirstSketch = {"b1", "b2", "b1", "b3", "b1"};
 
 }  // namespace
 
-TEST_CASE("Worked example 1 after plan length 4: only [b1 = e, b2 = f g]; the empty hypothesis suggests f") {
+TEST_CASE("Worked example 1 after plan length 4: only [b1 = e, b2 = f g], the empty hypothesis suggests f") {
   // Sketch (b1, b2, b1, b3, b1), plan (e, f, g, e). The only repeat ending at
   // the plan's end that fits the sketch is e: b1 = e, and the single element
   // between its instances, b2, must be f g. b1 = e f has not repeated yet.
@@ -203,7 +203,7 @@ TEST_CASE("Worked example 2: three assignments of b1 arise from the empty hypoth
   }
 }
 
-TEST_CASE("Inside an assigned subtask a hypothesis suggests its next action; a contradiction drops it") {
+TEST_CASE("Inside an assigned subtask a hypothesis suggests its next action, a contradiction drops it") {
   // Sketch (b1, b2, b1, b2) over 6 actions: after (e, f, g, e) the
   // hypothesis [b1 = e, b2 = f g] is inside the second b2.
   SketchHypothesisTracker tracker = tracker_after({"b1", "b2", "b1", "b2"}, 6, {e, f, g, e});

@@ -63,7 +63,7 @@ TEST_CASE("Paper example at t = 4: only [b1 = e, b2 = f g] is created, and the e
   CHECK_FALSE(tracker.suggest({false, true, false}));
 }
 
-TEST_CASE("Paper example at t = 5: [b1 = e f, b2 = g] joins with C = 2; M2 scores 1") {
+TEST_CASE("Paper example at t = 5: [b1 = e f, b2 = g] joins with C = 2, M2 scores 1") {
   const auto tracker = fed(kExample, 8, 8, {e, f, g, e, f});
   const auto m1 = find(tracker, {{"b1", {e, f}}, {"b2", {g}}});
   const auto m2 = find(tracker, {{"b1", {e}}, {"b2", {f, g}}});
@@ -78,7 +78,7 @@ TEST_CASE("Paper example at t = 5: [b1 = e f, b2 = g] joins with C = 2; M2 score
   CHECK(tracker.hypotheses().size() == 3);  // one child per length: no second copy of M2
 }
 
-TEST_CASE("sketch-paper: inside an assigned subtask a hypothesis suggests its next action; a contradiction drops it") {
+TEST_CASE("sketch-paper: inside an assigned subtask a hypothesis suggests its next action, a contradiction drops it") {
   // (a b a b): after 0 1 0 the child [a = 0, b = 1] stands in b's second instance.
   auto tracker = fed({"a", "b", "a", "b"}, 4, 8, {0, 1, 0});
   REQUIRE(find(tracker, {{"a", {0}}, {"b", {1}}}));
@@ -90,7 +90,7 @@ TEST_CASE("sketch-paper: inside an assigned subtask a hypothesis suggests its ne
   CHECK(tracker.stats().dropped == dropped + 1);
 }
 
-TEST_CASE("N1 = 1 keeps the best by C active and freezes the empty hypothesis; it comes back when the best is dropped") {
+TEST_CASE("N1 = 1 keeps the best by C active and freezes the empty hypothesis, it comes back when the best is dropped") {
   // (a b a b a): after 0 1 0 the child [a = 0, b = 1] has C = l(b) + l(a) = 2 > 0.
   auto tracker = fed({"a", "b", "a", "b", "a"}, 5, 1, {0, 1, 0});
   auto live = tracker.hypotheses();

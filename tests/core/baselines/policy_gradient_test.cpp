@@ -198,7 +198,7 @@ TEST_CASE("Hyperparameters are set by name over the per-domain defaults, and bad
   CHECK(ModularParameters::table().entries().size() == 14);
 }
 
-TEST_CASE("A registry spec sets hyperparameters by name; the table still checks their range") {
+TEST_CASE("A registry spec sets hyperparameters by name, the table still checks their range") {
   const Registry& registry = Registry::builtin();
   const AgentChoice choice = registry.choose_agent("pg(learning_rate=0.02,batch_episodes=3,step_input=false)");
   const auto agent = choice.make();

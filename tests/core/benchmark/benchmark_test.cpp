@@ -123,7 +123,7 @@ TEST_CASE("Spec lists split on commas outside parentheses") {
   CHECK_THROWS_WITH(split_specs("", "--agents"), Contains("empty name"));
 }
 
-TEST_CASE("The CSV quotes specs with commas; the JSON records provenance; JSON Lines are one run a line") {
+TEST_CASE("The CSV quotes specs with commas, the JSON records provenance, JSON Lines are one run a line") {
   const Registry& registry = Registry::builtin();
   const auto jobs = benchmark_jobs({"chain(horizon=20,actions=3)"}, {"bps"}, 1, 2);
   const std::vector<RunRecord> records = run_benchmark(registry, jobs, BenchmarkOptions{}, 1);

@@ -110,7 +110,7 @@ TEST_CASE("An isolated run's crash, abort, throw 42 or hang is its record, and t
                       Contains("misbehaving-good,bps,1,learned,"));
 }
 
-TEST_CASE("A run that breaks the contract in-process is its record; the other runs complete") {
+TEST_CASE("A run that breaks the contract in-process is its record, the other runs complete") {
   const Registry registry = misbehaving_registry();
   BenchmarkOptions options;
   options.max_episodes = 200;
