@@ -19,6 +19,16 @@ foreach(source IN LISTS plots_test_sources)
 endforeach()
 list(REMOVE_DUPLICATES plots_test_dirs)
 
+# catch_discover_tests makes a CMake list of the test names, so a ';' in a
+# name splits it into filters that match nothing: that test would run no
+# assertion under ctest and pass. Refuse such a name.
+foreach(source IN LISTS plots_test_sources)
+  file(STRINGS ${source} split_names REGEX "TEST_CASE\\(\"[^\"]*[;]")
+  if(split_names)
+    message(FATAL_ERROR "${source}: a TEST_CASE name holds ';', which ctest's discovery splits; use ',' instead")
+  endif()
+endforeach()
+
 foreach(dir IN LISTS plots_test_dirs)
   file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${dir})
   if(relative MATCHES "^(consumer|plugins)")
