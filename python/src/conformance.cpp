@@ -124,10 +124,14 @@ void init_conformance(nb::module_& m) {
       .def_ro("name", &ConformanceCheck::name, "What is checked, e.g. 'deterministic'.")
       .def_ro("passed", &ConformanceCheck::passed)
       .def_ro("problem", &ConformanceCheck::problem, "Why it failed (empty when it passed).")
-      .def("__getstate__", [](const ConformanceCheck& c) { return std::make_tuple(c.name, c.passed, c.problem); })
-      .def("__setstate__", [](ConformanceCheck& c, const std::tuple<std::string, bool, std::string>& state) {
-        new (&c) ConformanceCheck{std::get<0>(state), std::get<1>(state), std::get<2>(state)};
-      })
+      .def_ro("note", &ConformanceCheck::note,
+              "What the check covered, when that needs saying (how far it followed the demonstration).")
+      .def("__getstate__",
+           [](const ConformanceCheck& c) { return std::make_tuple(c.name, c.passed, c.problem, c.note); })
+      .def("__setstate__",
+           [](ConformanceCheck& c, const std::tuple<std::string, bool, std::string, std::string>& state) {
+             new (&c) ConformanceCheck{std::get<0>(state), std::get<1>(state), std::get<2>(state), std::get<3>(state)};
+           })
       .def("__repr__", [](const ConformanceCheck& c) {
         return "<plots.ConformanceCheck '" + c.name + "': " + (c.passed ? "passed" : "failed: " + c.problem) + ">";
       });
@@ -142,7 +146,7 @@ void init_conformance(nb::module_& m) {
       });
   m.def("check", &check, "environment"_a, "demo"_a = nb::none(), "random_plans"_a = 5, "seed"_a = 1,
         "environment_name"_a = nb::none(), "isolate"_a = nb::none(),
-        "step_timeout"_a = IsolationOptions::kDefaultStepTimeoutSeconds,
+        "step_timeout"_a = kDefaultStepTimeoutSeconds,
         "Runs the environment contract's checks (plots-run --check) on a registered environment or one written "
         "in Python; with a demo (a registered environment's own by default), also that it fits. An environment "
         "written in Python is checked in a child process (isolate=None or True; False: in this one), so that its "

@@ -117,8 +117,8 @@ def test_episodes_on_a_python_environment_are_counted_by_the_runner():
     # Besides one reset per episode: the trampoline's probe reads the
     # observation size from a reset (Corridor declares no observation_size),
     # the runner checks that the demo fits a probe instance, and it verifies
-    # the plan on a fresh instance.
-    assert len(resets) == result.episodes + 3
+    # the plan on two fresh instances.
+    assert len(resets) == result.episodes + 4
     again = plots.learn(Corridor, agent="bps", demo=corridor_demo(), seed=1)
     assert (again.episodes, again.steps) == (result.episodes, result.steps)
 

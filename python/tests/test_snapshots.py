@@ -58,9 +58,11 @@ def test_snapshots_give_the_same_run_for_a_fraction_of_the_simulator_steps(agent
     assert (restored.episodes, restored.steps, restored.plan) == (replayed.episodes, replayed.steps, replayed.plan)
     # Without snapshots every episode replays its prefix: about episodes x H / 2.
     assert replayed.simulator_steps > replayed.episodes * HORIZON // 4
-    # With them an episode restores the prefix and takes one step; the final
-    # verification replays H.
-    assert restored.simulator_steps <= 2 * (restored.episodes + HORIZON)
+    # With them an episode restores the prefix and takes one step: learning
+    # simulates within twice episodes + H. The verification then replays the
+    # plan on two fresh instances, 2 H more.
+    verification = 2 * HORIZON
+    assert restored.simulator_steps - verification <= 2 * (restored.episodes + HORIZON)
 
 
 def test_the_contract_checks_snapshots_of_a_python_environment():

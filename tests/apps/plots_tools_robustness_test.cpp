@@ -193,16 +193,21 @@ TEST_CASE("a parameter without effect, or beyond what the machine can hold, is r
     std::string command;
     std::string message;
   };
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {kRun + " --env 'chain-sketch(horizon=10000)'", "parameter 'horizon' has no effect here"},
       {kRun + " --env 'chain(min_subtask_length=3)'", "parameter 'min_subtask_length' has no effect here"},
       {kRun + " --env 'chain(alias_depth=4)'", "parameter 'alias_depth' has no effect here"},
       {kRun + " --env 'chain(actions=100000000)'", "actions = 100000000 is more than 1000000"},
-      {kRun + " --env 'chain(horizon=100000000)' --max-memory 64", "more than the"},
       {kBench + " --envs chain --agents bps --seeds 18446744073709551615", "--seeds: 1 environments x 1 agents"},
-      {kBench + " --envs chain --agents bps --seeds 1000000000 --max-memory 64", "this process can hold"},
       {kRun + " --env arm --tolerance 5e-324", "below the smallest tolerance"},
   };
+#if !defined(__SANITIZE_ADDRESS__)
+  // --max-memory sets the address-space limit these are held to, which an
+  // ASan build leaves unset (its shadow memory needs the address space), so
+  // there they would be built and run.
+  cases.push_back({kRun + " --env 'chain(horizon=100000000)' --max-memory 64", "more than the"});
+  cases.push_back({kBench + " --envs chain --agents bps --seeds 1000000000 --max-memory 64", "this process can hold"});
+#endif
   for (const Case& c : cases) {
     INFO(c.command);
     const auto result = run_command(c.command);
