@@ -13,7 +13,7 @@
 //   plots/conformance.h, so a report reads the same for both.
 // - Learning targets (learns_within): a table of (environment, agent
 //   family, budget) rows, each run over seeds, each run passing when it
-//   learns within the budget and its plan replays. A domain states its
+//   learns within the budget (its plan verified by the runner). A domain states its
 //   budgets once, with their derivation, and every agent of the family is
 //   held to them, including agents registered after the domain was written.
 #pragma once
@@ -116,8 +116,8 @@ struct LearningVerdict {
 };
 
 // Runs every agent `target` names on each of its seeds. A run passes when
-// it learns within the budget and its plan, rolled out on a fresh instance,
-// gives the demonstration's observations. Throws InputError for a target
+// it learns within the budget (the runner has then replayed its plan on
+// fresh instances; a divergence is a failed run naming it). Throws InputError for a target
 // that names an unknown environment or agent, or that matches no agent.
 std::vector<LearningVerdict> learns_within(const LearningTarget& target,
                                            const Registry& registry = Registry::builtin());

@@ -51,14 +51,11 @@ std::vector<LearningVerdict> learns_within(const LearningTarget& target, const R
         EpisodeRunner runner(environment.make, demo, options);
         auto agent = registry.agent(name).make_default();
         verdict.result = runner.learn(*agent, name);
+        // A learned plan has been replayed on fresh instances by the runner
+        // (EpisodeRunner::learn), which throws if it diverges.
         if (!verdict.result.learned()) {
           verdict.problem = "not learned within " + std::to_string(target.budget) + " episodes (" +
                             outcome_id(verdict.result.outcome) + ")";
-        } else {
-          auto fresh = environment.make();
-          if (rollout(*fresh, verdict.result.plan) != demo.observations) {
-            verdict.problem = "its plan does not reproduce the demonstration on a fresh instance";
-          }
         }
       } catch (const std::exception& error) {
         verdict.problem = std::string("threw: ") + error.what();
