@@ -78,13 +78,14 @@ TEST_CASE("plots-run --list escapes the control characters of a plugin's descrip
 }
 
 TEST_CASE("SIGTERM and SIGHUP stop plots-run like Ctrl-C: the result is reported, exit 1") {
-  // The policy-gradient baseline on a 100000-step chain with a budget of
-  // 10^9 episodes runs far longer than the second after which the signal
-  // arrives (see the Ctrl-C test in plots_run_test.cpp).
+  // The policy-gradient baseline on a 1000-step chain with a budget of 10^9
+  // episodes runs far longer than the two seconds after which the signal
+  // arrives, and starts (records the demo, installs the handler) in a few
+  // milliseconds, so a loaded machine does not deliver the signal first.
   for (const std::string signal : {"TERM", "HUP"}) {
     INFO(signal);
-    const auto stopped = run_command("timeout --preserve-status -s " + signal + " 1 " + kRun +
-                                     " --env 'chain(horizon=100000)' --agent pg --max-episodes 1000000000");
+    const auto stopped = run_command("timeout --preserve-status -s " + signal + " 2 " + kRun +
+                                     " --env 'chain(horizon=1000)' --agent pg --max-episodes 1000000000");
     CHECK(stopped.exit_code == 1);
     CHECK_THAT(stopped.output, Contains("SIG" + signal + ": stopping") &&
                                    Contains("result       stopped before it was learned"));
