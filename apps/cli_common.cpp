@@ -339,6 +339,12 @@ StopOnSignal::~StopOnSignal() {
   watcher_->closing = true;
   pthread_kill(watcher_->thread.native_handle(), watcher_->wake_signal);
   watcher_->thread.join();
+  // A signal still pending now (the wake-up, when the watcher took a real
+  // signal instead, or timeout's repeat to the process group) would take its
+  // default action once unblocked and kill the tool before it reports what
+  // it finished: take them here. The work they asked to stop is over.
+  const timespec now{0, 0};
+  while (sigtimedwait(&watcher_->signals, nullptr, &now) > 0) watcher_->stop.request_stop();
   pthread_sigmask(SIG_SETMASK, &watcher_->previous_mask, nullptr);
 }
 
