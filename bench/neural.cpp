@@ -16,10 +16,10 @@
 #include <memory>
 #include <string>
 
-#include "plots/agents/policy_gradient.h"
+#include "plots/baselines/policy_gradient.h"
 #include "plots/domains/synthetic_chain.h"
 #include "plots/episode_runner.h"
-#include "plots/neural/actor_critic.h"
+#include "plots/internal/neural/actor_critic.h"
 #include "plots/registry.h"
 
 namespace {

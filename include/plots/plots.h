@@ -6,11 +6,11 @@
 #pragma once
 
 #include "plots/agent.h"
-#include "plots/agents/baselines.h"
-#include "plots/agents/modular.h"
+#include "plots/baselines/tabular.h"
+#include "plots/baselines/modular.h"
 #include "plots/agents/nosketch.h"
 #include "plots/agents/oracle.h"
-#include "plots/agents/policy_gradient.h"
+#include "plots/baselines/policy_gradient.h"
 #include "plots/agents/sketch_hypotheses.h"
 #include "plots/benchmark.h"
 #include "plots/conformance.h"

@@ -7,7 +7,6 @@ target_sources(plots PRIVATE
   episode_runner.cpp
   parameters.cpp
   plan_file.cpp
-  plan_search.cpp
   plugin.cpp
   registry.cpp
   isolation.cpp

@@ -6,7 +6,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "plots/agents/baselines.h"
+#include "plots/baselines/tabular.h"
 #include "plots/domains/synthetic_chain.h"
 #include "support/test_support.h"
 

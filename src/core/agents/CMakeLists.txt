@@ -10,7 +10,7 @@ target_sources(plots PRIVATE
   sketch_lengths.cpp
   sketch_evidence.cpp
   sketch_hypotheses.cpp
-  plots_sketch.cpp
+  sketch.cpp
   nosketch.cpp
   oracle.cpp)
 plots_add_registrar(register_sketch_agent)
@@ -23,5 +23,5 @@ plots_add_registrar(register_sketch_paper_agent)
 
 # PLOTS-Auto: every source above plus the simulator's earlier
 # answers, arbitrated by their hit rates in the run.
-target_sources(plots PRIVATE plots_auto.cpp)
+target_sources(plots PRIVATE auto.cpp)
 plots_add_registrar(register_auto_agent)

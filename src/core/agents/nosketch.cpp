@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "hash_mix.h"
-#include "plots/agents/plan_repeats.h"
+#include "plots/internal/plan_repeats.h"
 #include "plots/errors.h"
 #include "plots/registry.h"
 

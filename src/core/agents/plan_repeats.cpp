@@ -1,4 +1,4 @@
-#include "plots/agents/plan_repeats.h"
+#include "plots/internal/plan_repeats.h"
 
 #include <algorithm>
 #include <cassert>

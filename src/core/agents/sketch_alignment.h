@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "plots/agents/plan_repeats.h"
+#include "plots/internal/plan_repeats.h"
 #include "sketch_lengths.h"
 
 namespace plots::detail {

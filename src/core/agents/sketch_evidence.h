@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "plots/agents/plan_repeats.h"
+#include "plots/internal/plan_repeats.h"
 #include "sketch_alignment.h"
 #include "sketch_record.h"
 

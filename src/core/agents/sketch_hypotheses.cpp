@@ -11,7 +11,7 @@
 #include <unordered_map>
 
 #include "hash_mix.h"
-#include "plots/agents/plan_repeats.h"
+#include "plots/internal/plan_repeats.h"
 #include "plots/errors.h"
 #include "sketch_alignment.h"
 #include "sketch_evidence.h"

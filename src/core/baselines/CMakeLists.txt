@@ -3,7 +3,7 @@
 # gradient, on the learner in src/core/neural/: Policy Gradient and GAIL
 # (`pg`, `gail`), Modular (`modular`).
 target_sources(plots PRIVATE
-  baselines.cpp
+  tabular.cpp
   modular.cpp
   policy_gradient.cpp
   policy_learning.cpp)

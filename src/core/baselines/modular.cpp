@@ -1,4 +1,4 @@
-#include "plots/agents/modular.h"
+#include "plots/baselines/modular.h"
 
 #include <map>
 #include <optional>
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "plots/errors.h"
-#include "plots/neural/actor_critic.h"
+#include "plots/internal/neural/actor_critic.h"
 #include "plots/registry.h"
 
 namespace plots {

@@ -1,4 +1,4 @@
-#include "plots/agents/policy_gradient.h"
+#include "plots/baselines/policy_gradient.h"
 
 #include <algorithm>
 #include <optional>
@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "plots/errors.h"
-#include "plots/neural/actor_critic.h"
-#include "plots/neural/discriminator.h"
+#include "plots/internal/neural/actor_critic.h"
+#include "plots/internal/neural/discriminator.h"
 #include "plots/registry.h"
 
 namespace plots {

@@ -1,4 +1,4 @@
-#include "plots/agents/policy_learning.h"
+#include "plots/baselines/policy_learning.h"
 
 #include <algorithm>
 

@@ -1,11 +1,11 @@
-#include "plots/neural/actor_critic.h"
+#include "plots/internal/neural/actor_critic.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "plots/errors.h"
-#include "plots/neural/losses.h"
-#include "plots/neural/minibatches.h"
+#include "plots/internal/neural/losses.h"
+#include "plots/internal/neural/minibatches.h"
 
 namespace plots::neural {
 

@@ -1,4 +1,4 @@
-#include "plots/neural/adam.h"
+#include "plots/internal/neural/adam.h"
 
 #include <cmath>
 

@@ -1,10 +1,10 @@
-#include "plots/neural/discriminator.h"
+#include "plots/internal/neural/discriminator.h"
 
 #include <algorithm>
 
 #include "plots/errors.h"
-#include "plots/neural/losses.h"
-#include "plots/neural/minibatches.h"
+#include "plots/internal/neural/losses.h"
+#include "plots/internal/neural/minibatches.h"
 
 namespace plots::neural {
 

@@ -1,4 +1,4 @@
-#include "plots/neural/losses.h"
+#include "plots/internal/neural/losses.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "plots/neural/mlp.h"
+#include "plots/internal/neural/mlp.h"
 
 #include <algorithm>
 #include <cmath>

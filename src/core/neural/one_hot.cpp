@@ -1,4 +1,4 @@
-#include "plots/neural/one_hot.h"
+#include "plots/internal/neural/one_hot.h"
 
 #include <algorithm>
 

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "plots/agents/plan_repeats.h"
+#include "plots/internal/plan_repeats.h"
 #include "plots/rng.h"
 
 using namespace plots;

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <thread>
 
-#include "plots/agents/modular.h"
-#include "plots/agents/policy_gradient.h"
+#include "plots/baselines/modular.h"
+#include "plots/baselines/policy_gradient.h"
 #include "plots/domains/synthetic_chain.h"
 #include "plots/registry.h"
 #include "support/test_support.h"

@@ -10,7 +10,7 @@
 #include <set>
 #include <vector>
 
-#include "plots/agents/baselines.h"
+#include "plots/baselines/tabular.h"
 #include "plots/domains/synthetic_chain.h"
 #include "plots/rng.h"
 #include "support/test_support.h"

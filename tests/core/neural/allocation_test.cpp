@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdlib>
 
-#include "plots/neural/mlp.h"
+#include "plots/internal/neural/mlp.h"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #define PLOTS_COUNTS_ALLOCATIONS 1

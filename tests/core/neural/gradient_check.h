@@ -14,7 +14,7 @@
 #include <functional>
 #include <string>
 
-#include "plots/neural/mlp.h"
+#include "plots/internal/neural/mlp.h"
 
 namespace plots::neural::testing {
 

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "plots/errors.h"
-#include "plots/neural/actor_critic.h"
-#include "plots/neural/adam.h"
-#include "plots/neural/discriminator.h"
-#include "plots/neural/one_hot.h"
+#include "plots/internal/neural/actor_critic.h"
+#include "plots/internal/neural/adam.h"
+#include "plots/internal/neural/discriminator.h"
+#include "plots/internal/neural/one_hot.h"
 
 using namespace plots;
 using namespace plots::neural;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/neural/gradient_check.h"
-#include "plots/neural/losses.h"
+#include "plots/internal/neural/losses.h"
 
 using namespace plots;
 using namespace plots::neural;

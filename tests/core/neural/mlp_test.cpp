@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "core/neural/gradient_check.h"
-#include "plots/neural/mlp.h"
+#include "plots/internal/neural/mlp.h"
 
 using namespace plots;
 using namespace plots::neural;

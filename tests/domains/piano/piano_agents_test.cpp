@@ -5,7 +5,7 @@
 
 #include <optional>
 
-#include "plots/agents/baselines.h"
+#include "plots/baselines/tabular.h"
 #include "plots/domains/piano.h"
 #include "support/test_support.h"
 

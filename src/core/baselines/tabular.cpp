@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "plots/agents/baselines.h"
+#include "plots/baselines/tabular.h"
 #include "plots/errors.h"
 #include "plots/registry.h"
 

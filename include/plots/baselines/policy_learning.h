@@ -5,7 +5,7 @@
 // the defaults and its results.
 //
 // The input. Every network sees the current observation, one-hot per
-// feature (plots/neural/one_hot.h), and the step index, one-hot
+// feature (plots/internal/neural/one_hot.h), and the step index, one-hot
 // (`step_input`, on by default). Where a domain is aliased, so that the
 // demonstration shows the same observation at steps that need different
 // actions (CPR's 30 pushes in a row, Piano's notes heard from different hand
@@ -34,8 +34,8 @@
 
 #include "plots/agent.h"
 #include "plots/environment.h"
-#include "plots/neural/actor_critic.h"
-#include "plots/neural/hyperparameters.h"
+#include "plots/internal/neural/actor_critic.h"
+#include "plots/internal/neural/hyperparameters.h"
 #include "plots/parameters.h"
 
 namespace plots {

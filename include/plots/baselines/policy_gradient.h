@@ -9,7 +9,7 @@
 //   when the step reproduced the demonstrated observation, else 0.
 // * `gail` (GAIL from observations): the reward of a discriminator that
 //   tells the demonstrated (observation, next observation) pairs from the
-//   policy's (plots/neural/discriminator.h). It ignores the runner's verdict
+//   policy's (plots/internal/neural/discriminator.h). It ignores the runner's verdict
 //   (which still ends the episode) and learns from the demonstrated
 //   observations, which it reads from Task::demonstration: imitation
 //   learning trains on the demonstration itself. No actions, no sketch.
@@ -22,8 +22,8 @@
 #include <string>
 
 #include "plots/agent.h"
-#include "plots/agents/policy_learning.h"
-#include "plots/neural/hyperparameters.h"
+#include "plots/baselines/policy_learning.h"
+#include "plots/internal/neural/hyperparameters.h"
 
 namespace plots {
 

@@ -27,8 +27,8 @@
 #include <string>
 
 #include "plots/agent.h"
-#include "plots/agents/policy_learning.h"
-#include "plots/neural/hyperparameters.h"
+#include "plots/baselines/policy_learning.h"
+#include "plots/internal/neural/hyperparameters.h"
 
 namespace plots {
 

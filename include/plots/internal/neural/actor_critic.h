@@ -22,9 +22,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "plots/neural/adam.h"
-#include "plots/neural/mlp.h"
-#include "plots/neural/one_hot.h"
+#include "plots/internal/neural/adam.h"
+#include "plots/internal/neural/mlp.h"
+#include "plots/internal/neural/one_hot.h"
 #include "plots/rng.h"
 
 namespace plots::neural {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "plots/agents/plots_auto.h"
+#include "plots/agents/auto.h"
 #include "plots/domains/synthetic_chain.h"
 #include "support/test_support.h"
 

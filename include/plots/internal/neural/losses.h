@@ -14,7 +14,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "plots/neural/mlp.h"
+#include "plots/internal/neural/mlp.h"
 #include "plots/rng.h"
 
 namespace plots::neural {

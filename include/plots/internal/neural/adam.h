@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "plots/neural/mlp.h"
+#include "plots/internal/neural/mlp.h"
 
 namespace plots::neural {
 

@@ -3,7 +3,7 @@
 // and the registration. The sources themselves are the other agents'
 // components, used as they are: the sketch hypothesis tracker, the repeated
 // subsequences and the oracle alignment.
-#include "plots/agents/plots_auto.h"
+#include "plots/agents/auto.h"
 
 #include <algorithm>
 #include <cassert>

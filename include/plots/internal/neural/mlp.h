@@ -25,7 +25,7 @@
 
 #include <Eigen/Core>
 
-#include "plots/neural/one_hot.h"
+#include "plots/internal/neural/one_hot.h"
 #include "plots/rng.h"
 
 namespace plots::neural {
