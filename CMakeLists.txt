@@ -78,12 +78,30 @@ file(RELATIVE_PATH plots_bin_to_share "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix
 set(PLOTS_TOOL_INSTALL_RPATH "$ORIGIN/${plots_bin_to_lib}")
 
 # --- the libraries ------------------------------------------------------------
-# plots (plots::plots): the core (src/core/, its agents), the discrete domains
-# (src/domains/*) and the private helpers (src/detail/). It knows nothing of
-# the continuous module.
+# plots (plots::plots), the one library users link, is assembled from layers.
+# Each layer is an object library of its own whose links name what it builds
+# on, so the build shows the dependencies and a layer cannot reach upwards:
+#   plots_detail     src/detail/: the implementation's private helpers (JSON
+#                    fields, SHA-256, run bookkeeping, the demonstration
+#                    format's shared parts); compiled into each library that
+#                    uses them (plots and plots_continuous), exported by none.
+#   plots_runner     src/core/*.cpp: the episode runner and the formats
+#                    (demonstrations, plan files, run reports, parameters,
+#                    data files), the registry, plugins, conformance checks,
+#                    isolation. It depends on no layer below.
+#   plots_agents     src/core/agents/: PLOTS and BPS, over the runner.
+#   plots_neural     src/core/neural/: the networks the policy-gradient
+#                    baselines learn with.
+#   plots_baselines  src/core/baselines/: over the runner and the networks.
+#   plots_benchmark  src/core/benchmark/: jobs, pools and reports, over the runner.
+# The discrete domains (src/domains/*) and the generated list of built-in
+# entries, where the layers meet, are compiled into plots itself.
 # plots_continuous (plots::continuous): src/continuous/ (environments with real
 # actions, their runner and agents) and the continuous domains (src/domains/arm/),
 # on top of plots; Box2D and NLopt are its private dependencies.
+#
+# Symbols are hidden unless declared PLOTS_API (plots/export.h): what a
+# library exports is its public headers' API, nothing of its machinery.
 #
 # Components add their sources from their own folders and register themselves
 # with plots_add_registrar(FUNCTION) (core and discrete) or
@@ -97,15 +115,40 @@ else()
   set(plots_library_type STATIC)
 endif()
 
+# What every compiled part of the libraries shares: warnings, position
+# independent code (the objects end up in a shared library), hidden symbols,
+# the public headers and the private ones of src/.
+function(plots_compiled_part target)
+  plots_warnings(${target})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  set_target_properties(${target} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden)
+endfunction()
+
+# plots_add_layer(NAME SOURCES file... [DEPENDS target...] INTO library...):
+# an object library of SOURCES, built on DEPENDS (its usage requirements; an
+# object library has no link step of its own), whose objects are compiled
+# into each library of INTO. Link dependencies of its own (a system library)
+# go on those libraries.
+function(plots_add_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 layer "" "" "SOURCES;DEPENDS;INTO")
+  add_library(${name} OBJECT ${layer_SOURCES})
+  plots_compiled_part(${name})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen ${layer_DEPENDS} PRIVATE nlohmann_json::nlohmann_json)
+  foreach(library IN LISTS layer_INTO)
+    target_sources(${library} PRIVATE $<TARGET_OBJECTS:${name}>)
+  endforeach()
+endfunction()
+
 add_library(plots ${plots_library_type})
 add_library(plots::plots ALIAS plots)
 add_library(plots_continuous ${plots_library_type})
 add_library(plots::continuous ALIAS plots_continuous)
 foreach(library plots plots_continuous)
-  plots_warnings(${library})
-  target_include_directories(${library} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  plots_compiled_part(${library})
   set_target_properties(${library} PROPERTIES
-    POSITION_INDEPENDENT_CODE ON
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   if(SKBUILD)
@@ -133,11 +176,11 @@ elseif(PLOTS_SHARED_LIBS)
 else()
   set(plots_code_to_share ${plots_bin_to_share})
 endif()
-target_compile_definitions(plots PRIVATE
+set(plots_data_location_definitions
   PLOTS_SHARED_LIBS=$<BOOL:${PLOTS_SHARED_LIBS}>
   PLOTS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PLOTS_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-  PLOTS_CODE_TO_SHARE="${plots_code_to_share}")
+  PLOTS_CODE_TO_SHARE="${plots_code_to_share}")  # read by src/core/data_files.cpp
 
 set_property(GLOBAL PROPERTY PLOTS_REGISTRARS "")
 set_property(GLOBAL PROPERTY PLOTS_CONTINUOUS_REGISTRARS "")

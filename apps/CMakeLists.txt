@@ -4,9 +4,6 @@
 add_library(plots_cli_common STATIC cli_common.cpp plot_scripts.cpp)
 plots_warnings(plots_cli_common)
 target_link_libraries(plots_cli_common PUBLIC plots::plots plots::continuous CLI11::CLI11)
-# For detail/json_fields.h: the tools quote strings from files as the
-# library's messages do.
-target_include_directories(plots_cli_common PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 add_executable(plots-run plots_run.cpp plots_run_continuous.cpp)
 add_executable(plots-demos plots_demos.cpp)

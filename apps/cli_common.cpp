@@ -22,7 +22,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "detail/json_fields.h"
 #include "plots/continuous/registry.h"
 #include "plots/data_files.h"
 #include "plots/errors.h"
@@ -127,7 +126,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
-std::string quote_input(const std::string& text) { return detail::quoted(text); }
+std::string quote_input(const std::string& text) { return quoted(text); }
 
 std::string join(const std::vector<std::string>& names, const std::string& separator) {
   std::string text;

@@ -46,7 +46,7 @@ int run_guarded(const std::string& tool, const std::function<int()>& body);
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 // A string from a file or the command line as messages show it: quoted,
-// control characters escaped (the library's own rule, detail::quoted).
+// control characters escaped (the library's own rule, plots::quoted).
 std::string quote_input(const std::string& text);
 
 // Names joined for messages.

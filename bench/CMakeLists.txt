@@ -5,7 +5,10 @@ find_package(benchmark REQUIRED)
 add_executable(plots-microbench microbench.cpp)
 plots_warnings(plots-microbench)
 target_link_libraries(plots-microbench PRIVATE plots::plots benchmark::benchmark)
-target_sources(plots-microbench PRIVATE neural.cpp)  # the policy-gradient baselines' speed
+# The policy-gradient baselines' speed, down to the networks (machinery the
+# library does not export: the benchmark links their layer).
+target_sources(plots-microbench PRIVATE neural.cpp)
+target_link_libraries(plots-microbench PRIVATE plots_neural)
 
 # One learning run on a long sketched chain, for CPU time and peak RSS
 # (/usr/bin/time -v): the scale figures of docs/benchmarks.md.

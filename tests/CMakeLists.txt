@@ -53,6 +53,13 @@ foreach(dir IN LISTS plots_test_dirs)
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 
+# Tests of machinery the libraries do not export link the layer that holds
+# it (an object library: the test gets its own copy, beside the library's
+# hidden one) instead of the library exporting it.
+target_link_libraries(plots_tests_detail PRIVATE plots_detail)
+target_link_libraries(plots_tests_core_neural PRIVATE plots_neural)
+target_link_libraries(plots_tests_core_agents PRIVATE plots_agents plots_agent_parts)
+
 # The package as users consume it (tests/consumer/): projects built against
 # the *installed* tree (a discrete-only one where Box2D and NLopt cannot be
 # found, a continuous one, the tea example plugin run by the installed tools),

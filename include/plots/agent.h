@@ -14,13 +14,14 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/rng.h"
 
 namespace plots {
 
 // What an agent is told about the task before learning. The runner keeps
 // its own copy of the demonstration and judges every step against it.
-struct Task {
+struct PLOTS_API Task {
   int num_actions = 0;
   std::vector<std::string> action_names;
   std::size_t horizon = 0;        // number of actions in the procedure
@@ -41,7 +42,7 @@ struct Task {
 // "hypotheses_created". Names are snake_case; values are totals.
 using AgentStats = std::map<std::string, long long>;
 
-class Agent {
+class PLOTS_API Agent {
  public:
   virtual ~Agent() = default;
 
@@ -85,7 +86,7 @@ class Agent {
 // What an agent needs from a demonstration beyond its observations, declared
 // by its registry entry so that tools can tell "not applicable" from an
 // error before running anything.
-struct AgentNeeds {
+struct PLOTS_API AgentNeeds {
   bool sketch = false;
   bool alignment = false;
 

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "plots/export.h"
 #include "plots/isolation.h"
 #include "plots/registry.h"
 #include "plots/run_report.h"
@@ -36,7 +37,7 @@ namespace plots {
 // The paper's budget, plots-bench's default.
 inline constexpr std::uint64_t kPaperBudget = 30000;
 
-struct BenchmarkJob {
+struct PLOTS_API BenchmarkJob {
   std::string environment;  // an environment spec, NAME or NAME(key=value,...)
   std::string agent;        // an agent spec
   std::uint64_t seed = 1;
@@ -44,7 +45,7 @@ struct BenchmarkJob {
 
 struct RunRecord;
 
-struct BenchmarkOptions {
+struct PLOTS_API BenchmarkOptions {
   std::uint64_t max_episodes = kPaperBudget;
   // Sample each run's learning curve at curve_grid(max_episodes).
   bool record_curves = false;
@@ -67,7 +68,7 @@ struct BenchmarkOptions {
 
 // What one job gave. `ran` is false when the agent does not apply to the
 // demo (then `not_applicable` says why) or the job was never run (stopped).
-struct RunRecord {
+struct PLOTS_API RunRecord {
   BenchmarkJob job;
   std::string environment;        // the registered names
   std::string agent;
@@ -100,14 +101,14 @@ struct RunRecord {
 
 // The jobs of environments x agents x seeds first_seed .. first_seed +
 // seeds - 1, environment-major. Throws InputError if the seeds overflow.
-std::vector<BenchmarkJob> benchmark_jobs(const std::vector<std::string>& environments,
+PLOTS_API std::vector<BenchmarkJob> benchmark_jobs(const std::vector<std::string>& environments,
                                          const std::vector<std::string>& agents, std::uint64_t first_seed,
                                          std::uint64_t seeds);
 
 // Runs one job (in a child process when options.isolates its environment).
 // Throws InputError for a bad spec or demo; an agent that does not apply is
 // a record with `not_applicable`, a broken contract one with `error`.
-RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options);
+PLOTS_API RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options);
 
 // Where a benchmark run stands, for a progress display.
 using BenchmarkProgress = std::function<void(std::size_t finished, std::size_t total)>;
@@ -121,12 +122,12 @@ using BenchmarkProgress = std::function<void(std::size_t finished, std::size_t t
 // ran = false, and the finished ones are returned. A run that breaks the environment
 // contract is a record with `error`; any other exception a run throws (an
 // internal error) stops the others and is rethrown.
-std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector<BenchmarkJob>& jobs,
+PLOTS_API std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector<BenchmarkJob>& jobs,
                                      const BenchmarkOptions& options, unsigned threads,
                                      const BenchmarkProgress& progress = {}, const StopToken* stop = nullptr);
 
 // One (environment, agent) pair over its seeds.
-struct PairSummary {
+struct PLOTS_API PairSummary {
   std::string environment;  // specs, as in the jobs
   std::string agent;
   std::size_t horizon = 0;
@@ -153,40 +154,40 @@ struct PairSummary {
 // failures in expectation over a uniformly drawn action, each an episode, so
 // no agent beats B_p in expectation over random first instances. nullopt
 // without an alignment.
-std::optional<double> information_bound(const SketchAnnotation& structure, std::size_t horizon, int num_actions);
+PLOTS_API std::optional<double> information_bound(const SketchAnnotation& structure, std::size_t horizon, int num_actions);
 
 // One summary per pair, in the order the pairs first appear in `records`;
 // records that did not run count only towards `not_applicable`.
-std::vector<PairSummary> summarize(const std::vector<RunRecord>& records);
+PLOTS_API std::vector<PairSummary> summarize(const std::vector<RunRecord>& records);
 
 // --- learning curves ---
 // Episode counts at which curves are sampled: about 200 points spaced evenly
 // on a log scale from 1 to the budget.
-std::vector<std::uint64_t> curve_grid(std::uint64_t budget);
+PLOTS_API std::vector<std::uint64_t> curve_grid(std::uint64_t budget);
 // The fraction of the procedure learned after e episodes: the longest
 // prefix any of the first e episodes matched, over H.
-std::vector<float> sample_curve(const std::vector<std::uint32_t>& matched_per_episode, std::size_t horizon,
+PLOTS_API std::vector<float> sample_curve(const std::vector<std::uint32_t>& matched_per_episode, std::size_t horizon,
                                 const std::vector<std::uint64_t>& grid);
 
 // --- choosing what to run ---
 // Environments with a Table 1 row, in the paper's row order.
-std::vector<std::string> paper_environments(const Registry& registry);
+PLOTS_API std::vector<std::string> paper_environments(const Registry& registry);
 // Every discrete environment: the paper's rows first, then the rest by name.
-std::vector<std::string> all_environments(const Registry& registry);
+PLOTS_API std::vector<std::string> all_environments(const Registry& registry);
 // Every discrete agent benchmarked by default: the paper's columns first,
 // then the rest by name.
-std::vector<std::string> benchmark_agents(const Registry& registry);
+PLOTS_API std::vector<std::string> benchmark_agents(const Registry& registry);
 // A comma-separated list of specs, where commas inside a spec's parentheses
 // belong to the spec: "chain(horizon=9,actions=3),gem". Throws InputError
 // naming `flag` for an empty item or one given twice.
-std::vector<std::string> split_specs(const std::string& text, const std::string& flag);
+PLOTS_API std::vector<std::string> split_specs(const std::string& text, const std::string& flag);
 
 // --- writing results ---
 // The table plots-bench prints, with the footnotes (censoring, n/a reasons):
 // within each environment the agents grouped by what they read of the demo
 // (DemonstrationUse, from `registry`), and episodes / B_p where the demo has
 // an alignment.
-std::string benchmark_table(const Registry& registry, const std::vector<PairSummary>& summaries);
+PLOTS_API std::string benchmark_table(const Registry& registry, const std::vector<PairSummary>& summaries);
 
 // The paper's headline, one line per environment and information level
 // (DemonstrationUse) where the summaries hold both a plan-search agent and a
@@ -195,15 +196,15 @@ std::string benchmark_table(const Registry& registry, const std::vector<PairSumm
 // search needed; then, per environment and level with two or more agents,
 // the best agent of that level. Agents that read more of the demo are never
 // compared with ones that read less. Empty when nothing qualifies.
-std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries);
+PLOTS_API std::string headline_lines(const Registry& registry, const std::vector<PairSummary>& summaries);
 
 // One CSV row per run that ran; every column but the last (wall_seconds)
 // depends only on the job. A failed run's outcome is "error" and its
 // `error` column says what happened (empty for the others).
-std::string runs_csv(const std::vector<RunRecord>& records);
+PLOTS_API std::string runs_csv(const std::vector<RunRecord>& records);
 
 // What a benchmark's JSON records besides the runs.
-struct BenchmarkSetting {
+struct PLOTS_API BenchmarkSetting {
   std::vector<std::string> environments;
   std::vector<std::string> agents;
   std::uint64_t seeds = 0;
@@ -218,14 +219,14 @@ struct BenchmarkSetting {
 // The configuration, the machine, provenance (plots version and commit; for
 // each environment spec its parameters and demo source and hash; for each
 // agent spec its parameters), the summaries and every run.
-std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<PairSummary>& summaries,
+PLOTS_API std::string benchmark_json(const BenchmarkSetting& setting, const std::vector<PairSummary>& summaries,
                            const std::vector<RunRecord>& records);
 
 // One run as one line of JSON (for JSON Lines), with its provenance.
-std::string run_record_json_line(const RunRecord& record, std::uint64_t max_episodes);
+PLOTS_API std::string run_record_json_line(const RunRecord& record, std::uint64_t max_episodes);
 
 // The data scripts/plot_curves.py draws: the grid and each pair's curves.
-std::string curves_json(const std::vector<PairSummary>& summaries, const std::vector<std::uint64_t>& grid,
+PLOTS_API std::string curves_json(const std::vector<PairSummary>& summaries, const std::vector<std::uint64_t>& grid,
                         std::uint64_t seeds, std::uint64_t max_episodes);
 
 }  // namespace plots

@@ -29,11 +29,12 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/isolation.h"
 
 namespace plots {
 
-struct ConformanceOptions {
+struct PLOTS_API ConformanceOptions {
   // Random action sequences replayed for the determinism and reset checks.
   std::size_t random_plans = 5;
   // Each random plan is replayed from reset this many times on one instance
@@ -62,14 +63,14 @@ struct ConformanceOptions {
   std::function<void(const struct ConformanceReport&)> on_check;
 };
 
-struct ConformanceCheck {
+struct PLOTS_API ConformanceCheck {
   std::string name;      // e.g. "deterministic"
   bool passed = true;
   std::string problem;   // what went wrong, when it failed
   std::string note;      // what it covered, when that needs saying (how far it followed the demonstration)
 };
 
-struct ConformanceReport {
+struct PLOTS_API ConformanceReport {
   std::vector<ConformanceCheck> checks;
 
   bool passed() const;
@@ -82,12 +83,12 @@ struct ConformanceReport {
 // The names of the checks check_environment runs, in order: with a demo,
 // "steps along the demonstration" too; for an environment that offers
 // snapshots, "snapshots restore" too.
-std::vector<std::string> conformance_check_names(bool with_demo, bool offers_snapshots);
+PLOTS_API std::vector<std::string> conformance_check_names(bool with_demo, bool offers_snapshots);
 
 // Runs every check on environments from `make`; with `demo`, also that it
 // fits. Never throws for a misbehaving environment: an exception from it is
 // a failed check naming the exception.
-ConformanceReport check_environment(const EnvironmentFactory& make, const Demonstration* demo = nullptr,
+PLOTS_API ConformanceReport check_environment(const EnvironmentFactory& make, const Demonstration* demo = nullptr,
                                     const ConformanceOptions& options = {});
 
 // check_environment in a child process (plots/isolation.h), for a user's
@@ -98,7 +99,7 @@ ConformanceReport check_environment(const EnvironmentFactory& make, const Demons
 // [1 1] (taking action 0), while deterministic"), after the checks that
 // finished before it; the checks after it are not run. Where fork is not
 // available it is check_environment.
-ConformanceReport check_environment_isolated(const EnvironmentFactory& make, const Demonstration* demo = nullptr,
+PLOTS_API ConformanceReport check_environment_isolated(const EnvironmentFactory& make, const Demonstration* demo = nullptr,
                                              const ConformanceOptions& options = {},
                                              const IsolationOptions& isolation = {});
 

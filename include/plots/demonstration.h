@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "plots/environment.h"
+#include "plots/export.h"
 
 namespace plots {
 
@@ -19,7 +20,7 @@ namespace plots {
 // first action of sketch element j. A valid alignment starts at 0, is
 // strictly increasing and stays below the horizon, so every element covers at
 // least one action.
-struct SketchAnnotation {
+struct PLOTS_API SketchAnnotation {
   std::optional<std::vector<std::string>> sketch;
   std::optional<std::vector<std::size_t>> alignment;
 
@@ -30,7 +31,7 @@ struct SketchAnnotation {
   void validate(std::size_t horizon, const std::string& where) const;
 };
 
-struct Demonstration {
+struct PLOTS_API Demonstration {
   // Registered name of the environment the demonstration was recorded in.
   std::string environment;
 
@@ -63,44 +64,44 @@ enum class DemoOrigin {
   recorded,   // recorded from the environment's expert plan (for its parameters)
 };
 
-std::string describe(DemoOrigin origin);  // "committed", "file", "recorded"
+PLOTS_API std::string describe(DemoOrigin origin);  // "committed", "file", "recorded"
 
 // Reads and validates a demonstration file. Throws InputError naming the
 // file, the field and the position for malformed JSON, missing or mistyped
 // fields, an empty or ragged observation sequence, or an invalid sketch or
 // alignment.
-Demonstration load_demonstration(const std::string& path);
+PLOTS_API Demonstration load_demonstration(const std::string& path);
 
 // Parses a demonstration from JSON text; `source` names it in errors.
-Demonstration parse_demonstration(const std::string& json_text, const std::string& source);
+PLOTS_API Demonstration parse_demonstration(const std::string& json_text, const std::string& source);
 
 // The JSON text of a demonstration, in the stored format (stable key order,
 // one observation per line so diffs stay readable).
-std::string demonstration_to_json(const Demonstration& demo);
+PLOTS_API std::string demonstration_to_json(const Demonstration& demo);
 
 // Writes demonstration_to_json(demo) to `path`, atomically (a temporary file
 // renamed into place) so a failed write never destroys an existing demo.
-void save_demonstration(const Demonstration& demo, const std::string& path);
+PLOTS_API void save_demonstration(const Demonstration& demo, const std::string& path);
 
 // The content hash results and plan files record: the SHA-256 of the file
 // the demo was read from (what `sha256sum FILE` prints), or for a demo made
 // in memory, of demonstration_to_json(demo) (what saving it would write).
-std::string demonstration_sha256(const Demonstration& demo);
+PLOTS_API std::string demonstration_sha256(const Demonstration& demo);
 
 // Throws InputError (naming demo.source and the field) unless `demo` is a
 // demonstration at all: an initial observation and at least one more, and a
 // sketch annotation that fits its horizon (SketchAnnotation::validate). The
 // one check for demos from files and demos made in memory alike.
-void check_well_formed(const Demonstration& demo);
+PLOTS_API void check_well_formed(const Demonstration& demo);
 
 // Throws InputError unless `demo` is well formed (check_well_formed) and
 // fits `environment`: every observation has the environment's
 // observation_size() and observations[0] equals reset().
-void check_fits(const Demonstration& demo, Environment& environment);
+PLOTS_API void check_fits(const Demonstration& demo, Environment& environment);
 
 // Records a demonstration by running an expert plan. The expert's actions
 // are used here only; the result holds observations alone.
-Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
+PLOTS_API Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
                                    const std::vector<Action>& expert_plan, SketchAnnotation structure);
 
 // One labelled block of an expert plan: a subtask and its actions (of
@@ -115,7 +116,7 @@ using ExpertBlock = BasicExpertBlock<Action>;
 // Records a demonstration from labelled blocks, which gives the sketch (the
 // labels) and the alignment (where each block starts) with the
 // observations. Throws InputError for an empty block or label.
-Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
+PLOTS_API Demonstration record_demonstration(const std::string& environment_name, Environment& environment,
                                    const std::vector<ExpertBlock>& blocks);
 
 // The plan that `blocks` spell, with their labels as the sketch and their
@@ -129,12 +130,12 @@ std::vector<ActionType> concatenate_blocks(const std::vector<BasicExpertBlock<Ac
 // cannot tell from the demonstration what such a step did, so any action
 // that leaves the observation unchanged reproduces it (plots-demos --write
 // warns about them).
-std::vector<std::size_t> unchanged_observation_steps(const Demonstration& demo);
+PLOTS_API std::vector<std::size_t> unchanged_observation_steps(const Demonstration& demo);
 
 // --- implementation ---
 
 // Throws InputError naming `who` and block `index` for an empty label or block.
-void check_expert_block(const std::string& label, std::size_t actions, std::size_t index, const std::string& who);
+PLOTS_API void check_expert_block(const std::string& label, std::size_t actions, std::size_t index, const std::string& who);
 
 template <class ActionType>
 std::vector<ActionType> concatenate_blocks(const std::vector<BasicExpertBlock<ActionType>>& blocks,

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "plots/errors.h"
+#include "plots/export.h"
 
 namespace plots {
 
@@ -25,7 +26,7 @@ using Action = int;
 // fixed per environment (Environment::observation_size()).
 using Observation = std::vector<std::int32_t>;
 
-struct ObservationHash {
+struct PLOTS_API ObservationHash {
   std::size_t operator()(const Observation& observation) const noexcept {
     // FNV-1a over the values: cheap, deterministic across runs and platforms.
     std::uint64_t hash = 1469598103934665603ull;
@@ -43,7 +44,7 @@ constexpr std::size_t state_word_count() {
   return (sizeof(State) + sizeof(std::int64_t) - 1) / sizeof(std::int64_t);
 }
 
-class Environment {
+class PLOTS_API Environment {
  public:
   virtual ~Environment() = default;
 
@@ -152,6 +153,6 @@ using EnvironmentFactory = std::function<std::unique_ptr<Environment>()>;
 
 // Convenience for tests, demo recording and replay checks: runs `plan` from
 // reset() and returns every observation, the initial one included.
-std::vector<Observation> rollout(Environment& environment, const std::vector<Action>& plan);
+PLOTS_API std::vector<Observation> rollout(Environment& environment, const std::vector<Action>& plan);
 
 }  // namespace plots

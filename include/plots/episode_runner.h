@@ -32,13 +32,14 @@
 #include "plots/agent.h"
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/run_report.h"
 
 namespace plots {
 
 class EnvironmentWatch;  // plots/isolation.h
 
-struct LearnResult : RunReport {
+struct PLOTS_API LearnResult : RunReport {
   std::vector<std::string> action_names;  // the environment's, index = action
   // The verified plan when learned; otherwise the longest prefix any
   // episode matched.
@@ -47,12 +48,12 @@ struct LearnResult : RunReport {
 };
 
 // The LearnResult as a JSON document, with the plots version and commit.
-std::string to_json(const LearnResult& result, JsonOptions options = {});
+PLOTS_API std::string to_json(const LearnResult& result, JsonOptions options = {});
 
 // An environment threw (or broke its contract) during learning. The message
 // names the episode, the step and the actions since reset; partial() is
 // the result up to the failure (outcome budget_exhausted: not learned).
-class EnvironmentFailure : public EnvironmentContractError {
+class PLOTS_API EnvironmentFailure : public EnvironmentContractError {
  public:
   EnvironmentFailure(const std::string& message, LearnResult partial);
   const LearnResult& partial() const { return *partial_; }
@@ -61,7 +62,7 @@ class EnvironmentFailure : public EnvironmentContractError {
   std::shared_ptr<const LearnResult> partial_;  // shared: exceptions are copied
 };
 
-class EpisodeRunner {
+class PLOTS_API EpisodeRunner {
  public:
   // Throws InputError if the demonstration does not fit the environment.
   EpisodeRunner(EnvironmentFactory make_environment, Demonstration demo, RunnerOptions options = {});

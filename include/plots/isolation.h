@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/run_report.h"
 
 namespace plots {
@@ -47,7 +48,7 @@ namespace plots {
 // enough that a hung run is reported within a coffee break.
 inline constexpr double kDefaultStepTimeoutSeconds = 10.0;
 
-struct IsolationOptions {
+struct PLOTS_API IsolationOptions {
   // A single call into the environment (reset, step, save or restore of a
   // snapshot) running longer than this is a hang: the child is killed with
   // SIGKILL and the run reported. 0 means no limit.
@@ -59,7 +60,7 @@ struct IsolationOptions {
 // hung. The EpisodeRunner and the watched environments (watch_environment)
 // call it; an implementation must be cheap (it runs on every step) and
 // must not throw.
-class EnvironmentWatch {
+class PLOTS_API EnvironmentWatch {
  public:
   virtual ~EnvironmentWatch() = default;
   // What the run is doing ("learning", "verifying the learned plan on a
@@ -80,13 +81,13 @@ class EnvironmentWatch {
 // For checks that drive environments themselves (the conformance checks);
 // the EpisodeRunner reports its own position, which it knows better (it
 // restores snapshots). `watch` must outlive the environments.
-EnvironmentFactory watch_environment(EnvironmentFactory make, EnvironmentWatch& watch);
+PLOTS_API EnvironmentFactory watch_environment(EnvironmentFactory make, EnvironmentWatch& watch);
 
 // What the child can use: the watch to report to, the stop token the
 // caller's stop request reaches, and a way to send what is finished so far
 // (the parent keeps the last one sent, IsolatedResult::progress, which
 // survives the child's death).
-class IsolationContext {
+class PLOTS_API IsolationContext {
  public:
   virtual ~IsolationContext() = default;
   virtual EnvironmentWatch& watch() = 0;
@@ -96,7 +97,7 @@ class IsolationContext {
 
 // Where the child was when it died or hung: its last call into the
 // environment.
-struct EnvironmentPosition {
+struct PLOTS_API EnvironmentPosition {
   std::string stage;
   std::string call;  // empty when the child had made no call yet
   bool inside_call = false;  // the call had begun and not returned
@@ -108,7 +109,7 @@ struct EnvironmentPosition {
   std::string text() const;
 };
 
-struct IsolatedResult {
+struct PLOTS_API IsolatedResult {
   bool completed = false;  // the work returned; `answer` is what it returned
   std::string answer;
   // Otherwise what happened, with where: "killed by signal 11 (SIGSEGV) in
@@ -122,16 +123,16 @@ struct IsolatedResult {
 };
 
 // Whether this system can run work in a child process.
-bool isolation_supported();
+PLOTS_API bool isolation_supported();
 
 // Runs `work` in a child process (see the contract above) and waits for
 // it. `stop`, when set and requested, is passed on to the child's token.
 // Throws Error only when the child cannot be started (fork, pipe or
 // shared memory refused).
-IsolatedResult run_isolated(const std::function<std::string(IsolationContext&)>& work,
+PLOTS_API IsolatedResult run_isolated(const std::function<std::string(IsolationContext&)>& work,
                             const IsolationOptions& options = {}, const StopToken* stop = nullptr);
 
 // The name of a signal, "SIGSEGV", or "signal N".
-std::string signal_name(int signal);
+PLOTS_API std::string signal_name(int signal);
 
 }  // namespace plots

@@ -15,18 +15,20 @@
 #include <variant>
 #include <vector>
 
+#include "plots/export.h"
+
 namespace plots {
 
 enum class ParameterType { integer, unsigned_integer, real, boolean, string };
 
 // "int", "uint", "real", "bool", "string": the names --list and errors show.
-std::string type_name(ParameterType type);
+PLOTS_API std::string type_name(ParameterType type);
 
 // A value of one of the five types. The alternative held always matches the
 // parameter's declared type.
 using ParameterValue = std::variant<std::int64_t, std::uint64_t, double, bool, std::string>;
 
-struct ParameterSpec {
+struct PLOTS_API ParameterSpec {
   std::string name;         // snake_case key
   ParameterType type = ParameterType::integer;
   ParameterValue default_value = std::int64_t{0};  // must hold `type`
@@ -37,22 +39,22 @@ using ParameterSpecs = std::vector<ParameterSpec>;
 
 // Convenience constructors that keep the value's type and the declared type
 // together.
-ParameterSpec integer_parameter(std::string name, std::int64_t default_value, std::string description);
-ParameterSpec unsigned_parameter(std::string name, std::uint64_t default_value, std::string description);
-ParameterSpec real_parameter(std::string name, double default_value, std::string description);
-ParameterSpec boolean_parameter(std::string name, bool default_value, std::string description);
-ParameterSpec string_parameter(std::string name, std::string default_value, std::string description);
+PLOTS_API ParameterSpec integer_parameter(std::string name, std::int64_t default_value, std::string description);
+PLOTS_API ParameterSpec unsigned_parameter(std::string name, std::uint64_t default_value, std::string description);
+PLOTS_API ParameterSpec real_parameter(std::string name, double default_value, std::string description);
+PLOTS_API ParameterSpec boolean_parameter(std::string name, bool default_value, std::string description);
+PLOTS_API ParameterSpec string_parameter(std::string name, std::string default_value, std::string description);
 
 // A value as a spec string writes it: 5, 0.25, true, a.b.c.
-std::string format_value(const ParameterValue& value);
+PLOTS_API std::string format_value(const ParameterValue& value);
 
 // "horizon (uint, default 60): procedure length; actions (...)": what an
 // error shows after "valid parameters:".
-std::string describe_parameters(const ParameterSpecs& specs);
+PLOTS_API std::string describe_parameters(const ParameterSpecs& specs);
 
 // A spec string split into the name and the raw `key=value` texts, in the
 // order given.
-struct ParsedSpec {
+struct PLOTS_API ParsedSpec {
   std::string name;
   std::vector<std::pair<std::string, std::string>> arguments;
 };
@@ -61,12 +63,12 @@ struct ParsedSpec {
 // values are ignored; values may not contain ',', '(' or ')'. Throws
 // InputError naming `what` (e.g. "--env") and the text for an empty name, a
 // missing ')' or '=', an empty key, a key given twice, or text after ')'.
-ParsedSpec parse_spec(const std::string& text, const std::string& what);
+PLOTS_API ParsedSpec parse_spec(const std::string& text, const std::string& what);
 
 // Every declared parameter with its value: those given, the defaults for
 // the rest. Built by resolve_parameters (or default_parameters), so a
 // factory never sees an undeclared key or a value of the wrong type.
-class Parameters {
+class PLOTS_API Parameters {
  public:
   Parameters() = default;
 
@@ -102,18 +104,18 @@ class Parameters {
 // entry in messages ("environment 'chain'"). Throws InputError for an
 // unknown key (listing the valid ones with types and defaults) or a value
 // that is not of the key's type.
-Parameters resolve_parameters(const ParameterSpecs& specs,
+PLOTS_API Parameters resolve_parameters(const ParameterSpecs& specs,
                               const std::vector<std::pair<std::string, std::string>>& arguments,
                               const std::string& owner);
 
 // The arguments of `parsed` followed by `extra` (from command-line flags
 // such as --hypotheses), resolved as above. A key given in both is an
 // InputError.
-Parameters resolve_parameters(const ParameterSpecs& specs, const ParsedSpec& parsed,
+PLOTS_API Parameters resolve_parameters(const ParameterSpecs& specs, const ParsedSpec& parsed,
                               const std::vector<std::pair<std::string, std::string>>& extra, const std::string& owner);
 
 // Every parameter at its default.
-Parameters default_parameters(const ParameterSpecs& specs);
+PLOTS_API Parameters default_parameters(const ParameterSpecs& specs);
 
 // --- bounds ---
 // A parameter that sizes what is built (a chain's horizon, its number of
@@ -124,11 +126,11 @@ Parameters default_parameters(const ParameterSpecs& specs);
 // The bytes this process can hold: the address-space limit in force
 // (RLIMIT_AS, which the tools' --max-memory sets) or, without one, the
 // machine's physical memory.
-std::uint64_t memory_the_process_can_hold();
+PLOTS_API std::uint64_t memory_the_process_can_hold();
 
 // Throws InputError "`what` needs at least N MiB, more than the M MiB this
 // process can hold" when `least_bytes`, a lower bound of what a
 // configuration allocates, is more than memory_the_process_can_hold().
-void check_fits_in_memory(long double least_bytes, const std::string& what);
+PLOTS_API void check_fits_in_memory(long double least_bytes, const std::string& what);
 
 }  // namespace plots

@@ -19,13 +19,14 @@
 #include "plots/demonstration.h"
 #include "plots/environment.h"
 #include "plots/episode_runner.h"
+#include "plots/export.h"
 #include "plots/parameters.h"
 
 namespace plots {
 
 inline constexpr int kPlanFileFormatVersion = 1;
 
-struct PlanFile {
+struct PLOTS_API PlanFile {
   int format_version = kPlanFileFormatVersion;
   std::string environment_spec;  // NAME or NAME(key=value,...): what a replay chooses
   std::map<std::string, ParameterValue> environment_parameters;  // every value, for people
@@ -47,15 +48,15 @@ struct PlanFile {
 
 // The plan file of a learned result (its parameters set by whoever chose the
 // environment and agent by spec); `origin` says where its demo came from.
-PlanFile plan_file_of(const LearnResult& result, DemoOrigin origin);
+PLOTS_API PlanFile plan_file_of(const LearnResult& result, DemoOrigin origin);
 
 // The stored JSON text.
-std::string plan_file_json(const PlanFile& plan);
+PLOTS_API std::string plan_file_json(const PlanFile& plan);
 
 // Parses and checks a plan file; throws InputError naming the file and the
 // field for malformed JSON, a missing or mistyped field, an unknown format
 // version, or an action out of the range of the action names.
-PlanFile parse_plan_file(const std::string& json_text, const std::string& source);
+PLOTS_API PlanFile parse_plan_file(const std::string& json_text, const std::string& source);
 // (plan_names, when present, must be the names of the plan's actions.)
 
 // Checks the fields that describe the environment against the one
@@ -65,19 +66,19 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
 // environment's names. Throws InputError naming `source`, the field, and
 // the environment, so a changed environment is reported by name before any
 // hash is compared.
-void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
+PLOTS_API void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
                             const std::string& source);
 
 // Checks `agent_parameters` against `parameters`, every value of the agent
 // `plan.agent_spec` chooses (when that agent is registered).
-void check_plan_agent(const PlanFile& plan, const Parameters& parameters, const std::string& source);
-PlanFile load_plan_file(const std::string& path);
+PLOTS_API void check_plan_agent(const PlanFile& plan, const Parameters& parameters, const std::string& source);
+PLOTS_API PlanFile load_plan_file(const std::string& path);
 
 // Writes plan_file_json(plan) atomically.
-void save_plan_file(const PlanFile& plan, const std::string& path);
+PLOTS_API void save_plan_file(const PlanFile& plan, const std::string& path);
 
 // What replaying a plan showed.
-struct ReplayReport {
+struct PLOTS_API ReplayReport {
   std::size_t horizon = 0;        // the demonstration's
   std::size_t plan_length = 0;
   std::size_t matched = 0;        // leading steps whose observation equals the demo's
@@ -93,6 +94,6 @@ struct ReplayReport {
 // Replays `plan` on `environment` (freshly built) against `demo`, step by
 // step. Throws InputError if the environment's action names are not the
 // plan file's (it was saved for another version of the environment).
-ReplayReport replay_plan(const PlanFile& plan, Environment& environment, const Demonstration& demo);
+PLOTS_API ReplayReport replay_plan(const PlanFile& plan, Environment& environment, const Demonstration& demo);
 
 }  // namespace plots

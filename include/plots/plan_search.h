@@ -18,11 +18,12 @@
 #include <vector>
 
 #include "plots/agent.h"
+#include "plots/export.h"
 
 namespace plots {
 
 // Chooses which action to try first at the frontier of the plan search.
-class ExplorationStrategy {
+class PLOTS_API ExplorationStrategy {
  public:
   virtual ~ExplorationStrategy() = default;
 
@@ -47,7 +48,7 @@ class ExplorationStrategy {
   virtual void add_stats(AgentStats& /*stats*/) const {}
 };
 
-class PlanSearchAgent final : public Agent {
+class PLOTS_API PlanSearchAgent final : public Agent {
  public:
   // Without a strategy this is plain BPS: uniform among untried actions.
   explicit PlanSearchAgent(std::unique_ptr<ExplorationStrategy> strategy = nullptr);

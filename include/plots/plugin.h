@@ -18,6 +18,7 @@
 
 #include <string>
 
+#include "plots/export.h"
 #include "plots/registry.h"
 
 // Bumped whenever a change to the registry, its entries or the interfaces
@@ -27,7 +28,7 @@
 namespace plots {
 
 // What a plugin's register function is told about itself.
-struct PluginContext {
+struct PLOTS_API PluginContext {
   std::string path;       // the library file as loaded
   std::string directory;  // its folder: where a plugin may keep its demos
 };
@@ -39,7 +40,7 @@ using PluginRegisterFunction = void (*)(Registry& registry, const PluginContext&
 // it is. A bare name NAME is looked for in every folder of the
 // colon-separated PLOTS_PLUGIN_PATH, as libNAME.so and then as NAME. Throws
 // InputError naming what was searched when nothing is found.
-std::string find_plugin(const std::string& path_or_name);
+PLOTS_API std::string find_plugin(const std::string& path_or_name);
 
 // Loads the plugin and adds its entries to `registry`. Throws InputError
 // naming the plugin's path when the file is missing, cannot be loaded, is
@@ -47,7 +48,7 @@ std::string find_plugin(const std::string& path_or_name);
 // registers a name that is already taken (then `registry` is left as it
 // was) or throws. A loaded plugin stays loaded for the life of the process:
 // the registry holds its code.
-PluginContext load_plugin(Registry& registry, const std::string& path_or_name);
+PLOTS_API PluginContext load_plugin(Registry& registry, const std::string& path_or_name);
 
 }  // namespace plots
 

@@ -29,6 +29,7 @@
 #include "plots/agent.h"
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/parameters.h"
 
 namespace plots {
@@ -36,7 +37,7 @@ namespace plots {
 // One cell of the paper's Table 1 (Mu, Goel, Brunskill, AAMAS 2019): average
 // episodes until the procedure is learned. `at_least` marks "30,000+": not
 // learned within the paper's budget, so the figure is a lower bound.
-struct PaperFigure {
+struct PLOTS_API PaperFigure {
   double episodes = 0;
   bool at_least = false;
 };
@@ -44,20 +45,20 @@ struct PaperFigure {
 // An environment's row of Table 1: its position (1 = the first row) and the
 // figure for each column, by the name of the registered agent the column is
 // for (an agent entry's `paper_column` may point another agent at it).
-struct PaperTableRow {
+struct PLOTS_API PaperTableRow {
   int row = 0;
   std::map<std::string, PaperFigure> episodes;
 };
 
 // What a parameterised environment builds for one choice of its parameters.
-struct ConfiguredEnvironment {
+struct PLOTS_API ConfiguredEnvironment {
   EnvironmentFactory make;
   // Records the demonstration from the domain's expert plan for these
   // parameters; empty when the domain has no expert plan.
   std::function<Demonstration()> record_demo;
 };
 
-struct EnvironmentEntry {
+struct PLOTS_API EnvironmentEntry {
   std::string name;
   std::string description;
   // Builds the environment with its parameters' defaults. May be left empty
@@ -109,7 +110,7 @@ enum class DemonstrationUse { observations, sketch, alignment };
 
 // "observations", "+ sketch", "+ sketch + alignment": how tables and
 // listings name a level.
-std::string demonstration_use_label(DemonstrationUse reads);
+PLOTS_API std::string demonstration_use_label(DemonstrationUse reads);
 
 // An agent of either kind (plots::Agent, or plots::ContinuousAgent in the
 // continuous section) as its registry entry describes it.
@@ -157,7 +158,7 @@ using AgentFactory = AgentEntry::Factory;
 
 // An environment chosen by a spec: the entry's name, every parameter's
 // value, and what a run needs for them.
-struct EnvironmentChoice {
+struct PLOTS_API EnvironmentChoice {
   std::string name;
   Parameters parameters;
   EnvironmentFactory make;
@@ -209,7 +210,7 @@ class Registry;
 // Entries of another kind than the registry's own (discrete) ones, owned by
 // the module that defines that kind. A section claims its names through the
 // owning registry, so names stay unique across kinds.
-class RegistrySection {
+class PLOTS_API RegistrySection {
  public:
   virtual ~RegistrySection() = default;
 
@@ -228,7 +229,7 @@ class RegistrySection {
   Registry* registry_ = nullptr;
 };
 
-class Registry {
+class PLOTS_API Registry {
  public:
   // The registry's own entries are of this kind.
   static constexpr const char* kDiscrete = "discrete";
@@ -317,6 +318,13 @@ class Registry {
 // Adds the core library's entries to `registry`: the generated list of every
 // component's registrar (plots_add_registrar). Registry::builtin() is a
 // registry with these.
-void add_builtin_entries(Registry& registry);
+PLOTS_API void add_builtin_entries(Registry& registry);
+
+// Who is adding entries to a registry now, for the messages about those
+// entries: "plugin '/x/libtea.so'" while load_plugin (plots/plugin.h) runs
+// a plugin's registration function, empty for the built-in entries. Per
+// thread; a registry section of another kind (plots/continuous/registry.h)
+// names its entries' origin with it as the core does.
+PLOTS_API const std::string& entry_origin();
 
 }  // namespace plots

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <random>
 
+#include "plots/export.h"
+
 namespace plots {
 
 using Rng = std::mt19937_64;
@@ -35,7 +37,7 @@ inline constexpr std::uint64_t kEnvironmentStream = 0x656e76ull;      // "env"
 // (discard() is O(n)). An agent that owes the stream draws it did not make
 // (RMax+/UCB+ on steps the runner repeats for it) keeps its choices a pure
 // function of the seed at O(1) a skip. Satisfies UniformRandomBitGenerator.
-class CounterRng {
+class PLOTS_API CounterRng {
  public:
   using result_type = std::uint64_t;
   CounterRng() = default;

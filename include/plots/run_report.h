@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "plots/agent.h"
+#include "plots/export.h"
 #include "plots/parameters.h"
 
 namespace plots {
@@ -33,15 +34,15 @@ enum class Outcome {
 // "learned", "not learned within budget", "no plan reproduces this
 // demonstration", "not learned: the agent gave up", "stopped before it was
 // learned", "stopped: the memory limit was reached": for people.
-std::string describe(Outcome outcome);
+PLOTS_API std::string describe(Outcome outcome);
 
 // "learned", "budget_exhausted", "no_plan_exists", "gave_up", "stopped",
 // "memory_limit": for CSV and JSON.
-std::string outcome_id(Outcome outcome);
+PLOTS_API std::string outcome_id(Outcome outcome);
 
 // Asks a running learn() to end after the current episode (with outcome
 // `stopped`). Safe to set from another thread or a signal handler.
-class StopToken {
+class PLOTS_API StopToken {
  public:
   void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
   bool stop_requested() const noexcept { return stop_.load(std::memory_order_relaxed); }
@@ -51,7 +52,7 @@ class StopToken {
 };
 
 // Where a learning run stands, for a progress display.
-struct LearnProgress {
+struct PLOTS_API LearnProgress {
   std::uint64_t episodes = 0;
   std::uint64_t steps = 0;
   std::size_t longest_matched = 0;  // the longest prefix of the demo any episode reproduced
@@ -59,7 +60,7 @@ struct LearnProgress {
   double wall_seconds = 0.0;
 };
 
-struct RunnerOptions {
+struct PLOTS_API RunnerOptions {
   std::uint64_t max_episodes = 100000;
   std::uint64_t seed = 1;
   // Record matched steps per episode (for learning curves). Costs 4 bytes an
@@ -87,7 +88,7 @@ struct RunnerOptions {
   static constexpr std::uint64_t kDefaultMaxMemoryBytes = 4ull << 30;  // 4 GiB
 };
 
-struct RunReport {
+struct PLOTS_API RunReport {
   Outcome outcome = Outcome::budget_exhausted;
   std::string environment;  // the demo's environment name
   std::string agent;        // the agent's label, as given to learn()
@@ -123,7 +124,7 @@ struct RunReport {
 
 // How a result is written as JSON: indented over many lines for people, or
 // on one line (JSON Lines) for tools that read a stream of results.
-struct JsonOptions {
+struct PLOTS_API JsonOptions {
   bool with_curve = false;  // include matched_per_episode
   bool one_line = false;
 };

@@ -31,6 +31,7 @@
 #include "plots/demonstration.h"
 #include "plots/environment.h"
 #include "plots/episode_runner.h"
+#include "plots/export.h"
 #include "plots/registry.h"
 
 namespace plots::testing {
@@ -40,7 +41,7 @@ namespace plots::testing {
 // of every episode: the reference that the repeated-steps shortcut must
 // equal. Wrappers that change one thing (what start() is told, say)
 // override that and inherit the rest.
-class ForwardingAgent : public Agent {
+class PLOTS_API ForwardingAgent : public Agent {
  public:
   explicit ForwardingAgent(std::unique_ptr<Agent> inner) : inner_(std::move(inner)) {}
   void start(const Task& task) override { inner_->start(task); }
@@ -63,7 +64,7 @@ class ForwardingAgent : public Agent {
 // Builds a fresh agent for each run a check makes.
 using AgentMaker = std::function<std::unique_ptr<Agent>()>;
 
-struct AgentContractOptions {
+struct PLOTS_API AgentContractOptions {
   std::uint64_t seed = 1;
   // Each run's budget. The checks compare runs with each other, so an agent
   // need not learn within it; a learned run is also replayed.
@@ -72,26 +73,26 @@ struct AgentContractOptions {
 
 // The names of the agent contract checks, in the order check_agent reports
 // them: the one list the checks are made from.
-const std::vector<std::string>& agent_contract_check_names();
+PLOTS_API const std::vector<std::string>& agent_contract_check_names();
 
 // Runs every agent contract check of an agent on one environment and a
 // demonstration that environment reproduces (recorded from it, or its
 // registered demo): the "no plan" check relies on that. `needs` is what the agent's entry declares it needs from
 // the demonstration (AgentEntry::needs). Never throws for a misbehaving
 // agent or environment: an exception is the failed check, named.
-ConformanceReport check_agent(const AgentMaker& make_agent, const EnvironmentFactory& make_environment,
+PLOTS_API ConformanceReport check_agent(const AgentMaker& make_agent, const EnvironmentFactory& make_environment,
                               const Demonstration& demo, const AgentNeeds& needs = {},
                               const AgentContractOptions& options = {});
 
 // The same for a registered agent, made with its default parameters and
 // held to the needs its entry declares.
-ConformanceReport check_agent(const AgentEntry& agent, const EnvironmentFactory& make_environment,
+PLOTS_API ConformanceReport check_agent(const AgentEntry& agent, const EnvironmentFactory& make_environment,
                               const Demonstration& demo, const AgentContractOptions& options = {});
 
 // One row of a learning-target table: every registered discrete agent of
 // one of `families` whose needs the environment's demo meets learns
 // `environment` within `budget` episodes on each seed.
-struct LearningTarget {
+struct PLOTS_API LearningTarget {
   std::string environment;  // a registered spec, NAME or NAME(key=value,...)
   std::vector<AgentFamily> families;
   std::uint64_t budget = 0;
@@ -103,7 +104,7 @@ struct LearningTarget {
 };
 
 // One run a target made, and what it found.
-struct LearningVerdict {
+struct PLOTS_API LearningVerdict {
   std::string environment;
   std::string agent;
   std::uint64_t seed = 0;
@@ -119,7 +120,7 @@ struct LearningVerdict {
 // it learns within the budget (the runner has then replayed its plan on
 // fresh instances; a divergence is a failed run naming it). Throws InputError for a target
 // that names an unknown environment or agent, or that matches no agent.
-std::vector<LearningVerdict> learns_within(const LearningTarget& target,
+PLOTS_API std::vector<LearningVerdict> learns_within(const LearningTarget& target,
                                            const Registry& registry = Registry::builtin());
 
 }  // namespace plots::testing

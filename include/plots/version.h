@@ -3,13 +3,15 @@
 
 #include <string>
 
+#include "plots/export.h"
+
 namespace plots {
 
 // The release, e.g. "0.1.0".
-std::string version();
+PLOTS_API std::string version();
 
 // The git commit the library was configured from, with "-modified" when the
 // working tree had uncommitted changes, or "unknown" outside git.
-std::string git_commit();
+PLOTS_API std::string git_commit();
 
 }  // namespace plots

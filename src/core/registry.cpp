@@ -50,9 +50,9 @@ std::string& current_entry_origin() {
 
 }  // namespace
 
-namespace detail {
-
 const std::string& entry_origin() { return current_entry_origin(); }
+
+namespace detail {
 
 EntryOrigin::EntryOrigin(std::string origin) : previous_(std::move(current_entry_origin())) {
   current_entry_origin() = std::move(origin);

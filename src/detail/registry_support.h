@@ -44,11 +44,8 @@ auto load_registered_demo(const std::string& demo_file, const std::string& envir
   return demo;
 }
 
-// Who is adding entries to a registry now ("plugin '/x/libtea.so'"), for
-// the messages about their factories; empty for the built-in ones. Set by
-// load_plugin (an EntryOrigin scope) while a plugin registers.
-const std::string& entry_origin();
-
+// Sets plots::entry_origin() (plots/registry.h) for its lifetime: load_plugin
+// holds one while a plugin registers.
 class EntryOrigin {
  public:
   explicit EntryOrigin(std::string origin);

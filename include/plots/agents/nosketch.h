@@ -17,11 +17,12 @@
 #include <optional>
 #include <vector>
 
+#include "plots/export.h"
 #include "plots/plan_search.h"
 
 namespace plots {
 
-class RepeatedSubsequences {
+class PLOTS_API RepeatedSubsequences {
  public:
   // A hypothesised subtask: an action sequence seen `repeats` times.
   struct Subtask {
@@ -63,7 +64,7 @@ class RepeatedSubsequences {
 };
 
 // The `nosketch` agent's exploration strategy.
-class PlotsNoSketch final : public ExplorationStrategy {
+class PLOTS_API PlotsNoSketch final : public ExplorationStrategy {
  public:
   void start(const Task& task) override;
   std::optional<Action> suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng& rng) override;

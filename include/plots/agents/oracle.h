@@ -12,11 +12,12 @@
 #include <optional>
 #include <vector>
 
+#include "plots/export.h"
 #include "plots/plan_search.h"
 
 namespace plots {
 
-class OracleAlignment final : public ExplorationStrategy {
+class PLOTS_API OracleAlignment final : public ExplorationStrategy {
  public:
   // Throws InputError, naming task.demo_source, unless the demo has a
   // sketch with an alignment.

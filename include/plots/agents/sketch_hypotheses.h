@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "plots/export.h"
 #include "plots/plan_search.h"
 
 namespace plots {
@@ -39,7 +40,7 @@ enum class SuggestionKind {
 };
 
 // A snapshot of one live hypothesis, for inspection and tests.
-struct SketchHypothesis {
+struct PLOTS_API SketchHypothesis {
   std::uint64_t id = 0;                  // unique within one tracker; the empty root is 0
   std::optional<std::uint64_t> parent;   // the hypothesis it was instantiated from
   std::size_t created_at = 0;            // plan length when it was instantiated
@@ -61,7 +62,7 @@ struct SketchHypothesis {
 };
 
 // The suggestion the tracker follows and where it comes from.
-struct SketchSuggestion {
+struct PLOTS_API SketchSuggestion {
   Action action = 0;
   SuggestionKind kind = SuggestionKind::none;
   std::uint64_t hypothesis = 0;  // its id
@@ -69,7 +70,7 @@ struct SketchSuggestion {
 
 // Counts of tracker events. They count work done, so events later undone by
 // a backtrack stay counted.
-struct SketchTrackerStats {
+struct PLOTS_API SketchTrackerStats {
   long long created = 0;    // hypotheses instantiated (the root included)
   long long frozen = 0;     // moved out of the active beam
   long long unfrozen = 0;   // brought back because no active one was consistent
@@ -78,10 +79,10 @@ struct SketchTrackerStats {
   std::size_t peak_live = 0;  // most hypotheses alive (active + frozen) at once
 };
 
-class SketchHypothesisTracker {
+class PLOTS_API SketchHypothesisTracker {
  public:
   // N1 used when the agent is given 0 (`--hypotheses 0`); chosen from the
-  // sweep on Island documented in docs/agents.md.
+  // sweep on Island documented in docs/notebook.md.
   static constexpr std::size_t kDefaultActiveHypotheses = 8;
 
   // `sketch` is the demo's sketch (labels), `horizon` the number of actions
@@ -135,7 +136,7 @@ class SketchHypothesisTracker {
 };
 
 // The `sketch` agent's exploration strategy: follows the tracker's suggestion.
-class PlotsSketch final : public ExplorationStrategy {
+class PLOTS_API PlotsSketch final : public ExplorationStrategy {
  public:
   explicit PlotsSketch(std::size_t active_hypotheses = 0);
 

@@ -19,12 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "plots/export.h"
 #include "plots/plan_search.h"
 
 namespace plots {
 
 // One live hypothesis of the published algorithm, for inspection and tests.
-struct PaperSketchHypothesis {
+struct PLOTS_API PaperSketchHypothesis {
   std::uint64_t id = 0;  // creation order; the empty hypothesis is 0
   // M: the assigned labels and their action sequences.
   std::map<std::string, std::vector<Action>> assignment;
@@ -39,7 +40,7 @@ struct PaperSketchHypothesis {
 
 // Counts of the tracker's work; a backtrack rebuilds the set, and the
 // counts of the rebuild add to these.
-struct PaperSketchStats {
+struct PLOTS_API PaperSketchStats {
   long long created = 0;   // hypotheses instantiated (the empty one included)
   long long frozen = 0;    // left out of the top N1
   long long unfrozen = 0;  // brought back because no active one was consistent
@@ -50,7 +51,7 @@ struct PaperSketchStats {
 // The hypothesis set of the published algorithm over a plan fed to it one
 // matched action at a time. It needs no environment, so tests drive it
 // directly.
-class PaperSketchTracker {
+class PLOTS_API PaperSketchTracker {
  public:
   // The paper does not say which N1 its Table 1 used; its Figure 2e sweep
   // finds "a significant jump from using at least 2 hypotheses, but more
@@ -128,7 +129,7 @@ class PaperSketchTracker {
 };
 
 // The `sketch-paper` agent's exploration strategy: follows the tracker.
-class PlotsSketchPaper final : public ExplorationStrategy {
+class PLOTS_API PlotsSketchPaper final : public ExplorationStrategy {
  public:
   explicit PlotsSketchPaper(std::size_t active_hypotheses = PaperSketchTracker::kDefaultActiveHypotheses);
 

@@ -28,11 +28,12 @@
 
 #include "plots/agent.h"
 #include "plots/baselines/policy_learning.h"
+#include "plots/export.h"
 #include "plots/internal/neural/hyperparameters.h"
 
 namespace plots {
 
-struct ModularParameters : PolicyLearnerParameters {
+struct PLOTS_API ModularParameters : PolicyLearnerParameters {
   // The initial output bias of the stop choice: psketch starts it at -3, so
   // a fresh module rarely stops.
   double stop_bias = -3.0;
@@ -47,7 +48,7 @@ struct ModularParameters : PolicyLearnerParameters {
   static ModularParameters for_environment(const std::string& environment);
 };
 
-class ModularAgent final : public Agent {
+class PLOTS_API ModularAgent final : public Agent {
  public:
   // `overrides` are applied by name over the environment's defaults. Throws
   // InputError now if one names no hyperparameter or does not fit it.

@@ -23,6 +23,7 @@
 
 #include "plots/agent.h"
 #include "plots/baselines/policy_learning.h"
+#include "plots/export.h"
 #include "plots/internal/neural/hyperparameters.h"
 
 namespace plots {
@@ -32,7 +33,7 @@ enum class PolicyReward {
   discriminator,        // gail: -log(1 - D(o, o'))
 };
 
-struct PolicyGradientParameters : PolicyLearnerParameters {
+struct PLOTS_API PolicyGradientParameters : PolicyLearnerParameters {
   // GAIL's discriminator (ignored by pg).
   double discriminator_learning_rate = 1e-3;
   int discriminator_width = 64;
@@ -47,7 +48,7 @@ struct PolicyGradientParameters : PolicyLearnerParameters {
   static PolicyGradientParameters for_environment(PolicyReward reward, const std::string& environment);
 };
 
-class PolicyGradientAgent final : public Agent {
+class PLOTS_API PolicyGradientAgent final : public Agent {
  public:
   // `overrides` are applied by name over the environment's defaults. Throws
   // InputError now if one names no hyperparameter or does not fit it.

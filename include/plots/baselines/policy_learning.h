@@ -34,13 +34,14 @@
 
 #include "plots/agent.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/internal/neural/actor_critic.h"
 #include "plots/internal/neural/hyperparameters.h"
 #include "plots/parameters.h"
 
 namespace plots {
 
-struct PolicyLearnerParameters {
+struct PLOTS_API PolicyLearnerParameters {
   double learning_rate = 1e-3;     // Adam's step size, policy and critic alike
   int batch_episodes = 8;          // whole episodes per update
   int epochs = 4;                  // passes over a batch
@@ -84,7 +85,7 @@ std::vector<typename neural::HyperparameterTable<Parameters>::Entry> policy_lear
 
 // A domain's defaults: named assignments applied over the generic defaults
 // when the Task's environment is `environment`.
-struct DomainDefaults {
+struct PLOTS_API DomainDefaults {
   std::string environment;
   neural::HyperparameterValues values;
 };
@@ -138,18 +139,18 @@ neural::HyperparameterValues given_hyperparameters(const neural::HyperparameterT
 
 // The learner's settings for `policies` policies of `choices` choices each
 // over inputs of `features` categorical features.
-neural::ActorCriticSettings actor_critic_settings(const PolicyLearnerParameters& parameters, int policies,
+PLOTS_API neural::ActorCriticSettings actor_critic_settings(const PolicyLearnerParameters& parameters, int policies,
                                                   int choices, std::size_t features);
 
 // "updates", "decisions" (recorded since the last update) and
 // "policy_entropy_millinats" (the policy's mean entropy in the last update,
 // x 1000) of `learner`, or zeros before it exists.
-AgentStats actor_critic_stats(const neural::ActorCritic* learner);
+PLOTS_API AgentStats actor_critic_stats(const neural::ActorCritic* learner);
 
 // The input of a decision: the observation's values, then `extras` more
 // categorical features (step indices). Sized by the first observation;
 // throws EnvironmentContractError if a later one has another size.
-class PolicyInput {
+class PLOTS_API PolicyInput {
  public:
   explicit PolicyInput(std::size_t extras = 0) : extras_(extras) {}
 

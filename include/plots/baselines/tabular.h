@@ -54,6 +54,7 @@
 #include <string>
 
 #include "plots/agent.h"
+#include "plots/export.h"
 
 namespace plots {
 
@@ -65,7 +66,7 @@ enum class StateKey {
 };
 
 // "observation", "step", "action history".
-std::string describe(StateKey key);
+PLOTS_API std::string describe(StateKey key);
 
 enum class TabularRule {
   rmax,  // RMax+: optimistic values planned through the learned model
@@ -78,7 +79,7 @@ enum class KeyRefinement {
   on_contradiction,  // ours: move to the next finer key and rebuild the tables
 };
 
-class TabularAgent final : public Agent {
+class PLOTS_API TabularAgent final : public Agent {
  public:
   // The tables start keyed by `first_key` (every registered agent starts at
   // StateKey::observation) and change key only under

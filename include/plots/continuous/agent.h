@@ -18,13 +18,14 @@
 #include "plots/continuous/environment.h"
 #include "plots/demonstration.h"
 #include "plots/errors.h"
+#include "plots/export.h"
 #include "plots/rng.h"
 
 namespace plots {
 
 // What an agent is told before it starts. The demonstrated observations
 // stay with the runner, which judges every episode.
-struct ContinuousTask {
+struct PLOTS_API ContinuousTask {
   ActionBounds bounds;                     // the action box
   std::vector<std::string> action_names;   // one per action component
   std::size_t observation_dimension = 0;
@@ -39,7 +40,7 @@ struct ContinuousTask {
 // What one episode showed. The episode stops after the first action whose
 // observation is not within tolerance, as a discrete episode ends at the
 // first mismatch, so observations.size() is matched or matched + 1.
-struct EpisodeReport {
+struct PLOTS_API EpisodeReport {
   // observations[i] is the observation after action i.
   std::vector<ContinuousObservation> observations;
   // distances[i] = ||observations[i] - demonstrated observation i + 1||_2.
@@ -54,7 +55,7 @@ struct EpisodeReport {
 // the episode budget is spent, an earlier episode already reproduced the
 // whole demonstration, or the run's stop token was set. The runner catches
 // it and ends the learning run, so an agent may simply let it propagate.
-class NoEpisodesLeft : public Error {
+class PLOTS_API NoEpisodesLeft : public Error {
  public:
   using Error::Error;
 };
@@ -62,7 +63,7 @@ class NoEpisodesLeft : public Error {
 // The agent's only access to the environment. Constructed by the runner
 // for one learning run and valid only during ContinuousAgent::search; it
 // resets, steps and counts.
-class EpisodeOracle {
+class PLOTS_API EpisodeOracle {
  public:
   EpisodeOracle(const EpisodeOracle&) = delete;
   EpisodeOracle& operator=(const EpisodeOracle&) = delete;
@@ -86,7 +87,7 @@ class EpisodeOracle {
   State& state_;
 };
 
-class ContinuousAgent {
+class PLOTS_API ContinuousAgent {
  public:
   virtual ~ContinuousAgent() = default;
 

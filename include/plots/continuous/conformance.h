@@ -7,12 +7,13 @@
 #include "plots/conformance.h"
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
+#include "plots/export.h"
 
 namespace plots {
 
 // Runs every check on environments from `make`; with `demo`, also that it
 // fits. Never throws for a misbehaving environment.
-ConformanceReport check_continuous_environment(const ContinuousEnvironmentFactory& make,
+PLOTS_API ConformanceReport check_continuous_environment(const ContinuousEnvironmentFactory& make,
                                                const ContinuousDemonstration* demo = nullptr,
                                                const ConformanceOptions& options = {});
 

@@ -14,10 +14,11 @@
 
 #include "plots/continuous/environment.h"
 #include "plots/demonstration.h"
+#include "plots/export.h"
 
 namespace plots {
 
-struct ContinuousDemonstration {
+struct PLOTS_API ContinuousDemonstration {
   // Registered name of the environment the demonstration was recorded in.
   std::string environment;
 
@@ -56,34 +57,34 @@ inline constexpr double kSmallestTolerance = 1e-9;
 
 // Throws InputError naming `where` unless `tolerance` is finite and at
 // least kSmallestTolerance.
-void check_tolerance(double tolerance, const std::string& where);
+PLOTS_API void check_tolerance(double tolerance, const std::string& where);
 
 // Reads and validates a continuous demonstration file.
-ContinuousDemonstration load_continuous_demonstration(const std::string& path);
+PLOTS_API ContinuousDemonstration load_continuous_demonstration(const std::string& path);
 
 // Parses a continuous demonstration from JSON text; `source` names it in errors.
-ContinuousDemonstration parse_continuous_demonstration(const std::string& json_text, const std::string& source);
+PLOTS_API ContinuousDemonstration parse_continuous_demonstration(const std::string& json_text, const std::string& source);
 
 // The stored JSON text: stable key order, one observation per line, every
 // number printed with the shortest decimal form that reads back to the same
 // double, so save-then-load is bit-exact.
-std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo);
+PLOTS_API std::string continuous_demonstration_to_json(const ContinuousDemonstration& demo);
 
 // Writes the JSON text to `path` atomically (temporary file renamed into place).
-void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path);
+PLOTS_API void save_continuous_demonstration(const ContinuousDemonstration& demo, const std::string& path);
 
 // The content hash results record: of the file read, or of the stored JSON
 // for a demo made in memory (as demonstration_sha256 for discrete demos).
-std::string continuous_demonstration_sha256(const ContinuousDemonstration& demo);
+PLOTS_API std::string continuous_demonstration_sha256(const ContinuousDemonstration& demo);
 
 // Throws InputError unless `demo` fits `environment`: every observation has
 // the environment's observation_dimension() and the environment's reset()
 // observation is within the demo's tolerance of observations[0].
-void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& environment);
+PLOTS_API void check_fits(const ContinuousDemonstration& demo, ContinuousEnvironment& environment);
 
 // Records a demonstration by running an expert plan; only the observations
 // are kept.
-ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
+PLOTS_API ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
                                                         ContinuousEnvironment& environment,
                                                         const std::vector<ContinuousAction>& expert_plan,
                                                         double tolerance, SketchAnnotation structure);
@@ -92,7 +93,7 @@ using ContinuousExpertBlock = BasicExpertBlock<ContinuousAction>;
 
 // Records a demonstration from labelled blocks: their labels are the sketch
 // and their starts the alignment.
-ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
+PLOTS_API ContinuousDemonstration record_continuous_demonstration(const std::string& environment_name,
                                                         ContinuousEnvironment& environment,
                                                         const std::vector<ContinuousExpertBlock>& blocks,
                                                         double tolerance);

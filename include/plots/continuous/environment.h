@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "plots/errors.h"
+#include "plots/export.h"
 
 namespace plots {
 
@@ -28,7 +29,7 @@ using ContinuousObservation = Eigen::VectorXd;
 
 // The box every action must lie in, component by component:
 // lower[i] <= action[i] <= upper[i]. Both vectors have the action dimension.
-struct ActionBounds {
+struct PLOTS_API ActionBounds {
   Eigen::VectorXd lower;
   Eigen::VectorXd upper;
 };
@@ -36,7 +37,7 @@ struct ActionBounds {
 // A shape for pictures of the scene (plots-run --plot): a circle (one point,
 // the centre, and a radius) or a polyline (its points, radius unused), in
 // observation coordinates.
-struct SceneShape {
+struct PLOTS_API SceneShape {
   enum class Kind { circle, polyline };
   Kind kind = Kind::polyline;
   std::string label;
@@ -44,7 +45,7 @@ struct SceneShape {
   double radius = 0.0;
 };
 
-class ContinuousEnvironment {
+class PLOTS_API ContinuousEnvironment {
  public:
   virtual ~ContinuousEnvironment() = default;
 
@@ -96,16 +97,16 @@ using ContinuousEnvironmentFactory = std::function<std::unique_ptr<ContinuousEnv
 
 // Throws EnvironmentContractError unless `bounds` is a valid action box;
 // `environment` names it in the message, e.g. "environment 'arm'".
-void check_action_bounds(const ActionBounds& bounds, const std::string& environment);
+PLOTS_API void check_action_bounds(const ActionBounds& bounds, const std::string& environment);
 
 // Throws ActionOutOfRange unless `action` has the bounds' length, is finite
 // and lies in the box. `who` starts the message, e.g. "agent 'cobyla',
 // action 3".
-void check_action(const ContinuousAction& action, const ActionBounds& bounds, const std::string& who);
+PLOTS_API void check_action(const ContinuousAction& action, const ActionBounds& bounds, const std::string& who);
 
 // Runs `plan` from reset() and returns every observation, the initial one
 // included. For tests, demo recording and replay checks.
-std::vector<ContinuousObservation> continuous_rollout(ContinuousEnvironment& environment,
+PLOTS_API std::vector<ContinuousObservation> continuous_rollout(ContinuousEnvironment& environment,
                                                       const std::vector<ContinuousAction>& plan);
 
 }  // namespace plots

@@ -11,10 +11,11 @@
 
 #include "plots/continuous/environment.h"
 #include "plots/demonstration.h"
+#include "plots/export.h"
 
 namespace plots {
 
-struct PathFigure {
+struct PLOTS_API PathFigure {
   std::string title;
   double tolerance = 0.0;
   SketchAnnotation structure;  // colours the demonstrated path by sketch element
@@ -27,6 +28,6 @@ struct PathFigure {
 
 // The figure's data as JSON (the input of scripts/plot_arm.py). Throws
 // InputError unless the observations are two-dimensional.
-std::string path_figure_json(const PathFigure& figure);
+PLOTS_API std::string path_figure_json(const PathFigure& figure);
 
 }  // namespace plots

@@ -15,11 +15,12 @@
 #include "plots/continuous/agent.h"
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
+#include "plots/export.h"
 #include "plots/registry.h"
 
 namespace plots {
 
-struct ContinuousEnvironmentEntry {
+struct PLOTS_API ContinuousEnvironmentEntry {
   std::string name;
   std::string description;
   ContinuousEnvironmentFactory make;
@@ -34,7 +35,7 @@ using ContinuousAgentEntry = BasicAgentEntry<ContinuousAgent>;
 using ContinuousAgentFactory = ContinuousAgentEntry::Factory;
 using ContinuousAgentChoice = BasicAgentChoice<ContinuousAgent>;
 
-class ContinuousSection final : public RegistrySection {
+class PLOTS_API ContinuousSection final : public RegistrySection {
  public:
   static constexpr const char* kKind = "continuous";
 
@@ -67,16 +68,16 @@ class ContinuousSection final : public RegistrySection {
 };
 
 // The continuous section of `registry`, added empty on first use.
-ContinuousSection& continuous_section(Registry& registry);
+PLOTS_API ContinuousSection& continuous_section(Registry& registry);
 
 // The continuous section of `registry`, or an empty one if it has none.
-const ContinuousSection& continuous_section(const Registry& registry);
+PLOTS_API const ContinuousSection& continuous_section(const Registry& registry);
 
 // Adds the continuous library's entries (the generated list of
 // plots_add_continuous_registrar calls) to `registry`'s continuous section.
-void add_continuous_builtin_entries(Registry& registry);
+PLOTS_API void add_continuous_builtin_entries(Registry& registry);
 
 // Registry::builtin() with the continuous library's entries, built once.
-const Registry& builtin_with_continuous();
+PLOTS_API const Registry& builtin_with_continuous();
 
 }  // namespace plots

@@ -17,11 +17,12 @@
 #include "plots/continuous/agent.h"
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
+#include "plots/export.h"
 #include "plots/run_report.h"
 
 namespace plots {
 
-struct ContinuousLearnResult : RunReport {
+struct PLOTS_API ContinuousLearnResult : RunReport {
   double tolerance = 0.0;
   std::vector<std::string> action_names;  // one per action component
   // The verified plan when learned; otherwise the longest prefix any episode
@@ -40,9 +41,9 @@ struct ContinuousLearnResult : RunReport {
 
 // The result as a JSON document (numbers print so that they read back
 // exactly), with the plots version and commit.
-std::string to_json(const ContinuousLearnResult& result, JsonOptions options = {});
+PLOTS_API std::string to_json(const ContinuousLearnResult& result, JsonOptions options = {});
 
-class ContinuousEpisodeRunner {
+class PLOTS_API ContinuousEpisodeRunner {
  public:
   // Validates the demonstration (so a tolerance set by hand is checked too)
   // and throws InputError if it does not fit the environment.

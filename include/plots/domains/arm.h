@@ -21,10 +21,11 @@
 
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
+#include "plots/export.h"
 
 namespace plots {
 
-struct ArmSpec {
+struct PLOTS_API ArmSpec {
   // Link lengths from the shoulder out (m); two or three links. The
   // registered `arm` has two: with three, the spoon's position hides the
   // posture, and a subtask learned in one posture replays badly in another.
@@ -48,7 +49,7 @@ struct ArmSpec {
   double bowl_radius = 0.3;
 };
 
-class ArmEnvironment final : public ContinuousEnvironment {
+class PLOTS_API ArmEnvironment final : public ContinuousEnvironment {
  public:
   // Throws InputError for an invalid spec (not 2 or 3 links, non-positive
   // lengths, mismatched angles, non-positive limits or steps).
@@ -90,13 +91,13 @@ inline constexpr const char* kArmDemoFile = "arm.json";
 // The expert's joint speeds for the default ArmSpec: reach the bowl (5
 // actions), three identical stirring strokes (8 actions each), withdraw (5
 // actions); H = 34. Used only to record the demonstration.
-std::vector<ContinuousAction> arm_stirring_expert_plan();
+PLOTS_API std::vector<ContinuousAction> arm_stirring_expert_plan();
 
 // Its sketch ["reach", "stir", "stir", "stir", "withdraw"] and alignment.
-SketchAnnotation arm_stirring_structure();
+PLOTS_API SketchAnnotation arm_stirring_structure();
 
 // The demonstration of the expert plan in a default ArmEnvironment (what
 // data/demos/arm.json holds).
-ContinuousDemonstration record_arm_demonstration();
+PLOTS_API ContinuousDemonstration record_arm_demonstration();
 
 }  // namespace plots

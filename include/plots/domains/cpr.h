@@ -21,6 +21,7 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 
 namespace plots {
 
@@ -90,7 +91,7 @@ enum class CprFace : std::int32_t { upright = 0, sealed_over_mouth = 1, ear_to_m
 enum class CprPatient : std::int32_t { on_back = 0, on_side = 1 };
 enum class CprLegs : std::int32_t { flat = 0, raised = 1 };
 
-class CprEnvironment final : public Environment {
+class PLOTS_API CprEnvironment final : public Environment {
  public:
   CprEnvironment();
 
@@ -138,13 +139,13 @@ class CprEnvironment final : public Environment {
 
 // The demonstrator's actions. Only the demo recorder (and the tests that
 // check it) use them; agents never see them.
-std::vector<Action> cpr_expert_plan();
+PLOTS_API std::vector<Action> cpr_expert_plan();
 
 // The sketch (check, cycle, cycle, cycle, cycle, cycle) and the oracle
 // alignment of the expert plan.
-SketchAnnotation cpr_structure();
+PLOTS_API SketchAnnotation cpr_structure();
 
 // The demonstration of the expert plan, as committed in data/demos/cpr.json.
-Demonstration record_cpr_demonstration();
+PLOTS_API Demonstration record_cpr_demonstration();
 
 }  // namespace plots

@@ -20,6 +20,7 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 #include "plots/registry.h"
 
 namespace plots {
@@ -43,9 +44,9 @@ inline constexpr int kCraftNumActions = 5;
 inline constexpr std::array<const char*, kCraftNumActions> kCraftActionNames = {"down", "up", "left", "right", "use"};
 
 // The action with this name, or nullopt.
-std::optional<Action> craft_action_from_name(const std::string& name);
+PLOTS_API std::optional<Action> craft_action_from_name(const std::string& name);
 
-struct CraftRecipe {
+struct PLOTS_API CraftRecipe {
   CraftKind output = kCraftEmpty;
   CraftKind workshop = kCraftEmpty;                             // the environment kind where it is made
   std::vector<std::pair<CraftKind, std::int32_t>> ingredients;  // (item, count), count >= 1
@@ -53,7 +54,7 @@ struct CraftRecipe {
 
 // The world's vocabulary: every kind with its name and map symbol, and the
 // recipes in file order (the order in which a workshop tries them).
-class CraftCookbook {
+class PLOTS_API CraftCookbook {
  public:
   struct KindInfo {
     std::string name;
@@ -105,11 +106,11 @@ class CraftCookbook {
 
 // Reads a recipes file (format in docs/craft.md). Throws InputError naming
 // the file, the field and the position for any malformed entry.
-CraftCookbook load_craft_cookbook(const std::string& path);
-CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::string& source);
+PLOTS_API CraftCookbook load_craft_cookbook(const std::string& path);
+PLOTS_API CraftCookbook parse_craft_cookbook(const std::string& json_text, const std::string& source);
 
 // Everything that changes while the agent acts.
-struct CraftState {
+struct PLOTS_API CraftState {
   std::array<CraftKind, kCraftCells> cells{};  // row-major: cells[y * 10 + x]
   int x = 0;                                   // column, 0 = left
   int y = 0;                                   // row, 0 = top; `down` increases y
@@ -122,7 +123,7 @@ struct CraftState {
 };
 
 // A task file, loaded: the world it starts in and how an expert solves it.
-struct CraftTask {
+struct PLOTS_API CraftTask {
   std::string name;         // the environment's registered name (the file's stem)
   std::string description;
   std::string source;       // the file, for messages
@@ -144,14 +145,14 @@ struct CraftTask {
 // relative to the task file's folder (default "../recipes.json"). Throws
 // InputError naming the file, the field and the position, e.g. an unknown
 // symbol in map row 3 column 5 or an unknown action in expert block 4.
-CraftTask load_craft_task(const std::string& path);
+PLOTS_API CraftTask load_craft_task(const std::string& path);
 // Parses a task from JSON text with a given cookbook (a "recipes" field, if
 // present, must be a string but is not followed). `name` is the
 // environment's name; `source` names the text in errors.
-CraftTask parse_craft_task(const std::string& json_text, const std::string& source, const std::string& name,
+PLOTS_API CraftTask parse_craft_task(const std::string& json_text, const std::string& source, const std::string& name,
                            std::shared_ptr<const CraftCookbook> cookbook);
 
-class CraftWorld final : public Environment {
+class PLOTS_API CraftWorld final : public Environment {
  public:
   explicit CraftWorld(std::shared_ptr<const CraftTask> task);
 
@@ -187,13 +188,13 @@ class CraftWorld final : public Environment {
 
 // Records the task's demonstration from its expert plan: observations, the
 // sketch and the alignment, labelled with the task's name.
-Demonstration record_craft_demonstration(const CraftTask& task);
+PLOTS_API Demonstration record_craft_demonstration(const CraftTask& task);
 
 // Registers one environment per *.json file in `tasks_directory` (sorted by
 // file name; the name is the file's stem and the committed demo is
 // data/demos/NAME.json). A task file that fails to load is still registered
 // under its name, with a description that says so and a factory that throws
 // its InputError, so one broken file does not take down every other tool.
-void register_craft_tasks(Registry& registry, const std::string& tasks_directory);
+PLOTS_API void register_craft_tasks(Registry& registry, const std::string& tasks_directory);
 
 }  // namespace plots

@@ -20,6 +20,7 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 
 namespace plots {
 
@@ -45,7 +46,7 @@ inline constexpr std::int32_t kPianoSilence = 0;
 // above `thumb_rest` (thumb_rest + 1 .. thumb_rest + 4); the thumb is at
 // thumb_rest + thumb_offset, with thumb_offset in [kMinThumbOffset, 0]: it can
 // reach down, never up under the index finger.
-struct PianoHand {
+struct PLOTS_API PianoHand {
   static constexpr int kMinThumbOffset = -2;  // three thumb positions: the paper's "range of 3"
   static constexpr int kWhiteKeys = 52;
 
@@ -61,11 +62,11 @@ struct PianoHand {
 };
 
 // MIDI number of a white-key index (0 -> 21 = A0, 23 -> 60 = C4).
-std::int32_t white_key_midi(int white_key);
+PLOTS_API std::int32_t white_key_midi(int white_key);
 // "C4", "G#5"... for a MIDI number; "-" for kPianoSilence.
-std::string piano_note_name(std::int32_t midi);
+PLOTS_API std::string piano_note_name(std::int32_t midi);
 
-class PianoEnvironment final : public Environment {
+class PLOTS_API PianoEnvironment final : public Environment {
  public:
   PianoEnvironment();
 
@@ -99,13 +100,13 @@ class PianoEnvironment final : public Environment {
 
 // The demonstrator's actions: only the demo recorder and the tests that
 // check it use them; agents never see them.
-std::vector<Action> piano_expert_plan();
+PLOTS_API std::vector<Action> piano_expert_plan();
 
 // The sketch (per half bar: the rest and the figure twice, L = 24) and its
 // oracle alignment.
-SketchAnnotation piano_structure();
+PLOTS_API SketchAnnotation piano_structure();
 
 // The demonstration of the expert plan, as committed in data/demos/piano.json.
-Demonstration record_piano_demonstration();
+PLOTS_API Demonstration record_piano_demonstration();
 
 }  // namespace plots

@@ -13,10 +13,11 @@
 
 #include "plots/demonstration.h"
 #include "plots/environment.h"
+#include "plots/export.h"
 
 namespace plots {
 
-struct ChainSpec {
+struct PLOTS_API ChainSpec {
   int num_actions = 5;
   // Number of actions in the procedure; ignored when `sketch` is given (the
   // subtasks' lengths then decide it).
@@ -36,7 +37,7 @@ struct ChainSpec {
   std::size_t max_subtask_length = 5;
 };
 
-class SyntheticChain final : public Environment {
+class PLOTS_API SyntheticChain final : public Environment {
  public:
   explicit SyntheticChain(ChainSpec spec);
 

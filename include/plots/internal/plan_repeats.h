@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // The matched plan together with an index of where it repeats itself, shared
 // by the agents that look for repeated subtasks (PLOTS-Sketch and
 // PLOTS-NoSketch). They ask two kinds of questions many times per step:

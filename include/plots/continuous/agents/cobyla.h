@@ -26,11 +26,12 @@
 #include <vector>
 
 #include "plots/continuous/agent.h"
+#include "plots/export.h"
 #include "plots/parameters.h"
 
 namespace plots {
 
-struct CobylaOptions {
+struct PLOTS_API CobylaOptions {
   // Start from the sketch hypothesis's action where it has one (cobyla-sketch).
   bool seed_from_sketch = false;
   // Episodes one step's search may spend before it counts as failed.
@@ -44,7 +45,7 @@ struct CobylaOptions {
   double seeded_start_step = 0.05;
 };
 
-class CobylaAgent final : public ContinuousAgent {
+class PLOTS_API CobylaAgent final : public ContinuousAgent {
  public:
   explicit CobylaAgent(CobylaOptions options = {});
 
@@ -70,7 +71,7 @@ class CobylaAgent final : public ContinuousAgent {
 
 // The registered variants' parameters (evaluations_per_step, max_backups,
 // defaults as in CobylaOptions) and the agent they make.
-ParameterSpecs cobyla_parameters();
-std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters);
+PLOTS_API ParameterSpecs cobyla_parameters();
+PLOTS_API std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters);
 
 }  // namespace plots

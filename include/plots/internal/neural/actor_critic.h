@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // The learner behind all three policy-gradient baselines: stochastic
 // policies and a critic over one-hot inputs, trained on batches of whole
 // episodes with PPO's clipped surrogate (Schulman et al., 2017), advantages

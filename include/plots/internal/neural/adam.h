@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // Adam (Kingma and Ba, 2015), the optimiser of every neural learner in
 // plots, with the global gradient-norm clipping PPO implementations apply
 // before it. One Adam keeps the moment estimates of one network's parameter

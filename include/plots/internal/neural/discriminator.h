@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // GAIL's discriminator (Ho and Ermon, 2016), from observations only: a
 // network that tells the demonstrated transitions, (observation, next
 // observation) pairs, from the policy's, trained with the logistic loss.

@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // Hyperparameters by name. Each neural agent keeps its settings in a plain
 // struct with documented defaults; a HyperparameterTable names every field
 // of it, with a description and the range a value must lie in, so that a

@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // The losses the neural learners minimise, each with its gradient with
 // respect to the network outputs (which Mlp::backward_batch carries back to
 // the weights), and the categorical distribution a policy's logits define.

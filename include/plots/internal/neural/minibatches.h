@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // How the neural learners cut a batch into minibatches: a fresh random
 // order every pass, drawn from the run's generator, and minibatches of
 // nearly equal size.

@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // The small multilayer perceptron every neural learner in plots is built
 // from (policies, critics, GAIL's discriminator), with its gradient written
 // out by hand. Its input is one-hot (one_hot.h): each sample names, per

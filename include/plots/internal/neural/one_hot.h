@@ -1,3 +1,6 @@
+// Internal (docs/developer-guide.md, "Public and internal"): machinery of the
+// library, not exported and not a stable API. plots/internal/ is installed
+// because public classes hold some of it as members.
 // How the neural learners see an observation. Observations in plots are
 // vectors of integer codes (a craft cell's kind, a CPR feature's state, a
 // MIDI note, a chain position) compared by exact equality, so their values
