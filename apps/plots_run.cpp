@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -201,24 +205,78 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
   return report.reproduced ? kLearned : kNotLearned;
 }
 
-// Throws InputError for the first option given on the command line that
-// `mode` does not read: a flag that would be ignored is a usage error, never
-// silently dropped.
-void refuse_inapplicable_options(const CLI::App& app, const std::string& mode,
-                                 std::initializer_list<const char*> applicable) {
-  for (const CLI::Option* option : app.get_options()) {
-    if (option->count() == 0 || option->get_lnames().empty()) continue;
-    const std::string flag = "--" + option->get_lnames().front();
-    if (flag == "--help") continue;
-    bool reads = false;
-    for (const char* name : applicable) reads = reads || flag == name;
-    if (!reads) {
-      std::string accepted;
-      for (const char* name : applicable) accepted += (accepted.empty() ? "" : ", ") + std::string(name);
-      throw InputError(flag + " does not apply to " + mode + " (it reads " + accepted + ")");
+// The modes of plots-run. Each option declares, where it is added, the
+// modes that read it; an option given to a mode that does not read it is a
+// usage error (it would be ignored), so a new flag is one declaration.
+enum Mode : unsigned {
+  kListing = 1u << 0,             // --list
+  kReplaying = 1u << 1,           // --replay
+  kCheckingDiscrete = 1u << 2,    // --check of a discrete environment
+  kCheckingContinuous = 1u << 3,  // --check of a continuous environment
+  kLearningDiscrete = 1u << 4,
+  kLearningContinuous = 1u << 5,
+};
+constexpr unsigned kChecking = kCheckingDiscrete | kCheckingContinuous;
+constexpr unsigned kLearning = kLearningDiscrete | kLearningContinuous;
+constexpr unsigned kEveryMode = kListing | kReplaying | kChecking | kLearning;
+constexpr unsigned kDiscreteModes = kCheckingDiscrete | kLearningDiscrete;
+constexpr unsigned kContinuousModes = kCheckingContinuous | kLearningContinuous;
+
+class OptionModes {
+ public:
+  // Declares that `option` is read in `modes`; returns it.
+  CLI::Option* operator()(CLI::Option* option, unsigned modes) {
+    declared_.push_back({option, modes});
+    return option;
+  }
+
+  // Throws InputError for the first option given on the command line that
+  // `mode` does not read, naming the mode as `label` and the options it
+  // reads (`leading`, the mode's own flag, first; then in declaration order).
+  void refuse_inapplicable(const CLI::App& app, Mode mode, const std::string& label,
+                           const std::string& leading = "") const {
+    for (const CLI::Option* option : app.get_options()) {
+      if (option->count() == 0 || option->get_lnames().empty()) continue;
+      const std::string flag = "--" + option->get_lnames().front();
+      if (flag == "--help") continue;
+      if (modes_of(option, flag) & mode) continue;
+      std::string accepted = leading;
+      for (const auto& [declared, modes] : declared_) {
+        const std::string name = "--" + declared->get_lnames().front();
+        if ((modes & mode) && name != leading) accepted += (accepted.empty() ? "" : ", ") + name;
+      }
+      throw InputError(flag + " does not apply to " + label + " (it reads " + accepted + ")");
     }
   }
-}
+
+  // The options given that only the continuous modes read ("--tolerance and
+  // --plot"), or "" when none was given.
+  std::string given_continuous_only(const CLI::App& app) const {
+    std::vector<std::string> continuous_only;
+    bool given = false;
+    for (const auto& [option, modes] : declared_) {
+      if ((modes & kContinuousModes) == 0 || (modes & ~kContinuousModes) != 0) continue;
+      continuous_only.push_back("--" + option->get_lnames().front());
+      given = given || option->count() > 0;
+    }
+    if (!given) return "";
+    std::string text;
+    for (std::size_t i = 0; i < continuous_only.size(); ++i) {
+      text += (i == 0 ? "" : i + 1 == continuous_only.size() ? " and " : ", ") + continuous_only[i];
+    }
+    return text;
+  }
+
+ private:
+  unsigned modes_of(const CLI::Option* option, const std::string& flag) const {
+    for (const auto& [declared, modes] : declared_) {
+      if (declared == option) return modes;
+    }
+    throw std::logic_error("plots-run: option " + flag + " declares no modes (OptionModes)");
+  }
+
+  std::vector<std::pair<const CLI::Option*, unsigned>> declared_;
+};
 
 int run(int argc, char** argv) {
   CLI::App app{kDescription, "plots-run"};
@@ -228,37 +286,55 @@ int run(int argc, char** argv) {
   std::string replay_file;
   std::uint64_t hypotheses = 0;
   std::vector<std::string> plugins;
-  app.add_option("--env", options.environment, "environment spec NAME or NAME(key=value,...) (see --list)")
-      ->capture_default_str();
-  app.add_option("--agent", options.agent, "agent spec NAME or NAME(key=value,...) (see --list)")->capture_default_str();
-  app.add_option("--seed", options.seed, "seed of the agent's random choices")
-      ->capture_default_str()
-      ->check(whole_number(false));
-  app.add_option("--max-episodes", options.max_episodes, "episode budget")
-      ->capture_default_str()
-      ->check(whole_number(true));
-  app.add_option("--demo", options.demo_file, "demonstration JSON file (default: the environment's committed demo)")
-      ->type_name("FILE");
-  app.add_option("--hypotheses", hypotheses,
-                 "the agent's parameter 'hypotheses' (active hypotheses N1 of sketch), as in --agent 'sketch(hypotheses=N)'")
-      ->check(whole_number(true));
-  app.add_flag("--json", options.json, "print the result as JSON");
-  app.add_flag("--jsonl", options.json_line, "print the result as JSON on one line (JSON Lines)");
-  app.add_flag("--render", options.render, "draw the initial state and the state the plan reaches");
-  app.add_flag("--quiet", options.quiet, "print nothing; the exit code tells the outcome");
-  app.add_flag("--list", list, "list registered environments and agents with their parameters, then exit");
-  app.add_flag("--check", check, "check that --env keeps the environment contract (and fits its demo), then exit");
-  app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)")->type_name("FILE");
-  app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit")
-      ->type_name("FILE");
+  OptionModes reads;
+  reads(app.add_option("--env", options.environment, "environment spec NAME or NAME(key=value,...) (see --list)")
+            ->capture_default_str(),
+        kChecking | kLearning);
+  reads(app.add_option("--agent", options.agent, "agent spec NAME or NAME(key=value,...) (see --list)")
+            ->capture_default_str(),
+        kLearning);
+  reads(app.add_option("--seed", options.seed, "seed of the agent's random choices")
+            ->capture_default_str()
+            ->check(whole_number(false)),
+        kLearning);
+  reads(app.add_option("--max-episodes", options.max_episodes, "episode budget")
+            ->capture_default_str()
+            ->check(whole_number(true)),
+        kLearning);
+  reads(app.add_option("--demo", options.demo_file, "demonstration JSON file (default: the environment's committed demo)")
+            ->type_name("FILE"),
+        kReplaying | kChecking | kLearning);
+  reads(app.add_option("--hypotheses", hypotheses,
+                       "the agent's parameter 'hypotheses' (active hypotheses N1 of sketch), as in --agent 'sketch(hypotheses=N)'")
+            ->check(whole_number(true)),
+        kLearning);
+  reads(app.add_flag("--json", options.json, "print the result as JSON"), kLearning);
+  reads(app.add_flag("--jsonl", options.json_line, "print the result as JSON on one line (JSON Lines)"), kLearning);
+  reads(app.add_flag("--render", options.render, "draw the initial state and the state the plan reaches"), kLearning);
+  reads(app.add_flag("--quiet", options.quiet, "print nothing; the exit code tells the outcome"),
+        kReplaying | kChecking | kLearning);
+  reads(app.add_flag("--list", list, "list registered environments and agents with their parameters, then exit"), kListing);
+  reads(app.add_flag("--check", check, "check that --env keeps the environment contract (and fits its demo), then exit"),
+        kChecking);
+  reads(app.add_option("--replay", replay_file, "replay a plan file on a fresh environment against its demo, then exit")
+            ->type_name("FILE"),
+        kReplaying);
   add_plugin_option(app, plugins);
-  add_isolation_options(app, options.isolation, "--check");
+  reads(app.get_option("--plugin"), kEveryMode);
   add_memory_option(app, options.max_memory_mebibytes);
-  app.add_option("--tolerance", options.tolerance,
-                 "continuous environments: l2 distance within which a step matches (default: the demo's)");
-  app.add_option("--plot", options.plot_file,
-                 "continuous environments: draw the demonstrated and learned paths into this PNG file")
-      ->type_name("FILE");
+  reads(app.get_option("--max-memory"), kEveryMode);
+  reads(app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)")->type_name("FILE"),
+        kLearningDiscrete);
+  add_isolation_options(app, options.isolation, "--check");
+  reads(app.get_option("--isolate"), kCheckingDiscrete);
+  reads(app.get_option("--step-timeout"), kCheckingDiscrete);
+  reads(app.add_option("--tolerance", options.tolerance,
+                       "continuous environments: l2 distance within which a step matches (default: the demo's)"),
+        kLearningContinuous);
+  reads(app.add_option("--plot", options.plot_file,
+                       "continuous environments: draw the demonstrated and learned paths into this PNG file")
+            ->type_name("FILE"),
+        kLearningContinuous);
 
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
   apply_memory_limit(options.max_memory_mebibytes);
@@ -269,8 +345,8 @@ int run(int argc, char** argv) {
                          {{"--demo", options.demo_file}, {"--replay", replay_file}});
   if (options.json && options.json_line) throw InputError("--json and --jsonl: choose one");
 
-  if (list) refuse_inapplicable_options(app, "--list", {"--list", "--plugin", "--max-memory"});
-  if (!replay_file.empty()) refuse_inapplicable_options(app, "--replay", {"--replay", "--demo", "--quiet", "--plugin", "--max-memory"});
+  if (list) reads.refuse_inapplicable(app, kListing, "--list", "--list");
+  if (!replay_file.empty()) reads.refuse_inapplicable(app, kReplaying, "--replay", "--replay");
   const Registry registry = tool_registry(plugins);
   if (list) {
     print_list(registry);
@@ -285,26 +361,19 @@ int run(int argc, char** argv) {
   if (!continuous && *kind != Registry::kDiscrete) {
     throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
   }
-  if (!continuous && (options.tolerance_given || !options.plot_file.empty())) {
-    throw InputError("--tolerance and --plot apply to continuous environments (" +
+  if (const std::string given = reads.given_continuous_only(app); !continuous && !given.empty()) {
+    throw InputError(given + " apply to continuous environments (" +
                      join(registry.environment_names_of_kind(ContinuousSection::kKind)) + "); '" + name + "' is discrete");
   }
   const std::string which = std::string(continuous ? "continuous" : "discrete") + " environment '" + name + "'";
   if (check) {
     if (continuous) {
-      refuse_inapplicable_options(app, "--check of " + which, {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory"});
+      reads.refuse_inapplicable(app, kCheckingContinuous, "--check of " + which, "--check");
     } else {
-      refuse_inapplicable_options(app, "--check", {"--check", "--env", "--demo", "--quiet", "--plugin", "--max-memory",
-                                                   "--isolate", "--step-timeout"});
+      reads.refuse_inapplicable(app, kCheckingDiscrete, "--check", "--check");
     }
-  } else if (continuous) {
-    refuse_inapplicable_options(app, "learning " + which,
-                                {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
-                                 "--jsonl", "--render", "--quiet", "--plugin", "--max-memory", "--tolerance", "--plot"});
   } else {
-    refuse_inapplicable_options(app, "learning " + which,
-                                {"--env", "--agent", "--seed", "--max-episodes", "--demo", "--hypotheses", "--json",
-                                 "--jsonl", "--render", "--quiet", "--plugin", "--max-memory", "--save-plan"});
+    reads.refuse_inapplicable(app, continuous ? kLearningContinuous : kLearningDiscrete, "learning " + which);
   }
   if (continuous) return check ? check_continuous(options, registry) : run_continuous(options, registry);
   return check ? check_discrete(options, registry) : run_discrete(options, registry);
