@@ -1,9 +1,16 @@
 // plots-run as a user runs it: output, exit codes, and clear errors on bad input.
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -296,6 +303,65 @@ TEST_CASE("plots-run: an option the chosen mode does not read is a usage error")
   const auto empty_demo = run_command(kRun + " --env chain --demo ''");
   CHECK(empty_demo.exit_code == 2);
   CHECK_THAT(empty_demo.output, Contains("--demo: empty file name"));
+}
+
+TEST_CASE("plots-run: a refused option is told every option the mode reads") {
+  // The lists as plots-run gave them when each mode kept a hand-written
+  // one; the options now declare their modes, and the lists must not change.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--list --env x", "--env does not apply to --list (it reads --list, --plugin, --max-memory)"},
+      {"--replay x.plan.json --seed 3",
+       "--seed does not apply to --replay (it reads --replay, --demo, --quiet, --plugin, --max-memory)"},
+      {"--check --env chain --agent bps",
+       "--agent does not apply to --check (it reads --check, --env, --demo, --quiet, --plugin, --max-memory, "
+       "--isolate, --step-timeout)"},
+      {"--check --env arm --isolate on",
+       "--isolate does not apply to --check of continuous environment 'arm' (it reads --check, --env, --demo, "
+       "--quiet, --plugin, --max-memory)"},
+      {"--env chain --agent bps --isolate on",
+       "--isolate does not apply to learning discrete environment 'chain' (it reads --env, --agent, --seed, "
+       "--max-episodes, --demo, --hypotheses, --json, --jsonl, --render, --quiet, --plugin, --max-memory, "
+       "--save-plan)"},
+      {"--env arm --save-plan x.plan.json",
+       "--save-plan does not apply to learning continuous environment 'arm' (it reads --env, --agent, --seed, "
+       "--max-episodes, --demo, --hypotheses, --json, --jsonl, --render, --quiet, --plugin, --max-memory, "
+       "--tolerance, --plot)"},
+      {"--check --env chain --plot a.png", "--tolerance and --plot apply to continuous environments (arm); 'chain' is discrete"},
+  };
+  for (const auto& [flags, message] : cases) {
+    INFO(flags);
+    const auto result = run_command(kRun + " " + flags);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(message));
+  }
+}
+
+TEST_CASE("plots-run: every option declares the modes that read it") {
+  // An option added without its modes is an internal error (exit 3) when
+  // given; each option --help lists, given to --list (which reads only
+  // --plugin and --max-memory besides itself), must be refused by name.
+  const auto help = run_command(kRun + " --help");
+  REQUIRE(help.exit_code == 0);
+  const std::set<std::string> read_by_list = {"--list", "--plugin", "--max-memory"};
+  const std::map<std::string, std::string> values = {{"--isolate", "on"}};
+  std::istringstream lines(help.output);
+  std::size_t tried = 0;
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string flag;
+    std::string type;
+    words >> flag >> type;
+    if (flag.rfind("--", 0) != 0 || read_by_list.count(flag)) continue;
+    // "--seed UINT [1]" takes a value; "--json  print ..." does not.
+    const bool takes_value = !type.empty() && std::isupper(static_cast<unsigned char>(type[0]));
+    const std::string value = values.count(flag) ? values.at(flag) : "1";
+    INFO(flag);
+    const auto result = run_command(kRun + " --list " + flag + (takes_value ? " " + value : ""));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(flag + " does not apply to --list"));
+    ++tried;
+  }
+  CHECK(tried >= 15);
 }
 
 TEST_CASE("plots-run: input paths that are not regular files are refused at once, naming them") {
