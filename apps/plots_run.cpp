@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -125,9 +126,14 @@ void print_summary(const LearnResult& result) {
 
 int run_discrete(const RunOptions& options, const Registry& registry) {
   const EnvironmentChoice environment = registry.choose_environment(options.environment);
-  const AgentChoice agent = registry.choose_agent(options.agent, options.agent_arguments);
+  // A named agent is checked before the demo is read (a typo fails at
+  // once); the default agent depends on what the demo carries.
+  std::optional<AgentChoice> named_agent;
+  if (options.agent_given) named_agent = registry.choose_agent(options.agent, options.agent_arguments);
   check_writable(options.save_plan, "--save-plan");
   ChosenDemo chosen = choose_demo(environment, options.demo_file);
+  const AgentChoice agent =
+      named_agent ? *named_agent : registry.choose_agent(default_agent_for(chosen.demo), options.agent_arguments);
 
   TerminalProgress progress;
   StopToken stop;
@@ -290,8 +296,9 @@ int run(int argc, char** argv) {
   reads(app.add_option("--env", options.environment, "environment spec NAME or NAME(key=value,...) (see --list)")
             ->capture_default_str(),
         kChecking | kLearning);
-  reads(app.add_option("--agent", options.agent, "agent spec NAME or NAME(key=value,...) (see --list)")
-            ->capture_default_str(),
+  reads(app.add_option("--agent", options.agent,
+                       "agent spec NAME or NAME(key=value,...) (see --list); default: sketch when the demo has a "
+                       "sketch, nosketch otherwise (cobyla-sketch for a continuous environment)"),
         kLearning);
   reads(app.add_option("--seed", options.seed, "seed of the agent's random choices")
             ->capture_default_str()

@@ -20,7 +20,7 @@ namespace plots::cli {
 
 struct RunOptions {
   std::string environment = "island";
-  std::string agent = "bps";
+  std::string agent;  // empty: the default for the demo (plots::default_agent_for)
   bool agent_given = false;
   std::uint64_t seed = 1;
   std::uint64_t max_episodes = 100000;

@@ -112,6 +112,13 @@ enum class DemonstrationUse { observations, sketch, alignment };
 // listings name a level.
 PLOTS_API std::string demonstration_use_label(DemonstrationUse reads);
 
+// The agent plots-run and plots.learn use when none is named, chosen by what
+// the demonstration carries: PLOTS-Sketch when it has a sketch, PLOTS-NoSketch
+// when it has observations only (the paper's agent for each). Neither reads an
+// alignment the demo may also carry: that is the oracle's information, and a
+// user who has it names `oracle` or `auto`.
+PLOTS_API std::string default_agent_for(const Demonstration& demo);
+
 // An agent of either kind (plots::Agent, or plots::ContinuousAgent in the
 // continuous section) as its registry entry describes it.
 template <class AgentType>

@@ -194,6 +194,8 @@ void Registry::add(EnvironmentEntry entry) {
   environments_.emplace(name, std::move(entry));
 }
 
+std::string default_agent_for(const Demonstration& demo) { return demo.sketch() ? "sketch" : "nosketch"; }
+
 std::string demonstration_use_label(DemonstrationUse reads) {
   switch (reads) {
     case DemonstrationUse::observations: return "observations";

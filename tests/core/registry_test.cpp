@@ -302,3 +302,23 @@ TEST_CASE("Agents declare what they read of the demo, the registry refuses a lev
   entry.reads = DemonstrationUse::sketch;  // but it needs the alignment
   CHECK_THROWS_WITH(mine.add(entry), Catch::Contains("needs the demo's alignment") && Catch::Contains("+ sketch"));
 }
+
+TEST_CASE("The default agent is the paper's PLOTS agent for what the demonstration carries, and is registered") {
+  const Registry& registry = Registry::builtin();
+  Demonstration plain = registry.default_demo("chain");
+  REQUIRE_FALSE(plain.sketch());
+  CHECK(default_agent_for(plain) == "nosketch");
+
+  Demonstration sketched = registry.default_demo("island");
+  REQUIRE(sketched.sketch());
+  CHECK(default_agent_for(sketched) == "sketch");
+  // The alignment is the oracle's information: the default does not switch to
+  // an agent that reads it.
+  sketched.structure.alignment.reset();
+  CHECK(default_agent_for(sketched) == "sketch");
+
+  for (const Demonstration* demo : {&plain, &sketched}) {
+    const AgentChoice agent = registry.choose_agent(default_agent_for(*demo), {});
+    CHECK_FALSE(agent.needs.alignment);
+  }
+}
