@@ -42,10 +42,16 @@ std::unique_ptr<plots::ExplorationStrategy> make_strategy(const std::string& age
   if (agent == "nosketch") return std::make_unique<plots::PlotsNoSketch>();
   if (agent == "oracle") return std::make_unique<plots::OracleAlignment>();
   if (agent == "bps") return nullptr;
-  throw plots::InputError("plots-scale: --agent must be sketch, nosketch, oracle, bps, rmax or ucb, not '" + agent + "'");
+  throw plots::InputError("plots-scale: --agent must be sketch, nosketch, oracle, bps, auto, rmax or ucb, not '" + agent +
+                          "'");
 }
 
 bool is_tabular(const std::string& agent) { return agent == "rmax" || agent == "ucb"; }
+
+// Agents run whole from the registry rather than as PlanSearchAgent with one
+// of the strategies above: the tabular baselines and PLOTS-Auto (whose
+// strategy also watches observations, through its own agent).
+bool is_registered_whole(const std::string& agent) { return is_tabular(agent) || agent == "auto"; }
 
 // Seconds a bare loop takes to execute `steps` steps of `chain` along its
 // expert plan (reset, then step_into into one reused buffer): the least
@@ -98,7 +104,7 @@ int main(int argc, char** argv) {
   bool plain = false;
   bool no_snapshots = false;
   std::size_t alias_every = 0;
-  app.add_option("--agent", agent, "sketch, nosketch, oracle or bps; with --plain also rmax or ucb")->capture_default_str();
+  app.add_option("--agent", agent, "sketch, nosketch, oracle, bps or auto; with --plain also rmax or ucb")->capture_default_str();
   app.add_option("--horizon", horizon, "about how many actions the chain has")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--labels", labels, "distinct subtasks in the sketch")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--actions", actions, "actions k")->check(CLI::Range(2, 1000))->capture_default_str();
@@ -138,13 +144,16 @@ int main(int argc, char** argv) {
     const plots::Demonstration demo = chain.record("chain-sketch");
     double strategy_seconds = 0;
     const double cpu_before = process_cpu_seconds();
-    std::unique_ptr<plots::ExplorationStrategy> strategy = is_tabular(agent) ? nullptr : make_strategy(agent, hypotheses);
+    std::unique_ptr<plots::ExplorationStrategy> strategy =
+        is_registered_whole(agent) ? nullptr : make_strategy(agent, hypotheses);
     std::uint64_t episodes = 0, steps = 0, simulator_steps = 0;
     double wall_seconds = 0;
     bool learned = true;
     plots::AgentStats stats;
     if (tracker_only) {
-      if (!strategy) throw plots::InputError("plots-scale: --tracker-only needs an agent with a strategy, not bps");
+      if (!strategy) {
+        throw plots::InputError("plots-scale: --tracker-only needs sketch, nosketch or oracle, not " + agent);
+      }
       plots::Task task;
       task.num_actions = actions;
       task.horizon = demo.horizon();
@@ -163,7 +172,7 @@ int main(int argc, char** argv) {
       timed.add_stats(stats);
     } else {
       std::unique_ptr<plots::Agent> learner;
-      if (is_tabular(agent)) {
+      if (is_registered_whole(agent)) {
         learner = plots::Registry::builtin().choose_agent(agent).make();
       } else {
         if (strategy && time_strategy) {
@@ -187,9 +196,9 @@ int main(int argc, char** argv) {
     }
     const double cpu = process_cpu_seconds() - cpu_before;
     const double bare_seconds = bare_step_loop_seconds(chain, simulator_steps);
-    // null when the strategy was not timed (a learning run without --time-strategy, or bps, rmax, ucb).
+    // null when the strategy was not timed (a learning run without --time-strategy, or bps, auto, rmax, ucb).
     std::string strategy_timing = "null";
-    if (tracker_only || (time_strategy && !is_tabular(agent) && agent != "bps")) {
+    if (tracker_only || (time_strategy && !is_registered_whole(agent) && agent != "bps")) {
       char buffer[32];
       std::snprintf(buffer, sizeof buffer, "%.3f", strategy_seconds);
       strategy_timing = buffer;

@@ -65,6 +65,12 @@ std::uint64_t resident_memory_bytes() {
 
 bool RunBookkeeping::memory_limit_reached() {
   if (options_.max_memory_bytes == 0) return false;
+  if (report_.episodes - episodes_at_clock_read_ < kEpisodesPerClockRead &&
+      report_.steps - steps_at_clock_read_ < kStepsPerClockRead) {
+    return false;
+  }
+  episodes_at_clock_read_ = report_.episodes;
+  steps_at_clock_read_ = report_.steps;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_memory_check_ < std::chrono::milliseconds(50)) return false;
   last_memory_check_ = now;

@@ -24,7 +24,10 @@ class RunBookkeeping {
   bool stop_requested() const { return options_.stop && options_.stop->stop_requested(); }
 
   // Whether the process's resident memory is above options.max_memory_bytes,
-  // read at most every 50 ms (between episodes; cheap the rest of the time).
+  // read at most every 50 ms (between episodes; cheap the rest of the time:
+  // the clock itself is read only after kEpisodesPerClockRead episodes or
+  // kStepsPerClockRead counted steps since it last was, since on a domain
+  // of short episodes reading it every time was about a tenth of the run).
   bool memory_limit_reached();
 
   // An episode (already counted in report.episodes and report.steps) ended
@@ -45,6 +48,10 @@ class RunBookkeeping {
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_progress_;
   std::chrono::steady_clock::time_point last_memory_check_;
+  static constexpr std::uint64_t kEpisodesPerClockRead = 32;
+  static constexpr std::uint64_t kStepsPerClockRead = 8192;
+  std::uint64_t episodes_at_clock_read_ = 0;
+  std::uint64_t steps_at_clock_read_ = 0;
 };
 
 // The process's resident memory in bytes (from /proc/self/statm), or 0 where

@@ -176,6 +176,11 @@ class PlotsAutoAgent final : public Agent {
   bool begin_episode() override { return search_.begin_episode(); }
   Action propose(std::size_t step, const Observation& observation, Rng& rng) override;
   void observe(std::size_t step, Action action, const Observation& next, bool matched) override;
+  // The search's matched prefix. Skipping those steps changes nothing: the
+  // strategy would only hear again what it heard when they first matched
+  // (the memory records each step's outcome once; a replay repeats it), and
+  // it sees the observation of the first step it is asked about.
+  std::size_t repeated_steps() override { return search_.repeated_steps(); }
   AgentStats stats() const override { return search_.stats(); }
 
   const PlotsAuto& strategy() const { return *strategy_; }

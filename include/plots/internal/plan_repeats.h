@@ -150,21 +150,29 @@ class RepeatedSuffixes {
   std::size_t longest_nonoverlapping_repeat() const;
 
  private:
+  // A state's transitions are a list through transitions_, newest first.
+  // A push only adds transitions (at the end of transitions_, at the head
+  // of their state's list), so pop() frees them by truncating: no state
+  // owns a heap block, and a push allocates nothing once the vectors have
+  // grown.
   struct Transition {
     Action action;
     std::uint32_t target;
+    std::uint32_t next;  // the state's older transition; kNone after the oldest
   };
   struct State {
     std::uint32_t length;       // of the longest string it stands for
     std::uint32_t link;         // suffix link; kNone for the root
     std::uint32_t first_end;    // where its strings first end (a plan length)
-    std::vector<Transition> out;
+    std::uint32_t transitions;  // its newest transition; kNone if none
   };
   // What one push changed, to undo it: the state that was last, how many
-  // states there were, and where the changes start in changes_.
+  // states and transitions there were, and where the changes start in
+  // changes_.
   struct PushLog {
     std::uint32_t last;
     std::uint32_t states;
+    std::uint32_t transitions;
     std::size_t changes;
   };
   // A transition added (old_target == kNone), redirected, or a suffix link
@@ -178,11 +186,14 @@ class RepeatedSuffixes {
   static constexpr Action kLinkChange = -1;
 
   std::uint32_t* transition(std::uint32_t state, Action action);
+  void add_transition(std::uint32_t state, Action action, std::uint32_t target);
 
   std::vector<State> states_;
+  std::vector<Transition> transitions_;
   std::uint32_t last_ = 0;
   std::vector<PushLog> undo_;
   std::vector<Change> changes_;
+  std::vector<std::uint32_t> copy_scratch_;  // for push()
 };
 
 }  // namespace plots

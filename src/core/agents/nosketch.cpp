@@ -4,7 +4,6 @@
 #include <cassert>
 #include <limits>
 
-#include "hash_mix.h"
 #include "plots/internal/plan_repeats.h"
 #include "plots/errors.h"
 #include "plots/registry.h"
@@ -12,8 +11,6 @@
 namespace plots {
 
 namespace {
-
-using detail::mix_hash;
 
 // A hypothesised subtask: the plan stretch where it was first seen
 // repeating stands for its action sequence (that stretch outlives the entry,
@@ -25,8 +22,9 @@ struct Entry {
   std::uint32_t length = 0;
   std::uint32_t repeats = 0;
   std::uint32_t found_at = 0;
-  std::uint64_t key = 0;
-  std::uint32_t next_same_key = kNoEntry;  // the entry before it with the same key
+  // The entry of its sequence less the last action (kNoEntry for a single
+  // action), whose child it is under that action.
+  std::uint32_t parent = kNoEntry;
 };
 
 // What one extension did: the entries it added are those from
@@ -51,95 +49,65 @@ struct Rank {
   }
 };
 
-// Entries by content key: an open-addressing table (linear probing, at most
-// half full) from a key to the newest entry with it; older ones chain
-// through Entry::next_same_key. Entries are added and removed newest first
-// (extend, backtrack), so the one removed is always its chain's head.
-class EntriesByKey {
+// The entry of every sequence "entry + action": a row of slots per entry
+// (and one for the empty sequence), one slot per action, widened when a
+// larger action appears. Every prefix of an entry is an entry entered no
+// later (it repeated when the entry did), so the entries of the plan's
+// suffixes after an extension by `a` are the children under `a` of the
+// previous plan's: found by following links from entries the previous
+// extension touched, with no hashing and no comparison of plan stretches.
+class ChildLinks {
  public:
-  EntriesByKey() : slots_(16) {}
+  static constexpr std::uint32_t kRoot = kNoEntry;  // the empty sequence
 
-  // Starts loading the slot `key` is looked up in.
-  void prefetch(std::uint64_t key) const { __builtin_prefetch(&slots_[home(key)]); }
-
-  std::uint32_t head(std::uint64_t key) const {
-    for (std::size_t i = home(key);; i = (i + 1) & mask()) {
-      if (slots_[i].entry == kNoEntry) return kNoEntry;
-      if (slots_[i].key == key) return slots_[i].entry;
-    }
+  std::uint32_t child(std::uint32_t entry, Action action) const {
+    const auto a = static_cast<std::size_t>(action);
+    if (a >= width_) return kNoEntry;
+    const std::size_t slot = row(entry) + a;
+    return slot < slots_.size() ? slots_[slot] : kNoEntry;  // rows are allocated when first written
   }
-
-  // Makes `entry` the head for `key`; returns the previous head (kNoEntry if none).
-  std::uint32_t push(std::uint64_t key, std::uint32_t entry) {
-    if (2 * (used_ + 1) > slots_.size()) grow();
-    std::size_t i = home(key);
-    for (; slots_[i].entry != kNoEntry; i = (i + 1) & mask()) {
-      if (slots_[i].key == key) {
-        const std::uint32_t previous = slots_[i].entry;
-        slots_[i].entry = entry;
-        return previous;
-      }
-    }
-    slots_[i] = Slot{key, entry};
-    ++used_;
-    return kNoEntry;
+  void set(std::uint32_t entry, Action action, std::uint32_t child) {
+    const auto a = static_cast<std::size_t>(action);
+    if (a >= width_) widen(a + 1);
+    const std::size_t slot = row(entry) + a;
+    if (slot >= slots_.size()) slots_.resize(std::max(slot / width_ + 1, 2 * rows()) * width_, kNoEntry);
+    slots_[slot] = child;
   }
-
-  // The head for `key` is removed and `previous` (kNoEntry: none) takes its place.
-  void pop(std::uint64_t key, std::uint32_t previous) {
-    std::size_t i = home(key);
-    while (slots_[i].key != key || slots_[i].entry == kNoEntry) i = (i + 1) & mask();
-    if (previous != kNoEntry) {
-      slots_[i].entry = previous;
-      return;
-    }
-    // Backward-shift deletion: later slots of the probe run move up, so no
-    // lookup meets a hole before its key.
-    --used_;
-    for (std::size_t j = (i + 1) & mask();; j = (j + 1) & mask()) {
-      if (slots_[j].entry == kNoEntry) break;
-      const std::size_t wanted = home(slots_[j].key);
-      // Slot j may move to i only if its home is not cyclically in (i, j].
-      const bool stays = i <= j ? (wanted > i && wanted <= j) : (wanted > i || wanted <= j);
-      if (stays) continue;
-      slots_[i] = slots_[j];
-      i = j;
-    }
-    slots_[i].entry = kNoEntry;
+  // Starts loading the row of `entry`, which the next extension reads.
+  void prefetch(std::uint32_t entry) const {
+    const std::size_t slot = row(entry);
+    if (slot < slots_.size()) __builtin_prefetch(&slots_[slot]);
   }
-
-  void clear() {
-    slots_.assign(16, Slot{});
-    used_ = 0;
-  }
-
  private:
-  struct Slot {
-    std::uint64_t key = 0;
-    std::uint32_t entry = kNoEntry;
-  };
-  std::size_t mask() const { return slots_.size() - 1; }
-  std::size_t home(std::uint64_t key) const { return static_cast<std::size_t>(key) & mask(); }  // keys are mixed
-  void grow() {
-    std::vector<Slot> old(slots_.size() * 2);
-    old.swap(slots_);
-    for (const Slot& slot : old) {
-      if (slot.entry == kNoEntry) continue;
-      std::size_t i = home(slot.key);
-      while (slots_[i].entry != kNoEntry) i = (i + 1) & mask();
-      slots_[i] = slot;
+  std::size_t row(std::uint32_t entry) const {
+    return (entry == kRoot ? 0 : static_cast<std::size_t>(entry) + 1) * width_;
+  }
+  // Rows allocated; slots_ holds whole rows.
+  std::size_t rows() const { return width_ == 0 ? 0 : slots_.size() / width_; }
+  void widen(std::size_t width) {
+    width = std::max(width, 2 * width_);
+    std::vector<std::uint32_t> wider(std::max<std::size_t>(rows(), 1) * width, kNoEntry);
+    for (std::size_t r = 0; r < rows(); ++r) {
+      std::copy(slots_.begin() + static_cast<std::ptrdiff_t>(r * width_),
+                slots_.begin() + static_cast<std::ptrdiff_t>((r + 1) * width_),
+                wider.begin() + static_cast<std::ptrdiff_t>(r * width));
     }
+    slots_.swap(wider);
+    width_ = width;
   }
 
-  std::vector<Slot> slots_;
-  std::size_t used_ = 0;
+  std::vector<std::uint32_t> slots_;
+  std::size_t width_ = 0;
 };
 
 // The entries in consultation order: a sorted sequence of Ranks cut into
 // blocks of at most 2 * kBlock, found by binary search over the blocks'
 // last elements. An insertion or removal moves at most a block's elements
 // and touches a few cache lines, where a balanced tree chases a pointer a
-// level (the order changes several times a step).
+// level (the order changes several times a step). Ranks are kept as
+// integers in the same order (key_of), so that every search is free of
+// branches: its comparisons are coin flips a branch predictor gets wrong
+// half the time, and there are several searches an extension.
 class RankOrder {
  public:
   struct Cursor {
@@ -148,17 +116,19 @@ class RankOrder {
   };
 
   void insert(const Rank& rank) {
+    const Key key = key_of(rank);
     if (blocks_.empty()) {
-      blocks_.emplace_back(1, rank);
-      lasts_.push_back(rank);
+      blocks_.emplace_back(1, key);
+      lasts_.push_back(key);
+      ++size_;
       return;
     }
-    const std::size_t b = std::min(block_of(rank), blocks_.size() - 1);
-    std::vector<Rank>& block = blocks_[b];
-    block.insert(std::upper_bound(block.begin(), block.end(), rank), rank);
+    const std::size_t b = std::min(block_of(key), blocks_.size() - 1);
+    std::vector<Key>& block = blocks_[b];
+    block.insert(block.begin() + (lower_bound(block.data(), block.size(), key) - block.data()), key);
     lasts_[b] = block.back();
     if (block.size() > 2 * kBlock) {
-      std::vector<Rank> upper(block.begin() + static_cast<std::ptrdiff_t>(kBlock), block.end());
+      std::vector<Key> upper(block.begin() + static_cast<std::ptrdiff_t>(kBlock), block.end());
       block.resize(kBlock);
       lasts_[b] = block.back();
       lasts_.insert(lasts_.begin() + static_cast<std::ptrdiff_t>(b + 1), upper.back());
@@ -169,12 +139,13 @@ class RankOrder {
 
   // Requires `rank` to be in the order.
   void erase(const Rank& rank) {
-    const std::size_t b = block_of(rank);
+    const Key key = key_of(rank);
+    const std::size_t b = block_of(key);
     assert(b < blocks_.size());
-    std::vector<Rank>& block = blocks_[b];
-    auto it = std::lower_bound(block.begin(), block.end(), rank);
-    assert(it != block.end() && !(rank < *it));
-    block.erase(it);
+    std::vector<Key>& block = blocks_[b];
+    const auto at = block.begin() + (lower_bound(block.data(), block.size(), key) - block.data());
+    assert(at != block.end() && *at == key);
+    block.erase(at);
     if (block.empty()) {
       blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(b));
       lasts_.erase(lasts_.begin() + static_cast<std::ptrdiff_t>(b));
@@ -184,10 +155,41 @@ class RankOrder {
     --size_;
   }
 
+  // Replaces `from` (in the order) by `to`. A count that changes by one
+  // often keeps its entry in the same block: then the elements between the
+  // two places shift by one, in one pass, and no block is searched twice.
+  void replace(const Rank& from, const Rank& to) {
+    const Key old_key = key_of(from);
+    const Key new_key = key_of(to);
+    const std::size_t b = block_of(old_key);
+    assert(b < blocks_.size());
+    std::vector<Key>& block = blocks_[b];
+    Key* const begin = block.data();
+    Key* const end = begin + block.size();
+    Key* const at = lower_bound(begin, block.size(), old_key);
+    assert(at != end && *at == old_key);
+    if (new_key < old_key) {
+      if (b == 0 || !(new_key < *begin)) {
+        Key* const place = lower_bound(begin, static_cast<std::size_t>(at - begin), new_key);
+        std::move_backward(place, at, at + 1);
+        *place = new_key;
+        lasts_[b] = block.back();
+        return;
+      }
+    } else if (at + 1 != end && new_key < end[-1]) {
+      Key* const place = lower_bound(at + 1, static_cast<std::size_t>(end - at - 1), new_key);
+      std::move(at + 1, place, at);
+      place[-1] = new_key;
+      return;
+    }
+    erase(from);
+    insert(to);
+  }
+
   std::size_t size() const { return size_; }
   Cursor begin() const { return Cursor{}; }
   bool at_end(const Cursor& cursor) const { return cursor.block >= blocks_.size(); }
-  const Rank& at(const Cursor& cursor) const { return blocks_[cursor.block][cursor.offset]; }
+  Rank at(const Cursor& cursor) const { return rank_of(blocks_[cursor.block][cursor.offset]); }
   void advance(Cursor& cursor) const {
     if (++cursor.offset == blocks_[cursor.block].size()) {
       ++cursor.block;
@@ -198,26 +200,42 @@ class RankOrder {
 
   template <class Visit>
   void for_each(Visit visit) const {
-    for (const std::vector<Rank>& block : blocks_) {
-      for (const Rank& rank : block) visit(rank);
+    for (const std::vector<Key>& block : blocks_) {
+      for (Key key : block) visit(rank_of(key));
     }
-  }
-
-  void clear() {
-    blocks_.clear();
-    lasts_.clear();
-    size_ = 0;
   }
 
  private:
   static constexpr std::size_t kBlock = 64;
-  // The first block whose last element is not before `rank`.
-  std::size_t block_of(const Rank& rank) const {
-    return static_cast<std::size_t>(std::lower_bound(lasts_.begin(), lasts_.end(), rank) - lasts_.begin());
+  __extension__ typedef unsigned __int128 Key;  // GCC and Clang; -Wpedantic knows it only as an extension
+
+  // More repeats, then longer, then a lower index first: ascending keys.
+  static Key key_of(const Rank& rank) {
+    return (static_cast<Key>(~rank.repeats) << 64) | (static_cast<std::uint64_t>(~rank.length) << 32) | rank.index;
+  }
+  static Rank rank_of(Key key) {
+    return Rank{~static_cast<std::uint32_t>(key >> 64), ~static_cast<std::uint32_t>(key >> 32),
+                static_cast<std::uint32_t>(key)};
   }
 
-  std::vector<std::vector<Rank>> blocks_;
-  std::vector<Rank> lasts_;
+  // The first of the `count` keys from `first` that is not below `key`
+  // (first + count if none), without branching on the comparisons.
+  static Key* lower_bound(Key* first, std::size_t count, Key key) {
+    if (count == 0) return first;
+    while (count > 1) {
+      const std::size_t half = count / 2;
+      first += static_cast<std::size_t>(first[half - 1] < key) * half;
+      count -= half;
+    }
+    return first + (*first < key ? 1 : 0);
+  }
+  // The first block whose last element is not below `key`.
+  std::size_t block_of(Key key) {
+    return static_cast<std::size_t>(lower_bound(lasts_.data(), lasts_.size(), key) - lasts_.data());
+  }
+
+  std::vector<std::vector<Key>> blocks_;
+  std::vector<Key> lasts_;  // of every block
   std::size_t size_ = 0;
 };
 
@@ -229,12 +247,14 @@ struct RepeatedSubsequences::State {
   PlanRepeatIndex plan{PlanRepeatIndex::Lookups::comparisons_only};
   RepeatedSuffixes suffixes;
   std::vector<Entry> entries;
-  EntriesByKey by_content;
+  ChildLinks children;
   RankOrder order;  // every entry, in consultation order, kept up to date as counts change
   std::vector<StepLog> logs;
   std::vector<std::uint32_t> repeated_log;
-  std::vector<std::uint64_t> scratch_keys;   // for extend()
-  std::vector<std::uint32_t> scratch_heads;  // for extend()
+  // The entries of the plan's suffixes, by length (index 0 unused), as the
+  // last extension or backtrack left them; scratch_suffixes for extend().
+  std::vector<std::uint32_t> suffix_entries{kNoEntry};
+  std::vector<std::uint32_t> scratch_suffixes;
   // The predictions met so far in consultation order at the current plan,
   // first occurrence of each action only, and where that walk stopped.
   // suggest() resumes the walk only as far as it needs an action that has
@@ -245,12 +265,25 @@ struct RepeatedSubsequences::State {
   mutable std::size_t longest_match = 0;  // no prediction can align more actions than this
   std::uint64_t epoch = 1;
 
+  // suffix_entries as the last extension left them: the entries it found
+  // (its stretch of repeated_log, shortest first), then those it added.
+  void load_suffix_entries() {
+    suffix_entries.assign(1, kNoEntry);
+    if (logs.empty()) return;
+    const StepLog& log = logs.back();
+    suffix_entries.insert(suffix_entries.end(), repeated_log.begin() + static_cast<std::ptrdiff_t>(log.repeated_before),
+                          repeated_log.end());
+    for (std::size_t index = log.entries_before; index < entries.size(); ++index) {
+      suffix_entries.push_back(static_cast<std::uint32_t>(index));
+    }
+  }
+
   Rank rank_of(std::uint32_t index) const { return Rank{entries[index].repeats, entries[index].length, index}; }
 
   void set_repeats(std::uint32_t index, std::uint32_t repeats) {
-    order.erase(rank_of(index));
+    const Rank before = rank_of(index);
     entries[index].repeats = repeats;
-    order.insert(rank_of(index));
+    order.replace(before, rank_of(index));
   }
 
   // The action the entry predicts for step n: the one after the longest
@@ -294,51 +327,45 @@ void RepeatedSubsequences::extend(Action action) {
   StepLog log;
   log.entries_before = st.entries.size();
   log.repeated_before = st.repeated_log.size();
-  // If the l-suffix is not an entry, no longer suffix is: an entry's every
-  // suffix repeated when it did and was entered then (or before), and
-  // backtracking removes it no earlier than the entry. So after the first
-  // new length the rest are new without looking them up.
-  bool known_so_far = true;
-  // The lookups are independent cache misses in tables too large for the
-  // cache: the keys first, then the heads, then the entries, each pass
-  // prefetching for the next, so the misses overlap instead of queueing.
-  std::vector<std::uint64_t>& keys = st.scratch_keys;
-  std::vector<std::uint32_t>& heads = st.scratch_heads;
-  keys.resize(longest + 1);
-  heads.assign(longest + 1, kNoEntry);
-  std::uint64_t hash = 0x4e53;
+  // The l-suffix is the (l-1)-suffix of the plan before this action,
+  // followed by it: its entry, if any, is that one's child. The previous
+  // plan's (l-1)-suffix repeated without overlap if the l-suffix does, so
+  // it has an entry. If the l-suffix is not an entry no longer suffix is
+  // (an entry's every suffix repeated when it did and was entered then or
+  // before, and backtracking removes it no earlier than the entry), so after
+  // the first new length the rest are new without looking them up. The
+  // children first, prefetching the entries, so their misses overlap.
+  const std::vector<std::uint32_t>& previous = st.suffix_entries;
+  assert(longest <= previous.size());
+  std::vector<std::uint32_t>& found = st.scratch_suffixes;
+  found.assign(longest + 1, kNoEntry);
+  std::size_t known = 0;
   for (std::size_t length = 1; length <= longest; ++length) {
-    hash = mix_hash(hash, static_cast<std::uint64_t>(st.plan[n - length]));
-    keys[length] = mix_hash(hash, length);
-    st.by_content.prefetch(keys[length]);
+    const std::uint32_t parent = length == 1 ? ChildLinks::kRoot : previous[length - 1];
+    const std::uint32_t index = st.children.child(parent, action);
+    if (index == kNoEntry) break;
+    found[length] = index;
+    known = length;
+    __builtin_prefetch(&st.entries[index]);
   }
-  for (std::size_t length = 1; length <= longest; ++length) {
-    heads[length] = st.by_content.head(keys[length]);
-    if (heads[length] == kNoEntry) break;  // neither this suffix nor a longer one is an entry
-    __builtin_prefetch(&st.entries[heads[length]]);
+  for (std::size_t length = 1; length <= known; ++length) {
+    st.set_repeats(found[length], st.entries[found[length]].repeats + 1);
+    st.repeated_log.push_back(found[length]);
   }
-  for (std::size_t length = 1; length <= longest; ++length) {
-    const std::uint64_t key = keys[length];
-    bool known = false;
-    for (std::uint32_t index = known_so_far ? heads[length] : kNoEntry; index != kNoEntry;
-         index = st.entries[index].next_same_key) {
-      const Entry& entry = st.entries[index];
-      if (entry.length == length && st.plan.same(entry.start, n - length, length)) {
-        st.set_repeats(index, entry.repeats + 1);
-        st.repeated_log.push_back(index);
-        known = true;
-        break;
-      }
-    }
-    if (!known) {
-      known_so_far = false;
-      // First seen repeating: the earlier occurrence and this one.
-      const auto index = static_cast<std::uint32_t>(st.entries.size());
-      st.entries.push_back(Entry{static_cast<std::uint32_t>(n - length), static_cast<std::uint32_t>(length), 2,
-                                 static_cast<std::uint32_t>(n), key, st.by_content.push(key, index)});
-      st.order.insert(st.rank_of(index));
-    }
+  for (std::size_t length = known + 1; length <= longest; ++length) {
+    // First seen repeating: the earlier occurrence and this one.
+    const auto index = static_cast<std::uint32_t>(st.entries.size());
+    const std::uint32_t parent = length == 1 ? ChildLinks::kRoot : previous[length - 1];
+    st.entries.push_back(Entry{static_cast<std::uint32_t>(n - length), static_cast<std::uint32_t>(length), 2,
+                               static_cast<std::uint32_t>(n), parent});
+    assert(st.children.child(parent, action) == kNoEntry);
+    st.children.set(parent, action, index);
+    st.order.insert(st.rank_of(index));
+    found[length] = index;
   }
+  // The next extension reads these entries' rows of children.
+  for (std::size_t length = 1; length <= longest; ++length) st.children.prefetch(found[length]);
+  st.suffix_entries.swap(found);
   st.logs.push_back(log);
 }
 
@@ -351,14 +378,16 @@ void RepeatedSubsequences::backtrack() {
     st.set_repeats(index, st.entries[index].repeats - 1);
   }
   st.repeated_log.resize(log.repeated_before);
+  const Action last = st.plan[st.plan.size() - 1];
   for (std::size_t index = st.entries.size(); index-- > log.entries_before;) {
     st.order.erase(st.rank_of(static_cast<std::uint32_t>(index)));
-    st.by_content.pop(st.entries[index].key, st.entries[index].next_same_key);
+    st.children.set(st.entries[index].parent, last, kNoEntry);  // every entry it added ends with `last`
   }
   st.entries.resize(log.entries_before);
   st.logs.pop_back();
   st.plan.pop();
   st.suffixes.pop();
+  st.load_suffix_entries();
   ++st.epoch;
 }
 

@@ -227,27 +227,34 @@ std::size_t PlanRepeatIndex::next_occurrence(std::size_t start, std::size_t leng
 RepeatedSuffixes::RepeatedSuffixes() { clear(); }
 
 void RepeatedSuffixes::clear() {
-  states_.assign(1, State{0, kNone, 0, {}});
+  states_.assign(1, State{0, kNone, 0, kNone});
+  transitions_.clear();
   last_ = 0;
   undo_.clear();
   changes_.clear();
 }
 
 std::uint32_t* RepeatedSuffixes::transition(std::uint32_t state, Action action) {
-  for (Transition& t : states_[state].out) {
-    if (t.action == action) return &t.target;
+  for (std::uint32_t t = states_[state].transitions; t != kNone; t = transitions_[t].next) {
+    if (transitions_[t].action == action) return &transitions_[t].target;
   }
   return nullptr;
 }
 
+void RepeatedSuffixes::add_transition(std::uint32_t state, Action action, std::uint32_t target) {
+  transitions_.push_back(Transition{action, target, states_[state].transitions});
+  states_[state].transitions = static_cast<std::uint32_t>(transitions_.size() - 1);
+}
+
 void RepeatedSuffixes::push(Action action) {
-  undo_.push_back(PushLog{last_, static_cast<std::uint32_t>(states_.size()), changes_.size()});
+  undo_.push_back(PushLog{last_, static_cast<std::uint32_t>(states_.size()),
+                          static_cast<std::uint32_t>(transitions_.size()), changes_.size()});
   const std::uint32_t length = states_[last_].length + 1;
   const auto current = static_cast<std::uint32_t>(states_.size());
-  states_.push_back(State{length, 0, length, {}});
+  states_.push_back(State{length, 0, length, kNone});
   std::uint32_t p = last_;
   for (; p != kNone && transition(p, action) == nullptr; p = states_[p].link) {
-    states_[p].out.push_back(Transition{action, current});
+    add_transition(p, action, current);
     changes_.push_back(Change{p, action, kNone});
   }
   if (p != kNone) {
@@ -258,9 +265,13 @@ void RepeatedSuffixes::push(Action action) {
       // q also stands for longer strings that do not end here: split off
       // the ones that do into a clone with q's transitions and first end.
       const auto clone = static_cast<std::uint32_t>(states_.size());
-      State copy = states_[q];
-      copy.length = states_[p].length + 1;
-      states_.push_back(std::move(copy));
+      states_.push_back(State{states_[p].length + 1, states_[q].link, states_[q].first_end, kNone});
+      // Copied oldest first, so the clone's list is in q's order.
+      copy_scratch_.clear();
+      for (std::uint32_t t = states_[q].transitions; t != kNone; t = transitions_[t].next) copy_scratch_.push_back(t);
+      for (std::size_t i = copy_scratch_.size(); i-- > 0;) {
+        add_transition(clone, transitions_[copy_scratch_[i]].action, transitions_[copy_scratch_[i]].target);
+      }
       for (; p != kNone; p = states_[p].link) {
         std::uint32_t* target = transition(p, action);
         if (target == nullptr || *target != q) break;
@@ -279,21 +290,22 @@ void RepeatedSuffixes::pop() {
   assert(!undo_.empty());
   const PushLog log = undo_.back();
   undo_.pop_back();
-  // Undone newest first, so an added transition is its state's last.
+  // Undone newest first, so an added transition is its state's newest.
   for (std::size_t i = changes_.size(); i-- > log.changes;) {
     const Change& change = changes_[i];
     State& state = states_[change.state];
     if (change.action == kLinkChange) {
       state.link = change.old_target;
     } else if (change.old_target == kNone) {
-      assert(!state.out.empty() && state.out.back().action == change.action);
-      state.out.pop_back();
+      assert(state.transitions != kNone && transitions_[state.transitions].action == change.action);
+      state.transitions = transitions_[state.transitions].next;
     } else {
       *transition(change.state, change.action) = change.old_target;
     }
   }
   changes_.resize(log.changes);
   states_.resize(log.states);
+  transitions_.resize(log.transitions);
   last_ = log.last;
 }
 

@@ -2,6 +2,8 @@
 // suggestions, driven without an environment.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -67,6 +69,93 @@ TEST_CASE("NoSketch backtracking restores the counts of the shorter plan") {
     RepeatedSubsequences empty;
     empty.backtrack();
   }(), Error);
+}
+
+namespace {
+
+// The table's definition, computed directly: after every extension, each
+// suffix of the plan that also occurs earlier without overlapping it gains
+// a repeat (or is entered with 2); a backtrack undoes the last extension.
+// Kept in the consultation order: more repeats, longer, entered earlier.
+struct ReferenceTable {
+  struct Row {
+    std::vector<Action> actions;
+    std::size_t repeats;
+    std::size_t found_at;
+  };
+  std::vector<Action> plan;
+  std::vector<Row> rows;  // in the order entered
+  std::vector<std::vector<Row>> before;  // rows before each extension
+
+  void extend(Action action) {
+    before.push_back(rows);
+    plan.push_back(action);
+    const std::size_t n = plan.size();
+    for (std::size_t length = 1; 2 * length <= n; ++length) {
+      bool earlier = false;
+      for (std::size_t end = length; end + length <= n && !earlier; ++end) {
+        earlier = std::equal(plan.begin() + static_cast<std::ptrdiff_t>(end - length),
+                             plan.begin() + static_cast<std::ptrdiff_t>(end),
+                             plan.end() - static_cast<std::ptrdiff_t>(length));
+      }
+      if (!earlier) continue;
+      const std::vector<Action> suffix(plan.end() - static_cast<std::ptrdiff_t>(length), plan.end());
+      auto row = std::find_if(rows.begin(), rows.end(), [&](const Row& r) { return r.actions == suffix; });
+      if (row == rows.end()) {
+        rows.push_back(Row{suffix, 2, n});
+      } else {
+        ++row->repeats;
+      }
+    }
+  }
+  void backtrack() {
+    plan.pop_back();
+    rows = before.back();
+    before.pop_back();
+  }
+  std::vector<Row> ordered() const {
+    std::vector<Row> result = rows;
+    std::stable_sort(result.begin(), result.end(), [](const Row& x, const Row& y) {
+      if (x.repeats != y.repeats) return x.repeats > y.repeats;
+      return x.actions.size() > y.actions.size();
+    });
+    return result;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("NoSketch's table matches its definition over random extensions and backtracks") {
+  // Actions appear in growing numbers (the table widens its links as a
+  // larger action shows up), and the plan alternates between repetitive
+  // stretches, which make long repeats, and random ones.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 random(seed);
+    RepeatedSubsequences table;
+    ReferenceTable reference;
+    for (int move = 0; move < 300; ++move) {
+      const int largest = 1 + move / 40;
+      if (!reference.plan.empty() && random() % 4 == 0) {
+        table.backtrack();
+        reference.backtrack();
+      } else {
+        const bool repetitive = (move / 25) % 2 == 0 && reference.plan.size() >= 3;
+        const Action action = repetitive ? reference.plan[reference.plan.size() - 3]
+                                         : static_cast<Action>(random() % static_cast<std::uint64_t>(largest + 1));
+        table.extend(action);
+        reference.extend(action);
+      }
+      const std::vector<RepeatedSubsequences::Subtask> subtasks = table.subtasks();
+      const std::vector<ReferenceTable::Row> expected = reference.ordered();
+      REQUIRE(subtasks.size() == expected.size());
+      for (std::size_t k = 0; k < expected.size(); ++k) {
+        INFO("seed " << seed << ", move " << move << ", subtask " << k);
+        REQUIRE(subtasks[k].actions == expected[k].actions);
+        REQUIRE(subtasks[k].repeats == expected[k].repeats);
+        REQUIRE(subtasks[k].found_at == expected[k].found_at);
+      }
+    }
+  }
 }
 
 namespace {
