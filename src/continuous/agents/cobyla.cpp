@@ -20,8 +20,8 @@ CobylaAgent::CobylaAgent(CobylaOptions options) : options_(options) {
 
 void CobylaAgent::start(const ContinuousTask& task) {
   task_ = task;
-  stats_ = {{"searches", 0},      {"seeded_starts", 0}, {"random_starts", 0}, {"seeded_first_try", 0},
-            {"backtracks", 0},    {"gave_up", 0},       {"evaluations", 0}};
+  stats_ = {{"searches", 0},      {"seeded_starts", 0}, {"continued_starts", 0}, {"random_starts", 0},
+            {"seeded_first_try", 0}, {"backtracks", 0}, {"gave_up", 0},         {"evaluations", 0}};
   sketch_element_of_step_.clear();
   if (!options_.seed_from_sketch) return;
   if (!task.structure.sketch) {
@@ -54,6 +54,35 @@ std::optional<ContinuousAction> CobylaAgent::hypothesis_start(std::size_t step,
     if (offset < length && position < plan.size()) return plan[position];
   }
   return std::nullopt;
+}
+
+std::optional<std::pair<ContinuousAction, Eigen::VectorXd>> CobylaAgent::continuation_start(
+    std::size_t step, const std::vector<ContinuousAction>& plan) const {
+  if (!options_.continue_motion || step == 0 || plan.size() < step) return std::nullopt;
+  // With an alignment, a motion continues only within its subtask: where a
+  // new subtask begins, the previous one's motion says nothing about it.
+  auto same_subtask = [&](std::size_t earlier) {
+    return sketch_element_of_step_.empty() || sketch_element_of_step_[earlier] == sketch_element_of_step_[step];
+  };
+  if (!same_subtask(step - 1)) return std::nullopt;
+  const Eigen::VectorXd range = task_.bounds.upper - task_.bounds.lower;
+  const ContinuousAction& last = plan[step - 1];
+  if (step < 2 || !same_subtask(step - 2)) {
+    // One action of the motion so far: hold it, with a random start's radius.
+    return std::make_pair(last, Eigen::VectorXd(options_.random_start_step * range));
+  }
+  // Two: extrapolate the latest change linearly. The extrapolation misses by
+  // about how much the change itself changes, which scales with the change,
+  // so the trust region is half its largest component (as a fraction of the
+  // range), kept between a hypothesis's radius and a random start's.
+  const ContinuousAction change = last - plan[step - 2];
+  const ContinuousAction start = (last + change).cwiseMax(task_.bounds.lower).cwiseMin(task_.bounds.upper);
+  double largest = 0.0;
+  for (Eigen::Index i = 0; i < range.size(); ++i) {
+    if (range[i] > 0.0) largest = std::max(largest, std::abs(change[i]) / range[i]);
+  }
+  const double fraction = std::clamp(0.5 * largest, options_.seeded_start_step, options_.random_start_step);
+  return std::make_pair(start, Eigen::VectorXd(fraction * range));
 }
 
 ContinuousAction CobylaAgent::random_start(Rng& rng) const {
@@ -129,8 +158,8 @@ void CobylaAgent::search(EpisodeOracle& oracle, Rng& rng) {
   const std::size_t dimension = task_.action_dimension();
   std::vector<ContinuousAction> plan;
   // failed_starts[t]: searches at step t that failed since the agent last
-  // arrived there. The first search may start from the hypothesis; a retry
-  // starts elsewhere.
+  // arrived there. The first search may start from the hypothesis or the
+  // continued motion; a retry starts at random.
   std::vector<std::size_t> failed_starts(horizon, 0);
   std::size_t backups = 0;
 
@@ -138,11 +167,23 @@ void CobylaAgent::search(EpisodeOracle& oracle, Rng& rng) {
     const std::size_t step = plan.size();
     if (oracle.episodes_remaining() == 0) return;
 
+    const Eigen::VectorXd ranges = task_.bounds.upper - task_.bounds.lower;
     std::optional<ContinuousAction> start;
+    Eigen::VectorXd radius;
     if (failed_starts[step] == 0) start = hypothesis_start(step, plan);
     const bool seeded = start.has_value();
-    if (!seeded) start = random_start(rng);
-    ++stats_[seeded ? "seeded_starts" : "random_starts"];
+    if (seeded) {
+      radius = options_.seeded_start_step * ranges;
+      ++stats_["seeded_starts"];
+    } else if (auto continued = failed_starts[step] == 0 ? continuation_start(step, plan) : std::nullopt) {
+      start = continued->first;
+      radius = continued->second;
+      ++stats_["continued_starts"];
+    } else {
+      start = random_start(rng);
+      radius = options_.random_start_step * ranges;
+      ++stats_["random_starts"];
+    }
     ++stats_["searches"];
 
     StepSearch search;
@@ -153,13 +194,12 @@ void CobylaAgent::search(EpisodeOracle& oracle, Rng& rng) {
 
     nlopt::opt optimiser(nlopt::LN_COBYLA, static_cast<unsigned>(dimension));
     std::vector<double> lower(dimension), upper(dimension), initial_step(dimension), tiny(dimension), x(dimension);
-    const double fraction = seeded ? options_.seeded_start_step : options_.random_start_step;
     for (std::size_t i = 0; i < dimension; ++i) {
       const Eigen::Index k = static_cast<Eigen::Index>(i);
       lower[i] = task_.bounds.lower[k];
       upper[i] = task_.bounds.upper[k];
       const double range = upper[i] - lower[i];
-      initial_step[i] = range > 0.0 ? fraction * range : 1.0;
+      initial_step[i] = range > 0.0 ? radius[k] : 1.0;
       // Stop when the trust region has shrunk far below anything that moves
       // the observation: COBYLA has converged away from the demonstration.
       tiny[i] = range > 0.0 ? 1e-7 * range : 1e-12;
@@ -214,11 +254,14 @@ void CobylaAgent::search(EpisodeOracle& oracle, Rng& rng) {
 
 AgentStats CobylaAgent::stats() const { return stats_; }
 
-ParameterSpecs cobyla_parameters() {
+ParameterSpecs cobyla_parameters(bool seed_from_sketch) {
   const CobylaOptions defaults;
   return {unsigned_parameter("evaluations_per_step", defaults.evaluations_per_step,
                              "episodes one step's search may spend before it fails"),
-          unsigned_parameter("max_backups", defaults.max_backups, "back-ups allowed before the agent gives up")};
+          unsigned_parameter("max_backups", defaults.max_backups, "back-ups allowed before the agent gives up"),
+          boolean_parameter("continue_motion", seed_from_sketch,
+                            "where no earlier instance offers an action, start from the plan's latest motion "
+                            "extrapolated (within the subtask, given an alignment)")};
 }
 
 std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters) {
@@ -226,6 +269,7 @@ std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const 
   options.seed_from_sketch = seed_from_sketch;
   options.evaluations_per_step = static_cast<std::size_t>(parameters.unsigned_integer("evaluations_per_step"));
   options.max_backups = static_cast<std::size_t>(parameters.unsigned_integer("max_backups"));
+  options.continue_motion = parameters.boolean("continue_motion");
   return std::make_unique<CobylaAgent>(options);
 }
 
@@ -235,13 +279,13 @@ void register_cobyla_agents(Registry& registry) {
   ContinuousSection& section = continuous_section(registry);
   section.add(ContinuousAgentEntry{
       "cobyla", "COBYLA action search per step from random starts, with bounded back-ups",
-      [](const Parameters& parameters) { return make_cobyla_agent(false, parameters); }, cobyla_parameters(), {},
+      [](const Parameters& parameters) { return make_cobyla_agent(false, parameters); }, cobyla_parameters(false), {},
       std::nullopt});
   section.add(ContinuousAgentEntry{
       "cobyla-sketch",
       "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask (needs "
       "sketch + alignment)",
-      [](const Parameters& parameters) { return make_cobyla_agent(true, parameters); }, cobyla_parameters(),
+      [](const Parameters& parameters) { return make_cobyla_agent(true, parameters); }, cobyla_parameters(true),
       AgentNeeds{/*sketch=*/true, /*alignment=*/true}, std::nullopt});
 }
 

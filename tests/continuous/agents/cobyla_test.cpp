@@ -1,9 +1,12 @@
 // The COBYLA agents on the arm demo: both learn it and the plan replays
 // within tolerance; cobyla-sketch seeds from the earlier instance of a
-// subtask and needs the alignment; back-ups and the budget bound a search.
+// subtask, elsewhere continues the plan's motion within the subtask, and
+// needs the alignment; back-ups and the budget bound a search.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <map>
+#include <memory>
 
 #include "plots/continuous/continuous.h"
 #include "support/test_support.h"
@@ -60,11 +63,12 @@ TEST_CASE("cobyla and cobyla-sketch learn the arm demo, the plan replays within 
   }
   // The 16 steps of the second and third strokes have an earlier instance.
   // With random starts COBYLA spends about 12 episodes on each (measured over
-  // 20 seeds: 202 +- 20 episodes on those steps); seeded from the first
-  // stroke it matches about half of them on the first evaluation, and on the
-  // 18 other steps the two agents do the same kind of search (230 +- 20).
-  // The saving (about 150 episodes) is more than five run-to-run standard
-  // deviations (under 30), so one seed must show it.
+  // 20 seeds: 202 +- 16 episodes on those steps); seeded from the first
+  // stroke, about 2.4. On the 18 other steps, continuing the motion within
+  // the subtask costs 152 +- 15 episodes where random starts cost 230 +- 16.
+  // In all, 431.8 +- 26.8 against 190.8 +- 15.2 (docs/continuous.md): the
+  // saving is more than five run-to-run standard deviations, so one seed
+  // must show it.
   CHECK(episodes["cobyla-sketch"] < episodes["cobyla"]);
 }
 
@@ -81,6 +85,101 @@ TEST_CASE("cobyla-sketch seeds from the earlier instance of the aligned label") 
   CHECK(result.agent_stats.at("seeded_starts") == 16);
   CHECK(result.agent_stats.at("random_starts") == 18);
   CHECK(result.agent_stats.at("seeded_first_try") > 0);
+}
+
+TEST_CASE("cobyla-sketch continues the plan's motion where no earlier instance offers an action") {
+  const ContinuousSection& registry = continuous_section(builtin_with_continuous());
+  auto registered = [&](const std::string& name) {
+    auto agent = registry.agent(name).make_default();
+    return dynamic_cast<CobylaAgent&>(*agent).options().continue_motion;
+  };
+  CHECK(registered("cobyla-sketch"));
+  CHECK_FALSE(registered("cobyla"));
+
+  const ContinuousDemonstration demo = registry.default_demo("arm");
+  ContinuousEpisodeRunner runner([] { return std::make_unique<ArmEnvironment>(); }, demo);
+  auto agent = registry.agent("cobyla-sketch").make_default();
+  const ContinuousLearnResult result = runner.learn(*agent, "cobyla-sketch");
+  REQUIRE(result.learned());
+  REQUIRE(result.backtracks == 0);
+  // Strokes 2 and 3 copy stroke 1 (16 steps). Of the other 18 steps, the
+  // first of reach, of stroke 1 and of withdraw start a subtask, with no
+  // motion in it yet: those start at random, the other 15 continue.
+  CHECK(result.agent_stats.at("seeded_starts") == 16);
+  CHECK(result.agent_stats.at("continued_starts") == 15);
+  CHECK(result.agent_stats.at("random_starts") == 3);
+}
+
+namespace {
+
+// A point on a line that goes where it is sent: the observation is the last
+// action. It logs the actions of every episode, so a test can see where
+// each step's search started: at the action its first episode tried.
+class Pointer final : public ContinuousEnvironment {
+ public:
+  explicit Pointer(std::shared_ptr<std::vector<std::vector<double>>> episodes) : episodes_(std::move(episodes)) {}
+  ActionBounds action_bounds() const override {
+    return {Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0)};
+  }
+  std::size_t observation_dimension() const override { return 1; }
+  ContinuousObservation reset() override {
+    episodes_->emplace_back();
+    return Eigen::VectorXd::Zero(1);
+  }
+  ContinuousObservation apply(const ContinuousAction& action) override {
+    episodes_->back().push_back(action[0]);
+    return action;
+  }
+
+ private:
+  std::shared_ptr<std::vector<std::vector<double>>> episodes_;
+};
+
+}  // namespace
+
+TEST_CASE("Continuing the motion extrapolates the latest change of action, within the subtask") {
+  // Two subtasks: up in steps of 0.1 from 0.3, then down in steps of 0.2 from 0.9.
+  std::vector<ContinuousAction> expert;
+  for (double x : {0.3, 0.4, 0.5, 0.6, 0.7, 0.9, 0.7, 0.5, 0.3}) expert.push_back(Eigen::VectorXd::Constant(1, x));
+  SketchAnnotation structure;
+  structure.sketch = std::vector<std::string>{"up", "down"};
+  structure.alignment = std::vector<std::size_t>{0, 5};
+  auto log = std::make_shared<std::vector<std::vector<double>>>();
+  Pointer recorder(log);
+  const ContinuousDemonstration demo = record_continuous_demonstration("pointer", recorder, expert, 0.01, structure);
+  log->clear();
+
+  CobylaOptions options;
+  options.seed_from_sketch = true;
+  options.continue_motion = true;
+  CobylaAgent agent(options);
+  ContinuousEpisodeRunner runner([log] { return std::make_unique<Pointer>(log); }, demo);
+  const ContinuousLearnResult result = runner.learn(agent, "cobyla-sketch");
+  REQUIRE(result.learned());
+  REQUIRE(result.backtracks == 0);
+  const std::vector<ContinuousAction>& plan = result.plan;
+  // Where step t's search started: the last action of the first episode
+  // that went t + 1 steps deep.
+  auto first_try = [&](std::size_t t) {
+    for (const std::vector<double>& episode : *log) {
+      if (episode.size() == t + 1) return episode.back();
+    }
+    FAIL("no episode reached step " << t);
+    return 0.0;
+  };
+  // Steps 0 and 5 begin a subtask (random starts); steps 1 and 6 hold the
+  // subtask's one action so far; the others extrapolate its latest change.
+  CHECK(result.agent_stats.at("random_starts") == 2);
+  CHECK(result.agent_stats.at("continued_starts") == 7);
+  for (std::size_t t : {1, 6}) CHECK(first_try(t) == plan[t - 1][0]);
+  for (std::size_t t : {2, 3, 4, 7, 8}) {
+    INFO("step " << t);
+    CHECK(first_try(t) == Approx(plan[t - 1][0] + (plan[t - 1][0] - plan[t - 2][0])).margin(1e-12));
+  }
+  // Those starts are within three tolerances of the demonstrated action, so
+  // the searches from them are short; random starts anywhere in [-1, 1]
+  // are not.
+  for (std::size_t t : {2, 3, 4, 7, 8}) CHECK(std::abs(first_try(t) - expert[t][0]) <= 3 * demo.tolerance + 1e-12);
 }
 
 TEST_CASE("cobyla-sketch needs a sketch with an alignment") {

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "plots/continuous/agent.h"
@@ -42,6 +43,11 @@ struct CobylaOptions {
   // box), small for a hypothesis's start (the solution should be near).
   double random_start_step = 0.25;
   double seeded_start_step = 0.05;
+  // Where no earlier instance offers a hypothesis (and on no retry), start
+  // from where the plan's latest motion leads instead of at random: the
+  // latest change of action extrapolated, within the subtask when the demo
+  // has an alignment (continuation_start). On for cobyla-sketch.
+  bool continue_motion = false;
 };
 
 class CobylaAgent final : public ContinuousAgent {
@@ -59,6 +65,10 @@ class CobylaAgent final : public ContinuousAgent {
  private:
   // The start the subtask hypothesis proposes for `step`, if any.
   std::optional<ContinuousAction> hypothesis_start(std::size_t step, const std::vector<ContinuousAction>& plan) const;
+  // The start continuing the plan's latest motion proposes for `step`, and
+  // its trust-region radius per component, if any.
+  std::optional<std::pair<ContinuousAction, Eigen::VectorXd>> continuation_start(
+      std::size_t step, const std::vector<ContinuousAction>& plan) const;
   ContinuousAction random_start(Rng& rng) const;
 
   CobylaOptions options_;
@@ -70,7 +80,7 @@ class CobylaAgent final : public ContinuousAgent {
 
 // The registered variants' parameters (evaluations_per_step, max_backups,
 // defaults as in CobylaOptions) and the agent they make.
-ParameterSpecs cobyla_parameters();
+ParameterSpecs cobyla_parameters(bool seed_from_sketch);
 std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters);
 
 }  // namespace plots
