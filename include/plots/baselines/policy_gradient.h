@@ -38,6 +38,18 @@ struct PolicyGradientParameters : PolicyLearnerParameters {
   int discriminator_width = 64;
   int discriminator_epochs = 1;       // passes over the policy's pairs per update
   int discriminator_minibatch_size = 64;  // policy pairs per gradient step; 0: all at once
+  // Off: an episode's return ends where the runner ends the episode, at the
+  // first mismatch, so a positive reward per step pays for staying on the
+  // demonstration whatever the discriminator says. On: the absorbing-state
+  // treatment of Kostrikov et al. (2019) over the fixed horizon H. An
+  // episode that ends at step t < H - 1 continues, for the return and for
+  // the discriminator, in an absorbing state for its remaining H - t - 1
+  // steps: each is one policy pair (absorbing, absorbing) for the
+  // discriminator to judge, and the discounted sum of their rewards is the
+  // value the return bootstraps from where the episode ended. The
+  // demonstration never enters the absorbing state, so a short episode is
+  // worth less only as far as the discriminator has learned that.
+  bool absorbing_state = false;
 
   // Every field by name.
   static const neural::HyperparameterTable<PolicyGradientParameters>& table();
@@ -67,7 +79,8 @@ class PolicyGradientAgent final : public Agent {
   // "updates" (batches trained on), "decisions" (steps recorded since the
   // last update), "policy_entropy_millinats" (the policy's mean entropy in
   // the last update, x 1000); gail adds "discriminator_loss_milli" (its
-  // mean logistic loss in the last round, x 1000).
+  // mean logistic loss in the last round, x 1000) and, with absorbing_state,
+  // "absorbing_pairs" (absorbing steps padded onto early-ended episodes).
   AgentStats stats() const override;
 
   // The parameters in effect since start().

@@ -69,6 +69,54 @@ TEST_CASE("pg and gail learn the H = 5 chain within 1000 episodes on every seed"
   }
 }
 
+TEST_CASE("gail's absorbing state: the discriminator's learning, not the early ending, makes it learn") {
+  // The H = 8 chain, budget 1500 episodes, over seeds 1..40:
+  //   gail(absorbing_state=1)                       learned 40 of 40 (at most 1,376 episodes)
+  //   the same with a frozen discriminator          learned  3 of 40
+  //   gail with a frozen discriminator              learned 40 of 40 (at most 1,253)
+  // With the runner's early ending alone, a positive reward per step pays
+  // for staying on the demonstration, so gail learns with a discriminator
+  // that learns nothing. With the absorbing state every episode is worth H
+  // steps of discriminator reward, and a short one is worth less only where
+  // the discriminator has learned that the absorbing state is the policy's.
+  // So an absorbing treatment that dropped the absorbing steps' reward, or
+  // never showed them to the discriminator, fails one of the checks below.
+  // A uniformly random policy reproduces the 8 steps with probability
+  // 5^-8 per episode, 0.004 within 1500 episodes.
+  const SmallChain chain = chain_of(8);
+  const std::string frozen = "discriminator_learning_rate=0.0000001";
+  int absorbing_learned = 0, frozen_absorbing_learned = 0, frozen_learned = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    absorbing_learned += learn(chain, "gail(absorbing_state=1)", seed, 1500).learned();
+    frozen_absorbing_learned += learn(chain, "gail(absorbing_state=1," + frozen + ")", seed, 1500).learned();
+    frozen_learned += learn(chain, "gail(" + frozen + ")", seed, 1500).learned();
+  }
+  CHECK(absorbing_learned == 8);
+  CHECK(frozen_absorbing_learned <= 2);
+  CHECK(frozen_learned == 8);
+}
+
+TEST_CASE("gail's absorbing state pads an early-ended episode to the horizon for the discriminator") {
+  // Every policy pair the discriminator judges is one step of a fixed-H
+  // episode: the decisions' own pairs plus the absorbing steps after an
+  // early end. Seen through the counters: after an update, every episode
+  // of the batch stood for H pairs, so the discriminator's loss was taken
+  // over batch_episodes * H pairs; without the padding it is the decisions.
+  const SmallChain chain = chain_of(8);
+  RunnerOptions options;
+  options.seed = 1;
+  options.max_episodes = 8;
+  EpisodeRunner runner(chain.make, chain.demo, options);
+  PolicyGradientAgent agent(PolicyReward::discriminator, {{"absorbing_state", 1}, {"batch_episodes", 8}});
+  const LearnResult result = runner.learn(agent, "gail");
+  CHECK(result.episodes == 8);
+  CHECK(agent.stats().at("absorbing_pairs") + static_cast<long long>(result.steps) == 8 * 8);
+  PolicyGradientAgent plain(PolicyReward::discriminator, {{"batch_episodes", 8}});
+  EpisodeRunner again(chain.make, chain.demo, options);
+  again.learn(plain, "gail");
+  CHECK(plain.stats().count("absorbing_pairs") == 0);
+}
+
 TEST_CASE("modular learns a four-element sketch chain within its budget on every seed") {
   const SmallChain chain = sketched_chain();
   const std::size_t horizon = chain.demo.horizon();
@@ -194,7 +242,7 @@ TEST_CASE("Hyperparameters are set by name over the per-domain defaults, and bad
     table.set(parameters, entry.name, value, "test");
     CHECK(table.get(parameters, entry) == value);
   }
-  CHECK(table.entries().size() == 17);
+  CHECK(table.entries().size() == 18);
   CHECK(ModularParameters::table().entries().size() == 14);
 }
 
