@@ -45,6 +45,10 @@ The implementations:
 - `pg`, `gail`: ours, through `plots-run --env SPEC --agent A --seed S --jsonl
   --max-episodes CAP` (the registered defaults).
 - `ppo`: SB3 2.2.1 PPO, default `MlpPolicy` and PPO settings, the dense reward.
+- `ppo-like-ours`: SB3 PPO with the settings of our `pg` (the network, the
+  epochs, the minibatches, the step size, the entropy bonus, advantages not
+  normalised, a rollout of 128 steps for our 8-episode batch:
+  scripts/ppo_like_ours.py), the dense reward.
 - `trpo`: sb3-contrib 2.2.1 TRPO, default settings, the dense reward.
 - `gail-imitation`: imitation 1.0.1 GAIL, the reward net `BasicRewardNet` on
   (observation, next observation) only (use_action=False, use_done=False,
@@ -89,13 +93,15 @@ try:
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from ppo_like_ours import ppo_like_ours
 except ImportError as error:
     print(f"reference_crosscheck.py: error: {error}; see the install lines in this script's docstring",
           file=sys.stderr)
     sys.exit(2)
 
 OURS = ("pg", "gail")
-REFERENCES = ("ppo", "trpo", "gail-imitation")
+REFERENCES = ("ppo", "ppo-like-ours", "trpo", "gail-imitation")
 
 
 class Procedure(gym.Wrapper):
@@ -181,6 +187,8 @@ def run_sb3(algorithm, spec, seed, cap, max_cpu_seconds):
     watch = Watch(env, spec, cap, max_cpu_seconds)
     if algorithm == "ppo":
         model = PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0)
+    elif algorithm == "ppo-like-ours":
+        model = PPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **ppo_like_ours(torch))
     else:
         from sb3_contrib import TRPO
         model = TRPO("MlpPolicy", env, seed=seed, device="cpu", verbose=0)
