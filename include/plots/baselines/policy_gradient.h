@@ -13,6 +13,9 @@
 //   (which still ends the episode) and learns from the demonstrated
 //   observations, which it reads from Task::demonstration: imitation
 //   learning trains on the demonstration itself. No actions, no sketch.
+//   By default its learning comes from the early ending (a positive reward
+//   per step while the episode lasts); with absorbing_state it comes from
+//   the discriminator (docs/baselines.md, "Where the learning comes from").
 //
 // Neither uses a sketch, and neither can prove that no plan exists, so a
 // run ends learned or at its budget.

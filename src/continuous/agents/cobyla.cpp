@@ -283,8 +283,8 @@ void register_cobyla_agents(Registry& registry) {
       std::nullopt});
   section.add(ContinuousAgentEntry{
       "cobyla-sketch",
-      "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask (needs "
-      "sketch + alignment)",
+      "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask, else with "
+      "the subtask's motion so far extrapolated (needs sketch + alignment)",
       [](const Parameters& parameters) { return make_cobyla_agent(true, parameters); }, cobyla_parameters(true),
       AgentNeeds{/*sketch=*/true, /*alignment=*/true}, std::nullopt});
 }

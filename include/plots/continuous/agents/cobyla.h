@@ -8,11 +8,14 @@
 // `cobyla` starts every search from a uniformly random action. `cobyla-sketch`
 // starts from the action its subtask hypothesis predicts: for a step at
 // offset k of a sketch element labelled L (by the demo's alignment), the
-// action learned at offset k of the latest earlier element labelled L,
-// falling back to random where there is none. Because observations only
-// match within tolerance, that action rarely reproduces the step exactly,
-// but it starts the search near a solution (the paper: about half the
-// episodes of random starts).
+// action learned at offset k of the latest earlier element labelled L.
+// Because observations only match within tolerance, that action rarely
+// reproduces the step exactly, but it starts the search near a solution
+// (the paper: about half the episodes of random starts). Where there is no
+// earlier instance, it continues the motion the plan has made so far within
+// the element (continue_motion: the latest change of action extrapolated),
+// and only an element's first step starts at random. It reads the plan it
+// learned and the alignment, never a demonstrated action.
 //
 // A step that no search matches within its evaluation budget makes the
 // agent back up: the previous step is re-solved from a fresh random start

@@ -4,8 +4,11 @@
 // Its verdict is the policy's reward, -log(1 - D(o, o')), where D is the
 // probability it gives that the pair is the demonstrator's, as in OpenAI
 // baselines' GAIL. The reward is positive, so while a wrong step ends the
-// episode it also pays to stay on the demonstration: the episode ending and
-// the reward agree, which is what lets GAIL learn here (docs/baselines.md).
+// episode it also pays to stay on the demonstration, whatever the
+// discriminator says: the early ending is what lets the default `gail` learn
+// (it learns as fast with a frozen discriminator). gail's absorbing_state
+// pads an early-ended episode to the horizon with absorbing pairs instead
+// (plots/baselines/policy_gradient.h, docs/baselines.md).
 //
 // A pair is given as its categorical features, the observation's then the
 // next observation's, and encoded one-hot like any other input.
