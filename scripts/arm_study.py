@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Episodes to learn a continuous demo with cobyla and cobyla-sketch over many seeds.
 
-Usage: arm_study.py [--run PATH] [--env arm] [--seeds N] [--tolerance EPS] [--figure OUT.png]
+Usage: arm_study.py [--run PATH] [--env arm] [--seeds N] [--first-seed S] [--tolerance EPS]
+                    [--learners A,B] [--figure OUT.png]
 
-Runs `plots-run --env ENV --agent A --seed S --json` for every learner A and
-seed S = 1..N, and prints, per learner, how many runs learned, the mean and
+Runs `plots-run --env ENV --agent A --seed S --json` for every learner A
+(default cobyla and cobyla-sketch; any two agent specs, e.g.
+'cobyla(continue_motion=true)') and seed S = S0..S0+N-1, and prints, per learner, how many runs learned, the mean and
 sample standard deviation of the episodes to learn, and the episodes spent on
 steps whose subtask occurred earlier in the sketch ("repeated" steps, where
 cobyla-sketch has a hypothesis) and on the other steps; then the ratio of the
@@ -17,7 +19,7 @@ import statistics
 import subprocess
 import sys
 
-LEARNERS = ("cobyla", "cobyla-sketch")
+DEFAULT_LEARNERS = "cobyla,cobyla-sketch"
 
 
 def repeated_steps(sketch, alignment, horizon):
@@ -37,10 +39,16 @@ def main():
     parser.add_argument("--run", default="build/apps/plots-run", help="the plots-run binary")
     parser.add_argument("--env", default="arm")
     parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--first-seed", type=int, default=1)
+    parser.add_argument("--learners", default=DEFAULT_LEARNERS, help="two agent specs, separated by a comma")
     parser.add_argument("--tolerance", type=float)
     parser.add_argument("--demo", help="demonstration file (default: the committed one)")
     parser.add_argument("--figure", help="draw mean episodes per step into this PNG")
     args = parser.parse_args()
+    learners = tuple(args.learners.split(","))
+    if len(learners) != 2:
+        parser.error(f"--learners: needs two agent specs separated by a comma, got {args.learners!r}")
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
 
     demo_path = args.demo
     if demo_path is None:
@@ -51,9 +59,9 @@ def main():
     repeated = repeated_steps(demo.get("sketch") or [], demo.get("alignment") or [0], horizon)
 
     results = {}
-    for learner in LEARNERS:
+    for learner in learners:
         runs = []
-        for seed in range(1, args.seeds + 1):
+        for seed in seeds:
             command = [args.run, "--env", args.env, "--agent", learner, "--seed", str(seed), "--json"]
             if args.tolerance is not None:
                 command += ["--tolerance", repr(args.tolerance)]
@@ -68,7 +76,7 @@ def main():
 
     print("command: " + " ".join(sys.argv))
     print(f"{args.env}: H = {horizon}, {sum(repeated)} repeated steps, tolerance "
-          f"{results[LEARNERS[0]][0]['tolerance']}, seeds 1..{args.seeds}")
+          f"{results[learners[0]][0]['tolerance']}, seeds {seeds[0]}..{seeds[-1]}")
     means = {}
     for learner, runs in results.items():
         episodes = [run["episodes"] for run in runs]
@@ -83,10 +91,10 @@ def main():
               f"| repeated steps {statistics.mean(on_repeated):6.1f} (sd {statistics.stdev(on_repeated):5.1f})  "
               f"other steps {statistics.mean(on_first):6.1f} (sd {statistics.stdev(on_first):5.1f})  "
               f"backtracks {backtracks}")
-    print(f"  ratio of mean episodes, cobyla-sketch / cobyla: {means['cobyla-sketch'] / means['cobyla']:.3f}")
-    if means["cobyla:repeated"] > 0:
-        print(f"  ratio on repeated steps only:                   "
-              f"{means['cobyla-sketch:repeated'] / means['cobyla:repeated']:.3f}")
+    first, second = learners
+    print(f"  ratio of mean episodes, {second} / {first}: {means[second] / means[first]:.3f}")
+    if means[first + ":repeated"] > 0:
+        print(f"  ratio on repeated steps only: {means[second + ':repeated'] / means[first + ':repeated']:.3f}")
 
     if args.figure:
         try:
@@ -100,7 +108,7 @@ def main():
         fig, axes = plt.subplots(figsize=(9, 3.8), dpi=120)
         width = 0.4
         steps = range(horizon)
-        for k, learner in enumerate(LEARNERS):
+        for k, learner in enumerate(learners):
             runs = results[learner]
             per_step = [statistics.mean(run["episodes_per_step"][t] for run in runs) for t in steps]
             axes.bar([t + (k - 0.5) * width for t in steps], per_step, width, label=f"{learner} (mean {means[learner]:.0f} episodes)")
@@ -116,7 +124,7 @@ def main():
             axes.text(alignment[j] - 0.3, top * 0.95, label, fontsize=8, va="top")
         axes.set_xlabel("step (shaded: a step whose subtask occurred earlier)")
         axes.set_ylabel("episodes (mean over seeds)")
-        axes.set_title(f"{args.env}: episodes spent per step, {args.seeds} seeds")
+        axes.set_title(f"{args.env}: episodes spent per step, seeds {seeds[0]}..{seeds[-1]}")
         axes.legend(fontsize=8, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 0.86))
         fig.tight_layout()
         fig.savefig(args.figure)
