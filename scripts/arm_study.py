@@ -6,11 +6,12 @@ Usage: arm_study.py [--run PATH] [--env arm] [--seeds N] [--first-seed S] [--tol
 
 Runs `plots-run --env ENV --agent A --seed S --json` for every learner A
 (default cobyla and cobyla-sketch; any two agent specs, e.g.
-'cobyla(continue_motion=true)') and seed S = S0..S0+N-1, and prints, per learner, how many runs learned, the mean and
-sample standard deviation of the episodes to learn, and the episodes spent on
-steps whose subtask occurred earlier in the sketch ("repeated" steps, where
-cobyla-sketch has a hypothesis) and on the other steps; then the ratio of the
-means. With --figure it draws the mean episodes per step of both learners
+'cobyla(continue_motion=true)') and seed S = S0..S0+N-1, and prints, per
+learner, how many runs learned, the mean and sample standard deviation of
+the episodes to learn, and the episodes spent on steps whose subtask
+occurred earlier in the sketch ("repeated" steps, where cobyla-sketch has a
+hypothesis) and on the other steps; then the ratio of the means, the second
+learner's over the first's. With --figure it draws the mean episodes per step of both learners
 (matplotlib; on Debian, /usr/bin/python3 has python3-matplotlib).
 """
 import argparse
@@ -20,6 +21,19 @@ import subprocess
 import sys
 
 DEFAULT_LEARNERS = "cobyla,cobyla-sketch"
+
+
+def split_specs(text):
+    """Agent specs separated by commas outside their parentheses."""
+    specs, depth, current = [], 0, ""
+    for character in text:
+        depth += {"(": 1, ")": -1}.get(character, 0)
+        if character == "," and depth == 0:
+            specs.append(current)
+            current = ""
+        else:
+            current += character
+    return specs + [current]
 
 
 def repeated_steps(sketch, alignment, horizon):
@@ -45,7 +59,7 @@ def main():
     parser.add_argument("--demo", help="demonstration file (default: the committed one)")
     parser.add_argument("--figure", help="draw mean episodes per step into this PNG")
     args = parser.parse_args()
-    learners = tuple(args.learners.split(","))
+    learners = tuple(split_specs(args.learners))
     if len(learners) != 2:
         parser.error(f"--learners: needs two agent specs separated by a comma, got {args.learners!r}")
     seeds = range(args.first_seed, args.first_seed + args.seeds)
