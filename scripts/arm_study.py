@@ -11,8 +11,9 @@ learner, how many runs learned, the mean and sample standard deviation of
 the episodes to learn, and the episodes spent on steps whose subtask
 occurred earlier in the sketch ("repeated" steps, where cobyla-sketch has a
 hypothesis) and on the other steps; then the ratio of the means, the second
-learner's over the first's. With --figure it draws the mean episodes per step of both learners
-(matplotlib; on Debian, /usr/bin/python3 has python3-matplotlib).
+learner's over the first's. With --figure it draws the mean episodes per
+step of both learners (matplotlib; on Debian, /usr/bin/python3 has
+python3-matplotlib).
 """
 import argparse
 import json
