@@ -8,11 +8,14 @@
 // `cobyla` starts every search from a uniformly random action. `cobyla-sketch`
 // starts from the action its subtask hypothesis predicts: for a step at
 // offset k of a sketch element labelled L (by the demo's alignment), the
-// action learned at offset k of the latest earlier element labelled L,
-// falling back to random where there is none. Because observations only
-// match within tolerance, that action rarely reproduces the step exactly,
-// but it starts the search near a solution (the paper: about half the
-// episodes of random starts).
+// action learned at offset k of the latest earlier element labelled L.
+// Because observations only match within tolerance, that action rarely
+// reproduces the step exactly, but it starts the search near a solution
+// (the paper: about half the episodes of random starts). Where there is no
+// earlier instance, it continues the motion the plan has made so far within
+// the element (continue_motion: the latest change of action extrapolated),
+// and only an element's first step starts at random. It reads the plan it
+// learned and the alignment, never a demonstrated action.
 //
 // A step that no search matches within its evaluation budget makes the
 // agent back up: the previous step is re-solved from a fresh random start
@@ -23,6 +26,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "plots/continuous/agent.h"
@@ -43,6 +47,11 @@ struct PLOTS_API CobylaOptions {
   // box), small for a hypothesis's start (the solution should be near).
   double random_start_step = 0.25;
   double seeded_start_step = 0.05;
+  // Where no earlier instance offers a hypothesis (and on no retry), start
+  // from where the plan's latest motion leads instead of at random: the
+  // latest change of action extrapolated, within the subtask when the demo
+  // has an alignment (continuation_start). On for cobyla-sketch.
+  bool continue_motion = false;
 };
 
 class PLOTS_API CobylaAgent final : public ContinuousAgent {
@@ -60,6 +69,10 @@ class PLOTS_API CobylaAgent final : public ContinuousAgent {
  private:
   // The start the subtask hypothesis proposes for `step`, if any.
   std::optional<ContinuousAction> hypothesis_start(std::size_t step, const std::vector<ContinuousAction>& plan) const;
+  // The start continuing the plan's latest motion proposes for `step`, and
+  // its trust-region radius per component, if any.
+  std::optional<std::pair<ContinuousAction, Eigen::VectorXd>> continuation_start(
+      std::size_t step, const std::vector<ContinuousAction>& plan) const;
   ContinuousAction random_start(Rng& rng) const;
 
   CobylaOptions options_;
@@ -71,7 +84,7 @@ class PLOTS_API CobylaAgent final : public ContinuousAgent {
 
 // The registered variants' parameters (evaluations_per_step, max_backups,
 // defaults as in CobylaOptions) and the agent they make.
-PLOTS_API ParameterSpecs cobyla_parameters();
+PLOTS_API ParameterSpecs cobyla_parameters(bool seed_from_sketch);
 PLOTS_API std::unique_ptr<ContinuousAgent> make_cobyla_agent(bool seed_from_sketch, const Parameters& parameters);
 
 }  // namespace plots
