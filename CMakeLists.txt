@@ -21,12 +21,11 @@ option(PLOTS_BUILD_APPS "Build the command-line tools (plots-run, plots-demos, p
 # The Python package (python/): scikit-build-core builds it (`pip install .`),
 # and then this project is a wheel: the libraries, the extension module and
 # the data, none of the tools, tests or C++ development files.
+# pyproject.toml sets PLOTS_BUILD_PYTHON on and the tools, tests and
+# benchmarks off, so the wheel needs none of their dependencies (CLI11,
+# Catch2, Google Benchmark).
 option(PLOTS_BUILD_PYTHON "Build the Python extension module plots._core (python/)" OFF)
 if(SKBUILD)
-  set(PLOTS_BUILD_PYTHON ON)
-  set(PLOTS_BUILD_APPS OFF)
-  set(PLOTS_BUILD_TESTS OFF)
-  set(PLOTS_BUILD_BENCHMARKS OFF)
   if(NOT PLOTS_SHARED_LIBS)
     message(FATAL_ERROR "the Python package needs PLOTS_SHARED_LIBS: a plugin and the module share one library")
   endif()
@@ -34,9 +33,19 @@ endif()
 
 include(GNUInstallDirs)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.2 REQUIRED)
-find_package(CLI11 REQUIRED)
+# Every library plots builds against, with the Debian package that has it
+# (scripts/setup.sh installs them all). CLI11 only for the command-line
+# tools (apps/, and bench/'s plots-scale).
+include(cmake/plots_require.cmake)
+plots_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
+plots_require(nlohmann_json nlohmann-json3-dev 3.2)
+# For the continuous library (src/continuous/, src/domains/arm/), found here
+# so that a missing one is reported like the others.
+plots_require(box2d libbox2d-dev 2.4 CONFIG)
+plots_require(NLopt libnlopt-cxx-dev 2.6 CONFIG)
+if(PLOTS_BUILD_APPS OR PLOTS_BUILD_BENCHMARKS)
+  plots_require(CLI11 libcli11-dev)
+endif()
 
 if(PLOTS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -151,8 +160,10 @@ endfunction()
 add_subdirectory(src/detail)
 add_subdirectory(src/core)
 add_subdirectory(src/continuous)
-if(NOT SKBUILD)
-  add_subdirectory(src/testing)
+add_subdirectory(src/testing)
+if(SKBUILD)
+  # plots.testing's library, one file named by its soname like the others.
+  set_target_properties(plots_testing PROPERTIES VERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 endif()
 file(GLOB plots_domain_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/domains/*)
 foreach(dir IN LISTS plots_domain_dirs)
@@ -217,7 +228,7 @@ endif()
 if(SKBUILD)
   # The wheel: site-packages/plots/ holds the libraries beside the module
   # (which finds them through its RPATH $ORIGIN) and share/plots/data.
-  install(TARGETS plots plots_continuous LIBRARY DESTINATION plots NAMELINK_SKIP)
+  install(TARGETS plots plots_continuous plots_testing LIBRARY DESTINATION plots NAMELINK_SKIP)
   install(DIRECTORY data/ DESTINATION plots/share/plots/data)
   return()
 endif()

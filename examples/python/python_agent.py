@@ -1,13 +1,17 @@
-"""A depth-first search written in Python, as a plots agent, benchmarked
-against the built-in bps on Island: the same C++ EpisodeRunner resets and
-steps the environment and counts the episodes for both.
+"""A depth-first search written in Python, registered as the plots agent
+`python-dfs` and benchmarked against the built-in bps on Island with
+plots.bench: the same C++ EpisodeRunner resets and steps the environment
+and counts the episodes for both.
 
-    .venv/bin/python examples/python/python_agent.py --seeds 10
+    .venv/bin/python examples/python/python_agent.py --seeds 100
 
-prints one JSON line: the mean episodes of each over the seeds.
+prints one JSON line: each agent's mean episodes over the seeds (and how
+many runs learned). --processes N runs the jobs on a process pool: each
+worker re-creates the registration from this module's DepthFirst.
 """
 
 import argparse
+import concurrent.futures
 import json
 import statistics
 
@@ -49,16 +53,25 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--environment", default="island")
+    parser.add_argument("--processes", type=int, default=0, help="run on a process pool of this many workers")
     arguments = parser.parse_args()
-    episodes = {"python-dfs": [], "bps": []}
-    for seed in range(1, arguments.seeds + 1):
-        python_run = plots.learn(arguments.environment, agent=DepthFirst, seed=seed)
-        bps_run = plots.learn(arguments.environment, agent="bps", seed=seed)
-        assert python_run.learned and bps_run.learned
-        episodes["python-dfs"].append(python_run.episodes)
-        episodes["bps"].append(bps_run.episodes)
-    print(json.dumps({"environment": arguments.environment, "seeds": arguments.seeds,
-                      "mean_episodes": {name: statistics.mean(counts) for name, counts in episodes.items()}}))
+    # It reads the demonstrated observations only: plots.bench compares it
+    # with bps, which reads as much.
+    plots.register_agent("python-dfs", DepthFirst, reads="observations", family="plan_search",
+                         description="depth-first search over untried actions, in Python")
+    executor = concurrent.futures.ProcessPoolExecutor(arguments.processes) if arguments.processes else None
+    try:
+        rows = plots.bench([arguments.environment], ["python-dfs", "bps"], seeds=arguments.seeds,
+                           executor=executor)
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    report = {"environment": arguments.environment, "seeds": arguments.seeds, "mean_episodes": {}, "learned": {}}
+    for agent in ("python-dfs", "bps"):
+        runs = [row for row in rows if row["agent"] == agent]
+        report["mean_episodes"][agent] = statistics.mean(row["episodes"] for row in runs)
+        report["learned"][agent] = sum(row["outcome"] == "learned" for row in runs)
+    print(json.dumps(report))
 
 
 if __name__ == "__main__":

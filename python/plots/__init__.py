@@ -5,8 +5,8 @@ The C++ library bound to Python (plots._core), with what is Python's own:
 - ``plots.learn(env, agent="sketch", demo=..., seed=..., max_episodes=...)``
   learns a plan that reproduces a demonstration, on a registered environment
   (by spec, ``"island"`` or ``"chain(horizon=9,actions=3)"``), on any
-  Gymnasium environment with Discrete actions (an id, an instance or a
-  factory: ``plots.gymnasium_env``), or on an environment written in Python
+  Gymnasium environment with Discrete actions, or Box actions for the
+  continuous agents (an id, an instance or a factory: ``plots.gymnasium_env``), or on an environment written in Python
   (``num_actions``, ``reset()``, ``step(a)`` returning a sequence of
   integers), which the C++ runner drives and checks.
 - ``plots.record_demonstration(env, plan=... | blocks=... | policy=...)``
@@ -17,6 +17,11 @@ The C++ library bound to Python (plots._core), with what is Python's own:
   import when gymnasium is installed (``plots.gym``).
 - ``plots.bench(...)`` runs the library's benchmark engine, on its own
   threads or on any ``concurrent.futures.Executor`` (``plots.sweep``).
+- ``plots.register_agent(name, factory, reads=...)`` and
+  ``plots.register_environment(name, factory, demo=...)`` give a Python
+  component a name every engine knows (``plots.registration``).
+- ``plots.testing``: the agent contract checks and learning targets of the
+  C++ test kit, for agents written in Python.
 
 docs/python.md describes the whole API.
 """
@@ -24,7 +29,7 @@ docs/python.md describes the whole API.
 import importlib.util
 from typing import TYPE_CHECKING
 
-from . import _core
+from . import _core, testing
 from ._api import check, learn, record_demonstration
 from ._core import (
     ConformanceCheck,
@@ -49,6 +54,7 @@ from ._core import (
     save_demonstration,
 )
 from .gymnasium_env import GymnasiumEnvironment
+from .registration import register_agent, register_environment
 from .sweep import BenchInterrupted, bench
 
 # The exception types are made by the extension module at import (each a
@@ -104,7 +110,10 @@ __all__ = [
     "load_plugin",
     "loaded_plugins",
     "record_demonstration",
+    "register_agent",
+    "register_environment",
     "save_demonstration",
+    "testing",
 ]
 
 

@@ -100,20 +100,31 @@ def _choose(environment):
     if isinstance(environment, GymnasiumEnvironment):
         if hasattr(environment.unwrapped, "plots_spec"):
             return _of_plots_gymnasium(environment.unwrapped)
-        return _Chosen(environment.environment(), episode=environment.episode)
+        return _Chosen(environment.environment(), continuous=environment.continuous, episode=environment.episode)
     is_instance = not isinstance(environment, type) and hasattr(environment, "reset") and hasattr(environment, "step")
     if is_instance:
-        return _Chosen(environment, episode=lambda: environment)
+        return _Chosen(environment, continuous=_has_action_box(environment), episode=lambda: environment)
     if not callable(environment):
         raise _core.InputError(f"environment: {environment!r} is neither a spec, a Gymnasium environment, nor an "
-                               "environment written in Python (num_actions, reset(), step(action))")
-    if not isinstance(environment, type):
-        # A factory: of Gymnasium environments, or of Python ones.
+                               "environment written in Python (num_actions, reset(), step(action); or "
+                               "action_lower, action_upper, reset(), step(action) for real actions)")
+    if isinstance(environment, type):
+        # A class: its attributes say the kind, else an instance does.
+        declares = hasattr(environment, "num_actions") or _has_action_box(environment)
+        probe = environment if declares else environment()
+    else:
         probe = environment()
-        if is_gymnasium_environment(probe):
-            gymnasium_environment = GymnasiumEnvironment(environment)
-            return _Chosen(gymnasium_environment.environment(), episode=gymnasium_environment.episode)
-    return _Chosen(environment, episode=environment)
+    if not isinstance(environment, type) and is_gymnasium_environment(probe):
+        # A factory of Gymnasium environments.
+        gymnasium_environment = GymnasiumEnvironment(environment)
+        return _Chosen(gymnasium_environment.environment(), continuous=gymnasium_environment.continuous,
+                       episode=gymnasium_environment.episode)
+    return _Chosen(environment, continuous=_has_action_box(probe), episode=environment)
+
+
+def _has_action_box(environment):
+    """A Python environment with real actions declares their box."""
+    return hasattr(environment, "action_lower") and hasattr(environment, "action_upper")
 
 
 def _demo_argument(demo, chosen):
@@ -127,7 +138,9 @@ def _demo_argument(demo, chosen):
 
 
 # The continuous environments by name (a test keeps the list equal to
-# plots.continuous_environments()), then the rest.
+# plots.continuous_environments()), a continuous demonstration (a Gymnasium
+# environment with Box actions, or a Python one with real actions), then
+# the rest.
 @overload
 def learn(environment: Literal["arm"], agent: Optional[str] = None, demo: Union[ContinuousDemonstration, str, None] = None,
           seed: int = 1, max_episodes: int = 100000, check: bool = True, record_curve: bool = False,
@@ -140,6 +153,13 @@ def learn(environment: _core.ContinuousEnvironment, agent: Optional[str] = None,
           demo: Union[ContinuousDemonstration, str, None] = None, seed: int = 1, max_episodes: int = 100000,
           check: bool = True, record_curve: bool = False, tolerance: Optional[float] = None,
           stop: Optional[_core.StopToken] = None, progress: Optional[Callable[[Dict[str, Any]], Any]] = None,
+          environment_name: Optional[str] = None) -> ContinuousLearnResult: ...
+
+@overload
+def learn(environment: EnvironmentArgument, agent: Optional[str] = None, *, demo: ContinuousDemonstration,
+          seed: int = 1, max_episodes: int = 100000, check: bool = True, record_curve: bool = False,
+          tolerance: Optional[float] = None, stop: Optional[_core.StopToken] = None,
+          progress: Optional[Callable[[Dict[str, Any]], Any]] = None,
           environment_name: Optional[str] = None) -> ContinuousLearnResult: ...
 
 @overload
@@ -165,6 +185,12 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
     Python: a class (called for each fresh instance), a factory, or an
     instance with num_actions, reset() and step(action) returning a sequence
     of integers (optionally name, observation_size, action_names, render()).
+    Continuous: a Gymnasium environment with a Box action space, or a
+    Python environment with action_lower, action_upper (the action box),
+    reset() and step(action) over sequences of floats; it learns with a
+    continuous agent ('cobyla-sketch' by default) from a
+    plots.ContinuousDemonstration (plots.record_demonstration with
+    tolerance=) and returns a plots.ContinuousLearnResult.
     agent: a registered agent spec; None means 'sketch' ('cobyla-sketch' for
     a continuous environment); or an agent written in Python (an instance,
     or a class or factory that makes one) with start(task),
@@ -207,7 +233,7 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
             raise _core.InputError(f"tolerance: {tolerance!r} is not a number")
         return _core.learn_continuous(chosen.core, agent or _DEFAULT_CONTINUOUS_AGENT, demo,
                                       None if tolerance is None else float(tolerance), seed, max_episodes,
-                                      bool(record_curve), stop, progress)
+                                      bool(record_curve), stop, progress, environment_name)
     if tolerance is not None:
         raise _core.InputError("tolerance: only continuous environments match within a tolerance")
     return _core.learn(chosen.core, _DEFAULT_AGENT if agent is None else agent, demo, seed, max_episodes, bool(check),
@@ -217,12 +243,82 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
 _Action = int
 _Blocks = Sequence[Tuple[str, Sequence[_Action]]]
 _Policy = Callable[[Any], Union[_Action, Tuple[str, _Action], None]]
+_RealAction = Union[float, Sequence[float]]
+_RealBlocks = Sequence[Tuple[str, Sequence[_RealAction]]]
+_RealPolicy = Callable[[Any], Union[_RealAction, Tuple[str, _RealAction], None]]
 
 # How long an expert policy may run when nothing ends its episode.
 _POLICY_STEP_LIMIT = 100000
 
 
-def _policy_blocks(chosen, policy, max_steps):
+def _as_action(value):
+    """A discrete action, or None for what is not one."""
+    if isinstance(value, bool) or not hasattr(value, "__index__"):
+        return None
+    return int(value)
+
+
+def _as_real_action(value):
+    """A continuous action as a list of floats (a number is a box of one
+    component), or None for what is not one."""
+    import numpy as np
+    try:
+        values = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        return None
+    if values.size == 0 or isinstance(value, (bool, str, bytes)):
+        return None
+    return values.tolist()
+
+
+def _record_continuous(chosen, plan, blocks, policy, max_steps, tolerance, environment_name, sketch, alignment):
+    if tolerance is None:
+        raise _core.InputError("tolerance: a continuous demonstration needs one: the l2 distance within which a "
+                               "step counts as reproduced (give tolerance=)")
+    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)):
+        raise _core.InputError(f"tolerance: {tolerance!r} is not a number")
+
+    def actions_of(what, sequence):
+        actions = []
+        for t, value in enumerate(sequence):
+            action = _as_real_action(value)
+            if action is None:
+                raise _core.InputError(f"{what}: action {t} is {value!r}, not a vector of numbers")
+            actions.append(action)
+        return actions
+
+    seen = None
+    if policy is not None:
+        if not callable(policy):
+            raise _core.InputError(f"policy: {policy!r} is not callable")
+        actions, blocks, seen = _policy_blocks(chosen, policy, max_steps, _as_real_action)
+        if not actions:
+            raise _core.InputError("policy: it ended the demonstration before its first action")
+        plan = actions if blocks is None else None
+    if plan is not None:
+        demo = _core.record_continuous_demonstration(chosen.core, actions_of("plan", plan), None, float(tolerance),
+                                                     environment_name, None if sketch is None else list(sketch),
+                                                     None if alignment is None else list(alignment))
+    else:
+        demo = _core.record_continuous_demonstration(
+            chosen.core, None, [(label, actions_of(f"blocks['{label}']", actions)) for label, actions in blocks],
+            float(tolerance), environment_name, None, None)
+    if seen is not None:
+        _check_policy_run(seen, demo.observations, actions)
+    return demo
+
+
+def _check_policy_run(seen, recorded, actions):
+    """A policy's run and the replay of its actions must see the same
+    observations: otherwise the environment is not deterministic."""
+    for t, (observed, replayed) in enumerate(zip(seen, recorded)):
+        if list(observed) != list(replayed):
+            where = "reset()" if t == 0 else f"step {t - 1} (action {actions[t - 1]})"
+            raise _core.ContractError(f"the environment is not deterministic: {where} gave {list(observed)} while the "
+                                      f"policy ran and {list(replayed)} when its actions were replayed")
+
+
+def _policy_blocks(chosen, policy, max_steps, as_action=_as_action):
     """Runs `policy` from reset() on an instance of the environment and
     returns its actions as labelled blocks (or as one plan, when the policy
     gives bare actions) and the observations it saw, encoded."""
@@ -236,7 +332,8 @@ def _policy_blocks(chosen, policy, max_steps):
         chosen_action = policy(observation)
         if chosen_action is None:
             break
-        is_labelled = isinstance(chosen_action, tuple)
+        # (label, action); a continuous action may itself be a tuple.
+        is_labelled = isinstance(chosen_action, tuple) and bool(chosen_action) and isinstance(chosen_action[0], str)
         if labelled is None:
             labelled = is_labelled
         if is_labelled != labelled:
@@ -247,16 +344,17 @@ def _policy_blocks(chosen, policy, max_steps):
                 raise _core.InputError(f"policy: at step {len(actions)} it gave {chosen_action!r}, not (label, action)")
             label, chosen_action = chosen_action
             labels.append(label)
-        if isinstance(chosen_action, bool) or not hasattr(chosen_action, "__index__"):
+        action = as_action(chosen_action)
+        if action is None:
             raise _core.InputError(f"policy: at step {len(actions)} it gave {chosen_action!r}, not an action")
-        actions.append(int(chosen_action))
+        actions.append(action)
         seen.append(list(episode.step(actions[-1])))
     if max_steps is None and len(actions) >= limit and not getattr(episode, "ended", False):
         raise _core.InputError(f"policy: {limit} steps and the episode has not ended; give max_steps= or let "
                                "the policy return None to end the demonstration")
     if not labelled:
         return actions, None, seen
-    blocks: List[Tuple[str, List[int]]] = []
+    blocks: List[Tuple[str, List[Any]]] = []
     for label, action in zip(labels, actions):
         if blocks and blocks[-1][0] == label:
             blocks[-1][1].append(action)
@@ -265,10 +363,23 @@ def _policy_blocks(chosen, policy, max_steps):
     return actions, blocks, seen
 
 
+@overload
 def record_demonstration(environment: EnvironmentArgument, plan: Optional[Sequence[_Action]] = None,
                          blocks: Optional[_Blocks] = None, environment_name: Optional[str] = None,
                          sketch: Optional[Sequence[str]] = None, alignment: Optional[Sequence[int]] = None, *,
-                         policy: Optional[_Policy] = None, max_steps: Optional[int] = None) -> Demonstration:
+                         policy: Optional[_Policy] = None, max_steps: Optional[int] = None,
+                         tolerance: None = None) -> Demonstration: ...
+
+@overload
+def record_demonstration(environment: EnvironmentArgument, plan: Optional[Sequence[_RealAction]] = None,
+                         blocks: Optional[_RealBlocks] = None, environment_name: Optional[str] = None,
+                         sketch: Optional[Sequence[str]] = None, alignment: Optional[Sequence[int]] = None, *,
+                         policy: Optional[_RealPolicy] = None, max_steps: Optional[int] = None,
+                         tolerance: float) -> ContinuousDemonstration: ...
+
+
+def record_demonstration(environment, plan=None, blocks=None, environment_name=None, sketch=None, alignment=None, *,
+                         policy=None, max_steps=None, tolerance=None):
     """Records a demonstration on an environment (any that plots.learn
     takes) from exactly one of:
 
@@ -288,7 +399,13 @@ def record_demonstration(environment: EnvironmentArgument, plan: Optional[Sequen
     the demonstrator's actions. environment_name: the demonstration's
     environment, by default the environment's name (its registered name; a
     Python environment's `name`, else its class's; a Gymnasium environment's
-    id)."""
+    id).
+
+    On a continuous environment (Box actions, or a Python environment with
+    action_lower and action_upper) an action is a vector (a number for a box
+    of one component), the result a plots.ContinuousDemonstration, and
+    tolerance= (the l2 distance within which a step counts as reproduced)
+    is required; the recordings must agree bit for bit."""
     given = [what for what, value in (("plan", plan), ("blocks", blocks), ("policy", policy)) if value is not None]
     if len(given) != 1:
         raise _core.InputError("record_demonstration: give exactly one of plan=, blocks= and policy=" +
@@ -302,8 +419,10 @@ def record_demonstration(environment: EnvironmentArgument, plan: Optional[Sequen
         raise _core.InputError(f"plan: {plan!r} is not a sequence of actions")
     chosen = _choose(environment)
     if chosen.continuous:
-        raise _core.InputError("record_demonstration: records discrete demonstrations; a continuous environment's "
-                               "demonstration is a plots.ContinuousDemonstration file")
+        return _record_continuous(chosen, plan, blocks, policy, max_steps, tolerance, environment_name, sketch,
+                                  alignment)
+    if tolerance is not None:
+        raise _core.InputError("tolerance: only continuous environments (Box actions) match within a tolerance")
     if policy is not None:
         if not callable(policy):
             raise _core.InputError(f"policy: {policy!r} is not callable")
@@ -314,11 +433,7 @@ def record_demonstration(environment: EnvironmentArgument, plan: Optional[Sequen
             demo = _core.record_demonstration(chosen.core, plan=actions, environment_name=environment_name)
         else:
             demo = _core.record_demonstration(chosen.core, blocks=policy_blocks, environment_name=environment_name)
-        for t, (observed, recorded) in enumerate(zip(seen, demo.observations)):
-            if observed != recorded:
-                where = "reset()" if t == 0 else f"step {t - 1} (action {actions[t - 1]})"
-                raise _core.ContractError(f"the environment is not deterministic: {where} gave {observed} while the "
-                                          f"policy ran and {recorded} when its actions were replayed")
+        _check_policy_run(seen, demo.observations, actions)
         return demo
     return _core.record_demonstration(chosen.core, plan=None if plan is None else list(plan),
                                       blocks=None if blocks is None else [(label, list(actions))

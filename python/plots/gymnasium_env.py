@@ -11,8 +11,11 @@ trampoline as any environment written in Python, and counts its episodes.
   ``gymnasium.make``), an instance (every run shares it and relies on its
   ``reset``), or a callable that makes a fresh instance each call (a class,
   ``functools.partial(gymnasium.make, ...)``).
-- Actions: the action space must be ``Discrete(n, start)``; plots' action
-  ``a`` in ``0 .. n-1`` is the environment's ``start + a``.
+- Actions: ``Discrete(n, start)`` for the discrete agents (plots' action
+  ``a`` in ``0 .. n-1`` is the environment's ``start + a``); a ``Box`` with
+  finite bounds for the continuous agents (``cobyla``, ``cobyla-sketch``):
+  plots' action is the box's values flattened in C order, given to
+  ``step()`` in the space's shape and dtype.
 - Episodes: every episode starts with ``reset(seed=reset_seed)``, so an
   environment whose randomness comes from its seeded ``np_random`` behaves
   the same in every episode (``reset()`` returning ``(observation, info)``
@@ -26,7 +29,11 @@ trampoline as any environment written in Python, and counts its episodes.
   ``Tuple`` in its order, concatenated. Any other space (a ``Box`` of real
   numbers, ``Text``, ``Graph``, ``Sequence``) needs ``encoder``: a callable
   from the environment's observation to a sequence of integers, used in
-  place of the rule.
+  place of the rule. With a ``Box`` action space the observation is real:
+  every space above, and a ``Box`` of real numbers, is its values as floats
+  (flattened, ``Dict`` and ``Tuple`` concatenated), and a step is reproduced
+  when it is within the demonstration's tolerance (l2) of the demonstrated
+  one; ``encoder`` then gives a sequence of floats.
 - The environment's name (what a demonstration recorded on it says, and what
   learning on it checks): ``name=``, else its spec's id, else its class's
   name.
@@ -85,6 +92,26 @@ def _encoder_for(space, where="observation space"):
     raise _core.InputError(f"{where} is {space}: {_NEEDS_ENCODER}")
 
 
+def _real_encoder_for(space, where="observation space"):
+    """The function that encodes an observation of `space` as floats for the
+    continuous agents: every numeric space's values, flattened, Dict and
+    Tuple concatenated. InputError names the part with no encoding."""
+    import numpy as np
+    spaces = _spaces()
+    if isinstance(space, spaces.Discrete):
+        return lambda observation: [float(observation)]
+    if isinstance(space, (spaces.Box, spaces.MultiDiscrete, spaces.MultiBinary)):
+        return lambda observation: np.asarray(observation, dtype=np.float64).reshape(-1).tolist()
+    if isinstance(space, spaces.Dict):
+        parts = [(key, _real_encoder_for(subspace, f"{where}['{key}']")) for key, subspace in space.spaces.items()]
+        return lambda observation: [value for key, encode in parts for value in encode(observation[key])]
+    if isinstance(space, spaces.Tuple):
+        parts = [_real_encoder_for(subspace, f"{where}[{i}]") for i, subspace in enumerate(space.spaces)]
+        return lambda observation: [value for encode, part in zip(parts, observation) for value in encode(part)]
+    raise _core.InputError(f"{where} is {space}: the continuous agents need real vectors: pass encoder= (a "
+                           "function from an observation to a sequence of floats)")
+
+
 def encode_observation(space, observation):
     """The observation as plots sees it, by the module's rule for `space`:
     a list of integers."""
@@ -125,6 +152,10 @@ def _observation_of_reset(result, space):
     return result
 
 
+def _is_box(space):
+    return isinstance(space, _spaces().Box)
+
+
 class _Episode:
     """One Gymnasium instance seen through plots' Python-environment protocol
     (num_actions, observation_size, reset(), step(a), optionally
@@ -136,10 +167,11 @@ class _Episode:
         spaces = _spaces()
         space = env.action_space
         if not isinstance(space, spaces.Discrete):
-            raise _core.InputError(f"{owner.label}: the action space is {space}; the discrete agents need "
-                                   "Discrete actions")
+            raise _core.InputError(f"{owner.label}: the action space is {space}; plots takes Discrete actions "
+                                   "(the discrete agents) or a Box (the continuous agents)")
         self._env = env
         self._owner = owner
+        self._step_action = lambda action: self._start + int(action)
         self._start = int(space.start)
         self.name = owner.name
         self.num_actions = int(space.n)
@@ -168,7 +200,7 @@ class _Episode:
     def step(self, action):
         if self.ended:
             return self._last
-        outcome = self._env.step(self._start + int(action))
+        outcome = self._env.step(self._step_action(action))
         if len(outcome) == 5:
             self.raw, _, terminated, truncated, _ = outcome
             self.ended = bool(terminated or truncated)
@@ -176,7 +208,7 @@ class _Episode:
             self.raw, _, done, _ = outcome
             self.ended = bool(done)
         else:
-            raise _core.ContractError(f"{self._owner.label}: step({self._start + int(action)}) returned "
+            raise _core.ContractError(f"{self._owner.label}: step({self._step_action(action)!r}) returned "
                                       f"{len(outcome)} values, not (observation, reward, terminated, truncated, info)")
         self._last = self._encode(self.raw)
         return self._last
@@ -191,6 +223,33 @@ class _Episode:
 
     def _restore(self, snapshot):
         self._env, self.raw, self.ended, self._last = snapshot
+
+
+class _ContinuousEpisode(_Episode):
+    """One Gymnasium instance with a Box action space, in the protocol of a
+    continuous environment written in Python (action_lower, action_upper,
+    reset(), step(action) with real vectors)."""
+
+    def __init__(self, env, owner):
+        import numpy as np
+        space = env.action_space
+        low = np.asarray(space.low, dtype=np.float64).reshape(-1)
+        high = np.asarray(space.high, dtype=np.float64).reshape(-1)
+        if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+            raise _core.InputError(f"{owner.label}: the action space is {space}; the continuous agents search a box "
+                                   "with finite bounds")
+        self._env = env
+        self._owner = owner
+        self.name = owner.name
+        self.action_lower = low.tolist()
+        self.action_upper = high.tolist()
+        shape, dtype = space.shape, space.dtype
+        self._step_action = lambda action: np.asarray(action, dtype=dtype).reshape(shape)
+        self._encode = owner.encoder or _real_encoder_for(env.observation_space,
+                                                          f"{owner.label}: the observation space")
+        self.raw = None
+        self.ended = False
+        self._last = None
 
 
 class GymnasiumEnvironment:
@@ -244,9 +303,13 @@ class GymnasiumEnvironment:
         self.name = name
         self.label = f"Gymnasium environment '{name}'"
         self._unwrapped = probe.unwrapped
-        self._shared = _Episode(self._instance, self) if self._instance is not None else None
+        # Box actions are for the continuous agents, any other for the
+        # discrete ones (whose episode names a space they cannot take).
+        self.continuous = _is_box(probe.action_space)
+        self._kind = _ContinuousEpisode if self.continuous else _Episode
+        self._shared = self._kind(self._instance, self) if self._instance is not None else None
         # Checks the spaces now, where the error names them.
-        _Episode(probe, self)
+        self._kind(probe, self)
 
     def _made(self):
         env = self._make()
@@ -270,8 +333,8 @@ class GymnasiumEnvironment:
             return self._shared
         if self._first is not None:  # the probe instance is fresh: use it once
             env, self._first = self._first, None
-            return _Episode(env, self)
-        return _Episode(self._made(), self)
+            return self._kind(env, self)
+        return self._kind(self._made(), self)
 
     def environment(self):
         """What the C++ trampoline drives: the shared instance, or this object

@@ -8,6 +8,10 @@
 //   conformance.cpp     plots.check and the environment contract's reports
 //   learning.cpp        plots.learn, StopToken, the results
 //   benchmark.cpp       the engine under plots.bench
+//   python_continuous_environment.cpp
+//                       continuous environments written in Python (Gymnasium
+//                       Box actions), recording a demonstration on one
+//   agent_testing.cpp   plots.testing: the agent contract and learning targets
 // Conventions kept from the library: errors arrive as the library's
 // exception types; learning runs with the GIL released; episodes and steps
 // are counted by the C++ EpisodeRunner alone, also for an environment
@@ -37,6 +41,8 @@ void init_demonstrations(nanobind::module_& m);
 void init_conformance(nanobind::module_& m);
 void init_learning(nanobind::module_& m);
 void init_benchmark(nanobind::module_& m);
+void init_python_continuous(nanobind::module_& m);
+void init_agent_testing(nanobind::module_& m);
 
 // --- registry.cpp ---
 
@@ -44,6 +50,9 @@ void init_benchmark(nanobind::module_& m);
 // plugin load_plugin() added. Plugins are loaded under the GIL; runs read it.
 Registry& module_registry();
 nanobind::dict parameters_to_python(const Parameters& parameters);
+// An AgentFamily by its Python name ('plan_search', 'model_based',
+// 'policy_gradient', 'other'); InputError naming `what` otherwise.
+AgentFamily agent_family_of(const std::string& text, const std::string& what);
 // True when the spec names a registered continuous environment.
 bool is_continuous_environment(const std::string& spec);
 

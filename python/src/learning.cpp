@@ -16,6 +16,7 @@
 
 #include "bindings.h"
 #include "python_agent.h"
+#include "python_continuous_environment.h"
 #include "plots/continuous/runner.h"
 #include "plots/episode_runner.h"
 #include "plots/run_report.h"
@@ -91,25 +92,17 @@ RunnerOptions runner_options(std::uint64_t seed, std::uint64_t max_episodes, boo
   return options;
 }
 
-ContinuousLearnResult learn_continuous(const std::string& spec, const std::string& agent_spec, const nb::handle& demo,
-                                       std::optional<double> tolerance, std::uint64_t seed,
+// `environment`: a registered continuous spec, or a continuous environment
+// written in Python (python_continuous_environment.h), which the same
+// ContinuousEpisodeRunner drives and counts.
+ContinuousLearnResult learn_continuous(const nb::handle& environment, const std::string& agent_spec,
+                                       const nb::handle& demo, std::optional<double> tolerance, std::uint64_t seed,
                                        std::uint64_t max_episodes, bool record_curve, StopToken* stop,
-                                       const nb::object& progress) {
+                                       const nb::object& progress, const std::optional<std::string>& environment_name) {
   const ContinuousSection& section = continuous_section(module_registry());
-  const ContinuousEnvironmentEntry& entry = continuous_entry(spec);
+  const ResolvedContinuousEnvironment resolved = resolve_continuous_environment(environment, environment_name);
   const ContinuousAgentChoice agent = section.choose_agent(agent_spec);
-  ContinuousDemonstration chosen;
-  if (demo.is_none()) {
-    chosen = section.default_demo(entry.name);
-  } else if (nb::isinstance<ContinuousDemonstration>(demo)) {
-    chosen = nb::cast<ContinuousDemonstration>(demo);
-  } else {
-    chosen = load_continuous_demonstration(nb::cast<std::string>(nb::str(demo)));
-  }
-  if (chosen.environment != entry.name) {
-    throw InputError(chosen.source + ": field 'environment' is '" + chosen.environment + "' but the environment is '" +
-                     entry.name + "'");
-  }
+  ContinuousDemonstration chosen = resolve_continuous_demo(resolved, demo);
   if (tolerance) {
     check_tolerance(*tolerance, "tolerance");
     chosen.tolerance = *tolerance;
@@ -117,7 +110,7 @@ ContinuousLearnResult learn_continuous(const std::string& spec, const std::strin
   RunnerOptions options = runner_options(seed, max_episodes, record_curve);
   auto learner = agent.make();
   ContinuousLearnResult result = run_without_gil(options, stop, progress, [&](RunnerOptions& with_progress) {
-    ContinuousEpisodeRunner runner(entry.make, std::move(chosen), with_progress);
+    ContinuousEpisodeRunner runner(resolved.make, std::move(chosen), with_progress);
     return runner.learn(*learner, agent.name);
   });
   result.agent_parameters = agent.parameters;
@@ -318,7 +311,8 @@ void init_learning(nb::module_& m) {
         "or an environment written in Python (with check, the contract's checks run on it first).");
   m.def("learn_continuous", &learn_continuous, "environment"_a, "agent"_a, "demo"_a.none(), "tolerance"_a.none(),
         "seed"_a, "max_episodes"_a, "record_curve"_a, "stop"_a.none(), "progress"_a.none(),
-        "plots.learn on a registered continuous environment.");
+        "environment_name"_a.none(),
+        "plots.learn on a continuous environment: a registered spec or one written in Python.");
 }
 
 }  // namespace plots::python

@@ -21,4 +21,6 @@ NB_MODULE(_core, m) {
   init_learning(m);
   init_conformance(m);
   init_benchmark(m);
+  init_python_continuous(m);
+  init_agent_testing(m);
 }

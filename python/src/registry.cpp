@@ -3,12 +3,16 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <algorithm>
+#include <cctype>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "bindings.h"
 #include "plots/plugin.h"
+#include "python_agent.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -16,7 +20,9 @@ using namespace nb::literals;
 namespace plots::python {
 
 Registry& module_registry() {
-  static Registry registry = builtin_with_continuous();
+  // Never destroyed: entries registered from Python hold Python objects,
+  // which must not be released after the interpreter has finalized.
+  static Registry& registry = *new Registry(builtin_with_continuous());
   return registry;
 }
 
@@ -67,6 +73,33 @@ nb::dict environment_info(const std::string& name) {
   return info;
 }
 
+const char* family_name(AgentFamily family) {
+  switch (family) {
+    case AgentFamily::plan_search: return "plan_search";
+    case AgentFamily::model_based: return "model_based";
+    case AgentFamily::policy_gradient: return "policy_gradient";
+    case AgentFamily::other: return "other";
+  }
+  return "other";
+}
+
+// The information levels by the names Python gives them.
+const char* reads_name(DemonstrationUse reads) {
+  switch (reads) {
+    case DemonstrationUse::observations: return "observations";
+    case DemonstrationUse::sketch: return "sketch";
+    case DemonstrationUse::alignment: return "alignment";
+  }
+  return "observations";
+}
+
+DemonstrationUse reads_of(const std::string& text, const std::string& what) {
+  for (DemonstrationUse reads : {DemonstrationUse::observations, DemonstrationUse::sketch, DemonstrationUse::alignment}) {
+    if (text == reads_name(reads)) return reads;
+  }
+  throw InputError(what + ": '" + text + "' is not one of 'observations', 'sketch', 'alignment'");
+}
+
 nb::dict agent_info(const std::string& name) {
   const Registry& registry = module_registry();
   const auto kind = registry.agent_kind(name);
@@ -80,10 +113,89 @@ nb::dict agent_info(const std::string& name) {
                                                             : registry.agent(name).parameters);
   info["needs_sketch"] = needs.sketch;
   info["needs_alignment"] = needs.alignment;
+  if (!continuous) info["family"] = family_name(registry.agent(name).family);
+  info["reads"] = reads_name(continuous ? continuous_section(registry).agent(name).reads : registry.agent(name).reads);
   return info;
 }
 
+// --- components written in Python, registered by name ---
+
+// A Python object kept by a registry entry for the life of the process (the
+// registry is never destroyed): taken with the GIL, never released.
+std::shared_ptr<nb::object> kept(nb::handle object) {
+  return std::shared_ptr<nb::object>(new nb::object(nb::borrow(object)), [](nb::object*) {});
+}
+
+// A name a spec can hold, not taken by any entry of either kind.
+void check_new_name(const std::string& name, const char* what, bool taken) {
+  const bool valid = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+  });
+  if (!valid) {
+    throw InputError(std::string(what) + " name '" + name +
+                     "': a name is letters, digits, '_', '-' and '.', as a spec NAME(key=value,...) holds it");
+  }
+  if (taken) throw InputError(std::string(what) + " name '" + name + "' is already registered; choose another");
+}
+
+void register_agent(const std::string& name, const nb::handle& factory, const std::string& reads,
+                    const std::string& family, const std::string& description) {
+  check_new_name(name, "agent", module_registry().agent_kind(name).has_value());
+  if (!PyCallable_Check(factory.ptr())) {
+    throw InputError("agent '" + name + "': the factory " + nb::cast<std::string>(nb::repr(factory)) +
+                     " is not callable (give a class or a function that makes an agent)");
+  }
+  AgentEntry entry;
+  entry.name = name;
+  entry.description = description.empty() ? "an agent written in Python" : description;
+  entry.reads = reads_of(reads, "reads");
+  entry.family = agent_family_of(family, "family");
+  // What it reads it needs: a benchmark reports a demo without it as not
+  // applicable instead of running it.
+  entry.needs.sketch = entry.reads != DemonstrationUse::observations;
+  entry.needs.alignment = entry.reads == DemonstrationUse::alignment;
+  std::shared_ptr<nb::object> made_by = kept(factory);
+  entry.make = [made_by](const Parameters&) -> std::unique_ptr<Agent> {
+    nb::gil_scoped_acquire gil;
+    return keeping_python_error([&] { return std::make_unique<PythonAgent>(*made_by); });
+  };
+  module_registry().add(std::move(entry));
+}
+
+void register_environment(const std::string& name, const nb::handle& factory, const Demonstration& demo,
+                          const std::string& description) {
+  check_new_name(name, "environment", module_registry().environment_kind(name).has_value());
+  if (demo.environment != name) {
+    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the environment is '" +
+                     name + "' (record it with environment_name='" + name + "')");
+  }
+  auto source = std::make_shared<PythonEnvironmentSource>(nb::borrow<nb::object>(factory), "'" + name + "'");
+  source->set_name(name);
+  // Released never, like the registry holding it (see kept()).
+  auto keep = new std::shared_ptr<PythonEnvironmentSource>(source);
+  EnvironmentEntry entry;
+  entry.name = name;
+  entry.description = description.empty() ? "an environment written in Python" : description;
+  entry.make = PythonEnvironmentSource::factory(*keep);
+  entry.record_demo = [demo] { return demo; };
+  {
+    // The environment must fit its demonstration now, not in a benchmark's
+    // worker.
+    auto instance = entry.make();
+    check_fits(demo, *instance);
+  }
+  module_registry().add(std::move(entry));
+}
+
 }  // namespace
+
+AgentFamily agent_family_of(const std::string& text, const std::string& what) {
+  for (AgentFamily family : {AgentFamily::plan_search, AgentFamily::model_based, AgentFamily::policy_gradient,
+                             AgentFamily::other}) {
+    if (text == family_name(family)) return family;
+  }
+  throw InputError(what + ": '" + text + "' is not one of 'plan_search', 'model_based', 'policy_gradient', 'other'");
+}
 
 nb::dict parameters_to_python(const Parameters& parameters) {
   nb::dict values;
@@ -122,6 +234,14 @@ void init_registry(nb::module_& m) {
       "loaded. Raises InputError for a file that is not a plugin of this ABI or a name already taken.");
   m.def("is_continuous_environment", &is_continuous_environment, "spec"_a,
         "Whether the spec names a registered continuous environment.");
+  m.def(
+      "agent_spec_reads", [](const std::string& spec) { return reads_name(module_registry().choose_agent(spec).reads); },
+      "spec"_a, "What the agent a spec chooses reads of the demonstration: 'observations', 'sketch' or 'alignment'.");
+  m.def("register_agent", &register_agent, "name"_a, "factory"_a, "reads"_a, "family"_a, "description"_a,
+        "Registers an agent written in Python by name (the engine under plots.register_agent).");
+  m.def("register_environment", &register_environment, "name"_a, "factory"_a, "demo"_a, "description"_a,
+        "Registers an environment written in Python by name, with its demonstration (the engine under "
+        "plots.register_environment).");
   m.def("loaded_plugins", [] { return loaded_plugins(); }, "Paths of the plugins loaded so far, in order.");
 }
 

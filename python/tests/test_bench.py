@@ -15,9 +15,10 @@ AGENTS = ["bps", "sketch", "oracle"]
 def without_wall_time(rows):
     """Rows without what depends on the machine and the build rather than the
     job: the wall time, the demo file's path (the package has its own copy of
-    data/, with the same hash) and the commit the build was made from."""
+    data/, with the same hash) and the commit the build was made from; and
+    `reads`, which plots.bench adds (plots-bench's table groups by it)."""
     def comparable(row):
-        row = {k: v for k, v in row.items() if k not in ("wall_seconds", "git_commit")}
+        row = {k: v for k, v in row.items() if k not in ("wall_seconds", "git_commit", "reads")}
         if "demo" in row:
             row["demo"] = {"sha256": row["demo"]["sha256"]}
         return row
@@ -34,6 +35,10 @@ def test_rows_equal_plots_bench_jsonl(plots_bench, tmp_path):
     ran = [row for row in rows if row["outcome"] != "not_applicable"]
     assert without_wall_time(ran) == without_wall_time(expected)
     assert len(rows) == len(ENVIRONMENTS) * len(AGENTS) * 2
+    # What each agent reads, as its registry entry declares it: bps the
+    # observations alone, sketch the sketch, oracle the alignment too.
+    assert {row["agent"]: row["reads"] for row in rows} == {"bps": "observations", "sketch": "sketch",
+                                                            "oracle": "alignment"}
 
 
 def test_an_agent_that_does_not_apply_gives_a_row_saying_why():

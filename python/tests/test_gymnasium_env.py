@@ -241,12 +241,18 @@ def test_real_observations_need_an_encoder_and_discrete_starts_are_offset():
     assert plots.learn(env, agent="bps", demo=demo, seed=1).plan == [1, 1, 0]
 
 
-def test_actions_must_be_discrete():
-    class Continuous(Thermometer):
-        action_space = spaces.Box(-1.0, 1.0, shape=(1,))
+def test_actions_must_be_discrete_or_a_bounded_box():
+    class Several(Thermometer):
+        action_space = spaces.MultiDiscrete([2, 3])
 
-    with pytest.raises(plots.InputError, match="action space is Box.*Discrete"):
-        plots.learn(plots.GymnasiumEnvironment(Continuous(), encoder=lambda o: [0]), demo=None)
+    with pytest.raises(plots.InputError, match="action space is MultiDiscrete.*Discrete actions.*or a Box"):
+        plots.learn(plots.GymnasiumEnvironment(Several(), encoder=lambda o: [0]), demo=None)
+
+    class Unbounded(Thermometer):
+        action_space = spaces.Box(-np.inf, np.inf, shape=(1,))
+
+    with pytest.raises(plots.InputError, match="action space is Box.*finite bounds"):
+        plots.learn(plots.GymnasiumEnvironment(Unbounded()), demo=None)
 
 
 class Jittery(Counter):

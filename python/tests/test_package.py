@@ -26,16 +26,22 @@ def test_the_public_functions_say_their_defaults_and_types():
     learn = inspect.signature(plots.learn)
     assert learn.parameters["agent"].default is None and "None means 'sketch'" in plots.learn.__doc__
     assert learn.parameters["seed"].default == 1 and learn.parameters["max_episodes"].default == 100000
-    assert typing.get_type_hints(plots.record_demonstration)["return"] is plots.Demonstration
     assert typing.get_type_hints(plots.check)["return"] is plots.ConformanceReport
     # The overloads: a continuous environment gives a ContinuousLearnResult,
     # any other a LearnResult; the continuous names are the registry's.
     overloads = typing.get_overloads(plots._api.learn) if hasattr(typing, "get_overloads") else []
     if overloads:
         returns = [typing.get_type_hints(o)["return"] for o in overloads]
-        assert returns == [plots.ContinuousLearnResult, plots.ContinuousLearnResult, plots.LearnResult]
+        assert returns == [plots.ContinuousLearnResult] * 3 + [plots.LearnResult]
         literal = typing.get_type_hints(overloads[0])["environment"]
         assert list(typing.get_args(literal)) == plots.continuous_environments()
+        # The third: a continuous demonstration (a Gymnasium environment
+        # with Box actions, or a Python one with real actions).
+        assert typing.get_type_hints(overloads[2])["demo"] is plots.ContinuousDemonstration
+        # A demonstration recorded with tolerance= is a continuous one.
+        records = typing.get_overloads(plots._api.record_demonstration)
+        assert [typing.get_type_hints(o)["return"] for o in records] == [plots.Demonstration,
+                                                                         plots.ContinuousDemonstration]
     assert isinstance(plots.__version__, str) and plots.__version__ == plots._core.__version__
     for name in ("Error", "InputError", "ContractError", "ActionOutOfRange"):
         assert name in plots.__all__ and issubclass(getattr(plots, name), Exception)

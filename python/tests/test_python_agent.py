@@ -91,9 +91,16 @@ def test_python_agent_errors():
         plots.learn("arm", agent=Lazy)
 
 
-def test_the_example_benchmarks_against_bps():
-    run = subprocess.run([sys.executable, str(EXAMPLE), "--seeds", "3"], capture_output=True, text=True, timeout=300)
+@pytest.mark.parametrize("processes", [0, 2], ids=["engine", "process-pool"])
+def test_the_example_registers_its_agent_and_benchmarks_it_against_bps(processes):
+    run = subprocess.run([sys.executable, str(EXAMPLE), "--seeds", "3", "--processes", str(processes)],
+                         capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     line = json.loads(run.stdout)
-    assert line["seeds"] == 3 and set(line["mean_episodes"]) == {"python-dfs", "bps"}
-    assert all(value > 0 for value in line["mean_episodes"].values())
+    assert line["seeds"] == 3 and line["learned"] == {"python-dfs": 3, "bps": 3}
+    # The registered agent's runs are those of the agent given directly, and
+    # bps's those of plots.learn, seed by seed (on a process pool too, where
+    # each worker re-created the registration).
+    dfs = [plots.learn("island", agent=example_module().DepthFirst, seed=seed).episodes for seed in (1, 2, 3)]
+    bps = [plots.learn("island", agent="bps", seed=seed).episodes for seed in (1, 2, 3)]
+    assert line["mean_episodes"] == {"python-dfs": sum(dfs) / 3, "bps": sum(bps) / 3}
