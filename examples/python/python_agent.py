@@ -40,12 +40,14 @@ class DepthFirst:
         return len(self.prefix)
 
     def propose(self, step, observation, rng):
+        if step < len(self.prefix):  # the runner may ask for the matched prefix too
+            return self.prefix[step]
         if len(self.untried) == step:
             self.untried.append(rng.sample(range(self.actions), self.actions))
         return self.untried[step].pop()
 
     def observe(self, step, action, next_observation, matched):
-        if matched:
+        if matched and step == len(self.prefix):
             self.prefix.append(action)
 
 

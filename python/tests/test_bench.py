@@ -1,8 +1,11 @@
 """plots.bench: the benchmark engine's rows, the same whatever runs them."""
 
 import concurrent.futures
+import io
 import json
+import re
 import subprocess
+import sys
 
 import pytest
 
@@ -70,3 +73,38 @@ def test_a_dask_cluster_with_worker_processes_gives_the_same_rows():
 def test_a_bad_spec_fails_before_anything_runs():
     with pytest.raises(plots.InputError, match="no-such"):
         plots.bench(["no-such"], ["bps"])
+
+
+def test_progress_draws_plots_benchs_bar_on_stderr(capsys):
+    rows = plots.bench(["island"], ["bps"], seeds=3, max_episodes=5000, progress=True)
+    drawn = capsys.readouterr().err
+    # Drawn over itself (carriage returns, no newline), ending on every run
+    # finished, then cleared.
+    assert "\n" not in drawn and drawn.startswith("\r[")
+    frames = [frame for frame in drawn.split("\r") if frame.strip()]
+    assert re.fullmatch(r"\[#{30}\] 3/3 runs, \d+\.\d s *", frames[-1])
+    assert all(re.fullmatch(r"\[#*\.*\] [0-3]/3 runs, \d+\.\d s *", frame) for frame in frames)
+    assert drawn.endswith("\r" + " " * len(frames[-1].rstrip()) + "\r")
+    assert len(rows) == 3
+
+
+def test_progress_is_off_when_stderr_is_not_a_terminal_or_when_asked(capsys):
+    plots.bench(["island"], ["bps"], seeds=1, max_episodes=5000)  # pytest's stderr is no terminal
+    plots.bench(["island"], ["bps"], seeds=1, max_episodes=5000, progress=False)
+    assert capsys.readouterr().err == ""
+    calls = []
+    plots.bench(["island"], ["bps"], seeds=2, max_episodes=5000, progress=lambda done, total: calls.append((done, total)))
+    assert calls[-1] == (2, 2) and capsys.readouterr().err == ""
+    with pytest.raises(plots.InputError, match="progress: 'yes' is neither True, False, None nor callable"):
+        plots.bench(["island"], ["bps"], progress="yes")
+
+
+def test_progress_is_on_by_default_when_stderr_is_a_terminal(monkeypatch, capsys):
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    plots.bench(["island"], ["bps"], seeds=1, max_episodes=5000)
+    assert "1/1 runs" in terminal.getvalue()
