@@ -55,7 +55,7 @@ from ._core import (
 )
 from .gymnasium_env import GymnasiumEnvironment
 from .registration import register_agent, register_environment
-from .sweep import BenchInterrupted, bench
+from .sweep import BenchInterrupted, bench, bench_table
 
 # The exception types are made by the extension module at import (each a
 # plots.Error and the built-in its kind of failure is); these declarations
@@ -98,6 +98,7 @@ __all__ = [
     "agent_info",
     "agents",
     "bench",
+    "bench_table",
     "check",
     "continuous_agents",
     "continuous_environments",

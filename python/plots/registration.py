@@ -16,6 +16,7 @@ cloudpickle also takes those). plots.bench refuses a factory that does not
 pickle, before anything runs, naming it.
 """
 
+import atexit
 import importlib.util
 import pickle
 from typing import Any, Callable, List, Tuple, Union
@@ -25,6 +26,10 @@ from . import _core
 # The information levels an agent may read, each adding to the one before
 # (the registry's DemonstrationUse).
 READS = ("observations", "sketch", "alignment")
+
+# The registry outlives the interpreter: the Python objects its entries
+# hold are released while the interpreter still runs.
+atexit.register(_core.release_python_entries)
 
 # What was registered in this process, in order: (kind, name, factory,
 # reads or demo, description), what a worker needs to register the same.

@@ -48,8 +48,22 @@ def _row(job, outcome, reads):
     else:
         row = {"environment": environment, "agent": agent, "seed": seed, "outcome": "not_applicable",
                "not_applicable": reason}
+    # The specs of the job (the line names the registered entries and their
+    # parameters), which plots.bench_table groups by, as plots-bench does.
+    row["environment_spec"], row["agent_spec"] = environment, agent
     row["reads"] = reads[agent]
     return row
+
+
+def bench_table(rows):
+    """The table plots-bench prints for these rows (plots.bench's, from any
+    executor): within each environment the agents grouped by what they read
+    of the demonstration (observations, + sketch, + sketch + alignment),
+    with the paper's figure and episodes / B_p where the demo has an
+    alignment, then the headline lines comparing agents of one level."""
+    if isinstance(rows, dict) or not hasattr(rows, "__iter__"):
+        raise _core.InputError(f"rows: {rows!r} is not a list of plots.bench's rows")
+    return _core.bench_table(list(rows))
 
 
 class _StderrProgress:
@@ -118,7 +132,8 @@ def bench(environments=None, agents=None, *, seeds=1, first_seed=1, max_episodes
     apply to the demo gives a row with outcome 'not_applicable' and the reason.
     Every row also says what its agent reads of the demonstration (`reads`:
     'observations', 'sketch' or 'alignment'), the level plots-bench groups
-    its table by: compare agents of one level. Agents and environments
+    its table by: compare agents of one level (plots.bench_table(rows) is
+    that table), and the job's specs (`environment_spec`, `agent_spec`). Agents and environments
     registered from Python (plots.register_agent, register_environment) run
     too, on every executor (a worker process re-creates them; their
     factories must pickle: plots.registration says the rule).

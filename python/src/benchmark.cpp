@@ -85,9 +85,54 @@ std::pair<std::vector<RecordOutcome>, nb::object> bench_jobs(
   return {std::move(outcomes), exception};
 }
 
+Outcome outcome_of(const std::string& id) {
+  for (Outcome outcome : {Outcome::learned, Outcome::budget_exhausted, Outcome::no_plan_exists, Outcome::gave_up,
+                          Outcome::stopped, Outcome::memory_limit}) {
+    if (outcome_id(outcome) == id) return outcome;
+  }
+  throw InputError("rows: outcome '" + id + "' is not one plots.bench writes");
+}
+
+// plots-bench's table (and headline lines) of rows plots.bench returned,
+// from any executor: each row becomes the engine's record again, its
+// provenance (Table 1's figure, B_p) from the registry as the engine finds
+// it, its counts from the row.
+std::string bench_table(const nb::list& rows) {
+  std::vector<RunRecord> records;
+  for (nb::handle item : rows) {
+    if (!nb::isinstance<nb::dict>(item) || !nb::cast<nb::dict>(item).contains("environment_spec")) {
+      throw InputError("rows: " + nb::cast<std::string>(nb::repr(item)) + " is not a row plots.bench returned");
+    }
+    const nb::dict row = nb::cast<nb::dict>(item);
+    const BenchmarkJob job{nb::cast<std::string>(row["environment_spec"]), nb::cast<std::string>(row["agent_spec"]),
+                           nb::cast<std::uint64_t>(row["seed"])};
+    RunRecord record = job_record(module_registry(), job);
+    const std::string outcome = nb::cast<std::string>(row["outcome"]);
+    if (outcome == "not_applicable") {
+      record.not_applicable = nb::cast<std::string>(row["not_applicable"]);
+    } else {
+      record.ran = true;
+      if (outcome == "error") {
+        record.error = row.contains("error") ? nb::cast<std::string>(row["error"]) : std::string("error");
+      } else {
+        record.outcome = outcome_of(outcome);
+      }
+      record.episodes = nb::cast<std::uint64_t>(row["episodes"]);
+      record.steps = nb::cast<std::uint64_t>(row["steps"]);
+      record.wall_seconds = nb::cast<double>(row["wall_seconds"]);
+    }
+    records.push_back(std::move(record));
+  }
+  const std::vector<PairSummary> summaries = summarize(records);
+  return benchmark_table(module_registry(), summaries) + headline_lines(module_registry(), summaries);
+}
+
 }  // namespace
 
 void init_benchmark(nb::module_& m) {
+  m.def("bench_table", &bench_table, "rows"_a,
+        "plots-bench's table of plots.bench's rows: within each environment the agents grouped by what they read "
+        "of the demonstration, with the headline lines.");
   m.def(
       "benchmark_jobs",
       [](const std::vector<std::string>& environments, const std::vector<std::string>& agents,

@@ -134,6 +134,9 @@ PythonEnvironmentSource::~PythonEnvironmentSource() {
 }
 
 nb::object PythonEnvironmentSource::make_instance() const {
+  if (!object_.is_valid()) {
+    throw EnvironmentContractError("python environment " + label_ + " was released at interpreter exit");
+  }
   if (shared_instance_) return object_;
   nb::object instance = object_();
   if (!is_environment(instance)) {

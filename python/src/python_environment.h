@@ -80,6 +80,9 @@ class PythonEnvironmentSource {
   bool offers_snapshots() const { return snapshots_; }
   int num_actions() const { return num_actions_; }
   std::size_t observation_size() const { return observation_size_; }
+  // Drops the Python object (needs the GIL); instances made after it throw
+  // EnvironmentContractError. For a registry entry at interpreter exit.
+  void release() { object_.reset(); }
 
  private:
   friend class PythonEnvironment;

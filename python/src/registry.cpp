@@ -120,10 +120,29 @@ nb::dict agent_info(const std::string& name) {
 
 // --- components written in Python, registered by name ---
 
-// A Python object kept by a registry entry for the life of the process (the
-// registry is never destroyed): taken with the GIL, never released.
+// The Python objects the registry's entries from Python hold. The registry
+// outlives the interpreter (it is never destroyed), so they are released
+// at interpreter exit (release_python_entries, which plots.registration
+// hands to atexit), while the GIL and the objects' modules still exist;
+// an entry used after that says so.
+std::vector<std::shared_ptr<nb::object>>& python_entry_objects() {
+  static auto* objects = new std::vector<std::shared_ptr<nb::object>>();
+  return *objects;
+}
+
+std::vector<std::shared_ptr<PythonEnvironmentSource>>& python_entry_sources() {
+  static auto* sources = new std::vector<std::shared_ptr<PythonEnvironmentSource>>();
+  return *sources;
+}
+
 std::shared_ptr<nb::object> kept(nb::handle object) {
-  return std::shared_ptr<nb::object>(new nb::object(nb::borrow(object)), [](nb::object*) {});
+  python_entry_objects().push_back(std::make_shared<nb::object>(nb::borrow(object)));
+  return python_entry_objects().back();
+}
+
+void release_python_entries() {
+  for (auto& object : python_entry_objects()) object->reset();
+  for (auto& source : python_entry_sources()) source->release();
 }
 
 // A name a spec can hold, not taken by any entry of either kind.
@@ -155,8 +174,9 @@ void register_agent(const std::string& name, const nb::handle& factory, const st
   entry.needs.sketch = entry.reads != DemonstrationUse::observations;
   entry.needs.alignment = entry.reads == DemonstrationUse::alignment;
   std::shared_ptr<nb::object> made_by = kept(factory);
-  entry.make = [made_by](const Parameters&) -> std::unique_ptr<Agent> {
+  entry.make = [made_by, name](const Parameters&) -> std::unique_ptr<Agent> {
     nb::gil_scoped_acquire gil;
+    if (!made_by->is_valid()) throw Error("agent '" + name + "' was released at interpreter exit");
     return keeping_python_error([&] { return std::make_unique<PythonAgent>(*made_by); });
   };
   module_registry().add(std::move(entry));
@@ -171,12 +191,11 @@ void register_environment(const std::string& name, const nb::handle& factory, co
   }
   auto source = std::make_shared<PythonEnvironmentSource>(nb::borrow<nb::object>(factory), "'" + name + "'");
   source->set_name(name);
-  // Released never, like the registry holding it (see kept()).
-  auto keep = new std::shared_ptr<PythonEnvironmentSource>(source);
+  python_entry_sources().push_back(source);
   EnvironmentEntry entry;
   entry.name = name;
   entry.description = description.empty() ? "an environment written in Python" : description;
-  entry.make = PythonEnvironmentSource::factory(*keep);
+  entry.make = PythonEnvironmentSource::factory(source);
   entry.record_demo = [demo] { return demo; };
   {
     // The environment must fit its demonstration now, not in a benchmark's
@@ -239,6 +258,8 @@ void init_registry(nb::module_& m) {
       "spec"_a, "What the agent a spec chooses reads of the demonstration: 'observations', 'sketch' or 'alignment'.");
   m.def("register_agent", &register_agent, "name"_a, "factory"_a, "reads"_a, "family"_a, "description"_a,
         "Registers an agent written in Python by name (the engine under plots.register_agent).");
+  m.def("release_python_entries", &release_python_entries,
+        "Releases the Python objects of the entries registered from Python (at interpreter exit).");
   m.def("register_environment", &register_environment, "name"_a, "factory"_a, "demo"_a, "description"_a,
         "Registers an environment written in Python by name, with its demonstration (the engine under "
         "plots.register_environment).");

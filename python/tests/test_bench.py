@@ -19,9 +19,10 @@ def without_wall_time(rows):
     """Rows without what depends on the machine and the build rather than the
     job: the wall time, the demo file's path (the package has its own copy of
     data/, with the same hash) and the commit the build was made from; and
-    `reads`, which plots.bench adds (plots-bench's table groups by it)."""
+    what plots.bench adds: `reads` (plots-bench's table groups by it) and
+    the job's specs."""
     def comparable(row):
-        row = {k: v for k, v in row.items() if k not in ("wall_seconds", "git_commit", "reads")}
+        row = {k: v for k, v in row.items() if k not in ("wall_seconds", "git_commit", "reads", "environment_spec", "agent_spec")}
         if "demo" in row:
             row["demo"] = {"sha256": row["demo"]["sha256"]}
         return row
@@ -108,3 +109,32 @@ def test_progress_is_on_by_default_when_stderr_is_a_terminal(monkeypatch, capsys
     monkeypatch.setattr(sys, "stderr", terminal)
     plots.bench(["island"], ["bps"], seeds=1, max_episodes=5000)
     assert "1/1 runs" in terminal.getvalue()
+
+
+def table_body(text):
+    """The rows of a plots-bench table, without the wall-time column (the
+    machine's) and the footnotes (which name the demo files' paths)."""
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("environment  agent"))
+    cut = lines[start].index("wall s")
+    body = [lines[start][:cut].rstrip()]
+    for line in lines[start + 1:]:
+        if line.startswith(("B_p", "+ ", "n/a", "total")) or not line.strip():
+            break
+        body.append(line[:cut].rstrip())
+    return body
+
+
+def test_bench_table_is_plots_benchs_table_grouped_by_what_agents_read(plots_bench):
+    environments, agents = ["island", "chain"], ["oracle", "bps", "sketch"]
+    rows = plots.bench(environments, agents, seeds=2, progress=False)
+    table = plots.bench_table(rows)
+    printed = subprocess.run([plots_bench, "--envs", ",".join(environments), "--agents", ",".join(agents),
+                              "--seeds", "2"], check=True, capture_output=True, text=True).stdout
+    assert table_body(table) == table_body(printed)
+    # Within an environment: observations, then + sketch, then + sketch +
+    # alignment, whatever order the agents were given in.
+    island = [line.split()[1] for line in table_body(table)[1:] if line.startswith("island")]
+    assert island == ["bps", "sketch", "oracle"]
+    with pytest.raises(plots.InputError, match="not a row plots.bench returned"):
+        plots.bench_table([{"agent": "bps"}])

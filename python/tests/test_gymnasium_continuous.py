@@ -12,10 +12,12 @@ gymnasium = pytest.importorskip("gymnasium")
 
 import plots  # noqa: E402
 
-# Full torque one way, then braking, then the first again: the sketch
-# (swing, brake, swing) lets cobyla-sketch start the second swing from the
-# first's actions.
-PENDULUM_BLOCKS = [("swing", [[2.0]] * 6), ("brake", [[-1.5]] * 4), ("swing", [[2.0]] * 6)]
+# A push one way, then braking, then the push again: the sketch (swing,
+# brake, swing) lets cobyla-sketch start the second swing from the first's
+# actions. Inside the torque box (+-2): a demo at the bound leaves the
+# step-by-step search no room to make up for an earlier step's inexact
+# match (seed 8 then gives up).
+PENDULUM_BLOCKS = [("swing", [[1.5]] * 6), ("brake", [[-1.0]] * 4), ("swing", [[1.5]] * 6)]
 TOLERANCE = 0.01
 
 
@@ -88,9 +90,10 @@ def test_the_sketch_saves_episodes_over_seeds():
     # first instance's actions needs fewer episodes than random starts.
     demo = pendulum_demo()
     env = gymnasium.make("Pendulum-v1")
-    seeded = [plots.learn(env, demo=demo, agent="cobyla-sketch", seed=s).episodes for s in range(1, 6)]
-    random = [plots.learn(env, demo=demo, agent="cobyla", seed=s).episodes for s in range(1, 6)]
-    assert sum(seeded) < sum(random), (seeded, random)
+    seeded = [plots.learn(env, demo=demo, agent="cobyla-sketch", seed=s) for s in range(1, 11)]
+    random = [plots.learn(env, demo=demo, agent="cobyla", seed=s) for s in range(1, 11)]
+    assert all(run.learned for run in seeded + random)
+    assert sum(run.episodes for run in seeded) < sum(run.episodes for run in random)
 
 
 def test_mountain_car_continuous_learns_from_a_plan():

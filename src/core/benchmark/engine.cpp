@@ -181,6 +181,10 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
 
 }  // namespace
 
+RunRecord job_record(const Registry& registry, const BenchmarkJob& job) {
+  return record_of(prepare_environment(registry, job.environment), registry.choose_agent(job.agent), job);
+}
+
 RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options) {
   const PreparedEnvironment environment = prepare_environment(registry, job.environment);
   return run_prepared(environment, registry.choose_agent(job.agent), job, options, nullptr);
