@@ -1,12 +1,22 @@
 """What the installed package holds besides the module: type stubs that
-match it, the py.typed marker, docstrings."""
+match it, the py.typed marker, docstrings; and what building it needs."""
 
 import inspect
 import pathlib
 import re
+import shutil
+import subprocess
 import typing
 
+import pytest
+
 import plots
+from conftest import REPOSITORY
+
+try:
+    import tomllib
+except ImportError:  # Python < 3.11
+    tomllib = pytest.importorskip("tomli")
 
 
 def test_type_stubs_are_installed_beside_the_module_and_cover_its_api():
@@ -51,3 +61,34 @@ def test_every_public_name_has_a_docstring():
     missing = [name for name in plots.__all__
                if not isinstance(getattr(plots, name), (str, int)) and not (getattr(plots, name).__doc__ or "").strip()]
     assert missing == []
+
+
+def configure(tmp_path, *options):
+    """Configures this CMake project in a scratch tree with the wheel's
+    options (pyproject.toml's) and `options`; the run, output merged."""
+    cmake = shutil.which("cmake")
+    if cmake is None:
+        pytest.skip("cmake is not on PATH")
+    wheel_options = [f"-D{name}={value}" for name, value in
+                     tomllib.loads((REPOSITORY / "pyproject.toml").read_text())["tool"]["scikit-build"]["cmake"]
+                     ["define"].items() if name != "PLOTS_BUILD_PYTHON"]
+    return subprocess.run([cmake, "-S", str(REPOSITORY), "-B", str(tmp_path / "tree"), *wheel_options, *options],
+                          capture_output=True, text=True)
+
+
+def test_the_wheels_build_needs_no_tool_dependency(tmp_path):
+    # As if CLI11 and Google Benchmark were not installed: the libraries the
+    # wheel holds still configure.
+    run = configure(tmp_path, "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON", "-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON",
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_Catch2=ON")
+    assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_a_missing_library_names_its_debian_package_and_the_setup_script(tmp_path):
+    run = configure(tmp_path, "-DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON")
+    assert run.returncode != 0
+    message = " ".join((run.stdout + run.stderr).split())
+    assert "plots needs NLopt" in message
+    assert "sudo apt-get install libnlopt-cxx-dev" in message and "scripts/setup.sh" in message
+    # Not CMake's own message about package configuration files.
+    assert "NLoptConfig.cmake" not in message
