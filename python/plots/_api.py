@@ -463,7 +463,11 @@ def check(environment: EnvironmentArgument, demo: DemoArgument = None, random_pl
     _check_name("environment_name", environment_name)
     chosen = _choose(environment)
     if chosen.continuous:
-        raise _core.InputError("check: runs the discrete environment contract; plots-run --check --env "
-                               f"{chosen.core} checks a continuous one")
+        if isinstance(chosen.core, str):
+            raise _core.InputError("check: runs the discrete environment contract; plots-run --check --env "
+                                   f"{chosen.core} checks a continuous one")
+        raise _core.InputError("check: runs the discrete environment contract; a continuous environment written in "
+                               "Python is checked when its demonstration is recorded (twice, bit for bit) and when "
+                               "a learned plan is replayed")
     return _core.check(chosen.core, _demo_argument(demo, chosen), random_plans, seed, environment_name, isolate,
                        float(step_timeout))

@@ -257,7 +257,9 @@ class GymnasiumEnvironment:
     arguments for ``gymnasium.make``), an instance (wrapped or not), or a
     callable that makes one; every episode starts with
     ``reset(seed=reset_seed)``; observations are encoded by the rule of
-    plots.gymnasium_env (or by ``encoder``). ``snapshots=True`` lets the
+    plots.gymnasium_env (or by ``encoder``). A ``Box`` action space makes it
+    a continuous environment (``continuous`` is True), for the cobyla
+    agents. ``snapshots=True`` lets the
     runner start an episode from a pickled copy of the environment after the
     matched prefix instead of replaying it (the environment must pickle).
     Pass it to ``plots.learn``, ``plots.record_demonstration`` or

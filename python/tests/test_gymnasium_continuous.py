@@ -165,3 +165,8 @@ def test_a_nondeterministic_continuous_environment_is_named_when_its_demo_is_rec
 
     with pytest.raises(plots.ContractError, match=r"'Windy' is not deterministic.*step 0 \(action \[0\.5"):
         plots.record_demonstration(Windy, plan=[[0.5], [0.5]], tolerance=0.1)
+
+
+def test_check_says_where_a_continuous_environment_is_checked():
+    with pytest.raises(plots.InputError, match="checked when its demonstration is recorded"):
+        plots.check("Pendulum-v1")
