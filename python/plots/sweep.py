@@ -15,6 +15,7 @@ import concurrent.futures
 import json
 import sys
 import time
+from typing import Any, Dict, Iterable
 
 from . import _core, registration
 
@@ -55,7 +56,7 @@ def _row(job, outcome, reads):
     return row
 
 
-def bench_table(rows):
+def bench_table(rows: Iterable[Dict[str, Any]]) -> str:
     """The table plots-bench prints for these rows (plots.bench's, from any
     executor): within each environment the agents grouped by what they read
     of the demonstration (observations, + sketch, + sketch + alignment),
