@@ -24,7 +24,7 @@ from typing import Any, Callable, List, Tuple, Union
 from . import _core
 
 # The information levels an agent may read, each adding to the one before
-# (the registry's DemonstrationUse).
+# (the registry's DemonstrationUse, whose names the engine checks).
 READS = ("observations", "sketch", "alignment")
 
 # The registry outlives the interpreter: the Python objects its entries
@@ -51,13 +51,12 @@ def register_agent(name: str, factory: Callable[[], Any], reads: str = "observat
     level, and a demonstration without the sketch (alignment) it reads makes
     the pair not applicable. `family`: the kind of learner it is
     ('plan_search', 'model_based', 'policy_gradient' or 'other'), which
-    plots.testing.learns_within holds to a family's budgets. Raises plots.InputError for a name that is taken
-    or is not a spec name, a reads that is not a level, or a factory that is
-    not callable."""
+    plots.testing.learns_within holds to a family's budgets. Raises
+    plots.InputError for a name that is taken or is not a spec name, a reads
+    that is not a level, a family that is not one, or a factory that is not
+    callable."""
     if not isinstance(name, str):
         raise _core.InputError(f"name: {name!r} is not a string")
-    if reads not in READS:
-        raise _core.InputError(f"reads: {reads!r} is not one of {', '.join(repr(level) for level in READS)}")
     _check_description(description)
     _core.register_agent(name, factory, reads, family, description)
     _registrations.append(("agent", name, factory, (reads, family), description))

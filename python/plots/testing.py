@@ -24,6 +24,7 @@ from typing import Any, List, NamedTuple, Optional, Sequence
 from . import _core
 from ._api import DemoArgument, EnvironmentArgument, _check_count, _choose, _demo_argument
 from ._core import ConformanceReport, LearnResult
+from .registration import READS
 
 __all__ = ["Verdict", "agent_contract_check_names", "check_agent", "learns_within", "FAMILIES"]
 
@@ -73,8 +74,8 @@ def check_agent(agent: Any, environment: EnvironmentArgument = "island", demo: D
         if not agent.strip():
             raise _core.InputError(f"agent: {agent!r} is not an agent spec")
     level = "observations" if reads is None else reads
-    if level not in ("observations", "sketch", "alignment"):
-        raise _core.InputError(f"reads: {reads!r} is not one of 'observations', 'sketch', 'alignment'")
+    if level not in READS:
+        raise _core.InputError(f"reads: {reads!r} is not one of {', '.join(map(repr, READS))}")
     chosen = _choose(environment)
     if chosen.continuous:
         raise _core.InputError("check_agent: holds discrete agents to their contract; the environment is continuous")
