@@ -67,6 +67,12 @@ auto run_without_gil(RunnerOptions& options, StopToken* user_stop, const nb::obj
     }();
     if (raised) throw std::move(*raised);
     return result;
+  } catch (nb::python_error&) {
+    // The Python exception reached here as itself (a runner that does not
+    // wrap it): the copy kept for take_raised_python_error() would keep its
+    // traceback, and every object its frames hold, alive until exit.
+    take_raised_python_error();
+    throw;
   } catch (const EnvironmentContractError& error) {
     // A Python environment raised: the caller gets their own exception, the
     // runner's context (episode, step, actions) as a note on it.

@@ -5,6 +5,9 @@ cobyla-sketch) under the C++ ContinuousEpisodeRunner; the learned plan
 checked again in Gymnasium itself. Pendulum and MountainCarContinuous from
 Gymnasium's classic control are the test bed (no rendering, so no pygame)."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -170,3 +173,36 @@ def test_a_nondeterministic_continuous_environment_is_named_when_its_demo_is_rec
 def test_check_says_where_a_continuous_environment_is_checked():
     with pytest.raises(plots.InputError, match="checked when its demonstration is recorded"):
         plots.check("Pendulum-v1")
+
+
+BROKEN_CART = '''
+import plots
+
+class Cart:
+    action_lower, action_upper = [-1.0], [1.0]
+
+    def reset(self):
+        self.x = 0.0
+        return [self.x]
+
+    def step(self, action):
+        if action[0] < 0:
+            raise ZeroDivisionError("a push backwards")
+        self.x += action[0]
+        return [self.x]
+
+demo = plots.record_demonstration(Cart, plan=[0.5, 0.5], tolerance=1e-3)
+try:
+    plots.learn(Cart, demo=demo, agent="cobyla", seed=3)
+except ZeroDivisionError as error:
+    print("raised:", error)
+'''
+
+
+def test_an_exception_of_a_continuous_python_environment_reaches_the_caller_and_holds_nothing_after():
+    # cobyla's random starts push backwards within a few episodes (seed 3).
+    run = subprocess.run([sys.executable, "-c", BROKEN_CART], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == "raised: a push backwards"
+    # Nothing the exception's frames held outlives the interpreter.
+    assert "leaked" not in run.stderr, run.stderr

@@ -8,6 +8,8 @@ its own."""
 
 import concurrent.futures
 import multiprocessing
+import subprocess
+import sys
 
 import pytest
 
@@ -158,3 +160,29 @@ def test_bad_registrations_are_input_errors_naming_the_problem():
     with pytest.raises(plots.InputError, match="reg-wrong-start|initial observation|reset"):
         plots.register_environment("reg-wrong-start", RegisteredCorridor, demo=wrong_start)
     assert not {"reg-mismatch", "reg-no-demo", "reg-spec", "reg-wrong-start"} & set(plots.environments())
+
+
+def test_what_registered_entries_hold_is_released_at_exit():
+    script = ("import plots\n"
+              "class Walk:\n"
+              "    num_actions = 2\n"
+              "    def reset(self):\n"
+              "        self.x = 0\n"
+              "        return [self.x]\n"
+              "    def step(self, action):\n"
+              "        self.x += action\n"
+              "        return [self.x]\n"
+              "class Ones:\n"
+              "    def start(self, task): pass\n"
+              "    def begin_episode(self): return True\n"
+              "    def propose(self, step, observation, rng): return 1\n"
+              "    def observe(self, step, action, observation, matched): pass\n"
+              "demo = plots.record_demonstration(Walk, plan=[1, 1], environment_name='walk')\n"
+              "plots.register_environment('walk', Walk, demo=demo)\n"
+              "plots.register_agent('ones', Ones)\n"
+              "print(plots.learn('walk', agent='ones').outcome)\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0 and run.stdout.strip() == "learned", run.stderr
+    # The registry outlives the interpreter; the Python objects its entries
+    # hold (and what their modules hold: `demo`) must not.
+    assert "leaked" not in run.stderr, run.stderr
