@@ -28,6 +28,7 @@ namespace {
 ConformanceReport check_agent(const nb::handle& agent, const nb::handle& environment, const nb::handle& demo,
                               bool needs_sketch, bool needs_alignment, std::uint64_t seed,
                               std::uint64_t max_episodes) {
+  const ForgettingKeptPythonError forgetting;  // an exception is the failed check
   const ResolvedEnvironment resolved = resolve_environment(environment);
   const Demonstration chosen = resolve_demo(resolved, demo);
   testing::AgentContractOptions options;
@@ -58,6 +59,7 @@ ConformanceReport check_agent(const nb::handle& agent, const nb::handle& environ
 nb::list learns_within(const std::string& environment, const std::vector<std::string>& families,
                        std::uint64_t budget, const std::vector<std::uint64_t>& seeds,
                        const std::vector<std::string>& except) {
+  const ForgettingKeptPythonError forgetting;  // an exception is the failed run's problem
   testing::LearningTarget target;
   target.environment = environment;
   for (const std::string& family : families) target.families.push_back(agent_family_of(family, "families"));

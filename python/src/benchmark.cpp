@@ -38,6 +38,7 @@ RecordOutcome record_outcome(const RunRecord& record, std::uint64_t max_episodes
 
 RecordOutcome bench_job(const std::string& environment, const std::string& agent, std::uint64_t seed,
                         std::uint64_t max_episodes) {
+  const ForgettingKeptPythonError forgetting;  // a Python component's exception is the record's error
   BenchmarkOptions options;
   options.max_episodes = max_episodes;
   const BenchmarkJob job{environment, agent, seed};
@@ -57,6 +58,7 @@ RecordOutcome bench_job(const std::string& environment, const std::string& agent
 std::pair<std::vector<RecordOutcome>, nb::object> bench_jobs(
     const std::vector<std::tuple<std::string, std::string, std::uint64_t>>& jobs, std::uint64_t max_episodes,
     unsigned threads, const nb::object& progress) {
+  const ForgettingKeptPythonError forgetting;
   BenchmarkOptions options;
   options.max_episodes = max_episodes;
   std::vector<BenchmarkJob> list;

@@ -100,6 +100,7 @@ ConformanceReport check(const nb::handle& environment, const nb::handle& demo, s
                         std::uint64_t seed, const std::optional<std::string>& environment_name,
                         std::optional<bool> isolate, double step_timeout) {
   if (!(step_timeout >= 0.0)) throw InputError("step_timeout must be a number of seconds >= 0 (0: no limit)");
+  const ForgettingKeptPythonError forgetting;  // an exception the Python code raises is the failed check
   const ResolvedEnvironment resolved = resolve_environment(environment, environment_name);
   ConformanceOptions options;
   options.random_plans = random_plans;

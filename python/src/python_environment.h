@@ -32,6 +32,21 @@ std::optional<nanobind::python_error> take_raised_python_error();
 // Keeps a copy of `error` for take_raised_python_error().
 void keep_python_error(const nanobind::python_error& error);
 
+// Forgets, when it goes out of scope, the exception a Python call kept for
+// take_raised_python_error(), for calls whose runs report such an exception
+// as a result (a failed check, a benchmark record's error) instead of
+// raising it: a copy left in a thread's storage would hold its traceback
+// until the thread ends, and a Python thread's end is too late to release
+// it (the process aborts). Declare it before releasing the GIL: it is
+// destroyed holding it.
+class ForgettingKeptPythonError {
+ public:
+  ForgettingKeptPythonError() = default;
+  ForgettingKeptPythonError(const ForgettingKeptPythonError&) = delete;
+  ForgettingKeptPythonError& operator=(const ForgettingKeptPythonError&) = delete;
+  ~ForgettingKeptPythonError() { take_raised_python_error(); }
+};
+
 // Calls `call` (which calls into Python), keeping a copy of the exception
 // it raises before letting it go on.
 template <class Call>

@@ -186,3 +186,28 @@ def test_what_registered_entries_hold_is_released_at_exit():
     # The registry outlives the interpreter; the Python objects its entries
     # hold (and what their modules hold: `demo`) must not.
     assert "leaked" not in run.stderr, run.stderr
+
+
+def test_a_registered_agents_exception_on_a_thread_pool_reaches_the_caller_and_the_process_ends_cleanly():
+    # Run in a process of its own: a copy of the exception left in the pool
+    # thread's storage used to abort the process when the thread ended.
+    script = ("import concurrent.futures, plots\n"
+              "class Raising:\n"
+              "    def start(self, task): pass\n"
+              "    def begin_episode(self): return True\n"
+              "    def propose(self, step, observation, rng): raise ZeroDivisionError('the agent divided')\n"
+              "    def observe(self, step, action, observation, matched): pass\n"
+              "plots.register_agent('raising', Raising)\n"
+              "with concurrent.futures.ThreadPoolExecutor(2) as executor:\n"
+              "    try:\n"
+              "        plots.bench(['island'], ['raising'], seeds=2, executor=executor, progress=False)\n"
+              "    except ZeroDivisionError as error:\n"
+              "        print('raised:', error)\n"
+              "try:\n"
+              "    plots.bench(['island'], ['raising'], seeds=2, threads=2, progress=False)\n"
+              "except ZeroDivisionError as error:\n"
+              "    print('raised:', error)\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.splitlines() == ["raised: the agent divided"] * 2
+    assert "leaked" not in run.stderr, run.stderr
