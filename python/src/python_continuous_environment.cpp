@@ -5,7 +5,6 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
-#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -20,18 +19,6 @@ namespace plots::python {
 namespace {
 
 std::string python_repr(const nb::handle& value) { return nb::cast<std::string>(nb::repr(value)); }
-
-bool is_environment(const nb::handle& object) {
-  return !PyType_Check(object.ptr()) && nb::hasattr(object, "reset") && nb::hasattr(object, "step");
-}
-
-std::string python_name(const nb::handle& instance) {
-  if (nb::hasattr(instance, "name")) {
-    nb::object name = instance.attr("name");
-    if (nb::isinstance<nb::str>(name) && nb::len(name) > 0) return nb::cast<std::string>(name);
-  }
-  return nb::cast<std::string>(nb::handle(instance.type()).attr("__name__"));
-}
 
 // A Python sequence of real numbers as a vector; `what` names it in the
 // EnvironmentContractError for a bad element or length (`expected` 0: any).
@@ -78,7 +65,7 @@ nb::object attribute_value(const nb::handle& object, const char* name, const std
 }  // namespace
 
 PythonContinuousSource::PythonContinuousSource(nb::object object) : object_(std::move(object)) {
-  shared_instance_ = is_environment(object_);
+  shared_instance_ = PythonEnvironmentSource::is_environment(object_);
   if (!shared_instance_ && !PyCallable_Check(object_.ptr())) {
     throw EnvironmentContractError("python continuous environment " + python_repr(object_) +
                                    ": neither an environment (with reset() and step()) nor a class or callable that "
@@ -121,7 +108,7 @@ void PythonContinuousSource::set_name(std::string name) {
 nb::object PythonContinuousSource::make_instance() const {
   if (shared_instance_) return object_;
   nb::object instance = object_();
-  if (!is_environment(instance)) {
+  if (!PythonEnvironmentSource::is_environment(instance)) {
     throw EnvironmentContractError("python continuous environment: calling " + python_repr(object_) + " gave " +
                                    python_repr(instance) + ", which has no reset() and step()");
   }

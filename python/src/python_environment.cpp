@@ -14,15 +14,6 @@ std::string python_repr(const nb::handle& value) {
   return nb::cast<std::string>(nb::repr(value));
 }
 
-// An instance's `name` when it is a non-empty str, else its class's name.
-std::string python_name(const nb::handle& instance) {
-  if (nb::hasattr(instance, "name")) {
-    nb::object name = instance.attr("name");
-    if (nb::isinstance<nb::str>(name) && nb::len(name) > 0) return nb::cast<std::string>(name);
-  }
-  return nb::cast<std::string>(nb::handle(instance.type()).attr("__name__"));
-}
-
 // An integer attribute, or EnvironmentContractError naming the environment.
 long long integer_attribute(const nb::handle& object, const char* name, const std::string& label) {
   if (!nb::hasattr(object, name)) {
@@ -42,6 +33,14 @@ long long integer_attribute(const nb::handle& object, const char* name, const st
 thread_local std::optional<nb::python_error> raised_python_error;
 
 }  // namespace
+
+std::string python_name(const nb::handle& instance) {
+  if (nb::hasattr(instance, "name")) {
+    nb::object name = instance.attr("name");
+    if (nb::isinstance<nb::str>(name) && nb::len(name) > 0) return nb::cast<std::string>(name);
+  }
+  return nb::cast<std::string>(nb::handle(instance.type()).attr("__name__"));
+}
 
 void keep_python_error(const nb::python_error& error) { raised_python_error.emplace(error); }
 

@@ -25,6 +25,10 @@
 
 namespace plots::python {
 
+// An instance's `name` when it is a non-empty str, else its class's name:
+// what a demonstration recorded on a Python environment carries.
+std::string python_name(const nanobind::handle& instance);
+
 // The exception the last Python environment (or agent) call on this thread
 // raised, if any, handed over (and forgotten) once. Needs the GIL.
 std::optional<nanobind::python_error> take_raised_python_error();
