@@ -53,6 +53,9 @@ nanobind::dict parameters_to_python(const Parameters& parameters);
 // An AgentFamily by its Python name ('plan_search', 'model_based',
 // 'policy_gradient', 'other'); InputError naming `what` otherwise.
 AgentFamily agent_family_of(const std::string& text, const std::string& what);
+// True for an environment plots.register_environment registered (written
+// in Python): the contract asks no rendering of it, as of any Python one.
+bool registered_from_python(const std::string& environment);
 // True when the spec names a registered continuous environment.
 bool is_continuous_environment(const std::string& spec);
 

@@ -105,7 +105,9 @@ ConformanceReport check(const nb::handle& environment, const nb::handle& demo, s
   ConformanceOptions options;
   options.random_plans = random_plans;
   options.seed = seed;
-  options.require_rendering = resolved.registered.has_value();
+  // Built-in and plugin environments draw their state; one written in
+  // Python may (render()), registered by name or not.
+  options.require_rendering = resolved.registered.has_value() && !registered_from_python(resolved.registered->name);
   IsolationOptions isolation;
   isolation.step_timeout_seconds = step_timeout;
   const bool in_child = isolate.value_or(!resolved.registered.has_value());

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <memory>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -135,6 +136,11 @@ std::vector<std::shared_ptr<PythonEnvironmentSource>>& python_entry_sources() {
   return *sources;
 }
 
+std::set<std::string>& python_environment_names() {
+  static auto* names = new std::set<std::string>();
+  return *names;
+}
+
 std::shared_ptr<nb::object> kept(nb::handle object) {
   python_entry_objects().push_back(std::make_shared<nb::object>(nb::borrow(object)));
   return python_entry_objects().back();
@@ -192,6 +198,7 @@ void register_environment(const std::string& name, const nb::handle& factory, co
   auto source = std::make_shared<PythonEnvironmentSource>(nb::borrow<nb::object>(factory), "'" + name + "'");
   source->set_name(name);
   python_entry_sources().push_back(source);
+  python_environment_names().insert(name);
   EnvironmentEntry entry;
   entry.name = name;
   entry.description = description.empty() ? "an environment written in Python" : description;
@@ -207,6 +214,10 @@ void register_environment(const std::string& name, const nb::handle& factory, co
 }
 
 }  // namespace
+
+bool registered_from_python(const std::string& environment) {
+  return python_environment_names().count(environment) != 0;
+}
 
 AgentFamily agent_family_of(const std::string& text, const std::string& what) {
   for (AgentFamily family : {AgentFamily::plan_search, AgentFamily::model_based, AgentFamily::policy_gradient,

@@ -7,6 +7,7 @@ The registry lives as long as the process, so every test registers names of
 its own."""
 
 import concurrent.futures
+import functools
 import multiprocessing
 import subprocess
 import sys
@@ -82,6 +83,15 @@ def test_a_registered_environment_learns_checks_and_is_a_gymnasium_environment(r
     report = plots.check("reg-corridor")
     assert report.passed, report.text()
     gymnasium = pytest.importorskip("gymnasium")
+    # A Gymnasium environment registered by name (a factory: fresh
+    # instances); without render_mode="ansi" it draws nothing, which the
+    # contract asks of no environment written in Python.
+    lake = functools.partial(gymnasium.make, "FrozenLake-v1", is_slippery=False)
+    plots.register_environment("reg-lake", lake, demo=plots.record_demonstration(lake, plan=[1, 1, 2, 2, 1, 2],
+                                                                                  environment_name="reg-lake"))
+    report = plots.check("reg-lake")
+    assert report.passed, report.text()
+    assert plots.learn("reg-lake", agent="bps").learned
     env = gymnasium.make("plots/RegCorridor-v0")
     observation, _ = env.reset(seed=0)
     rewards = [env.step(action)[1] for action in [2, 2, 0, 0, 2]]
