@@ -5,6 +5,8 @@ cobyla-sketch) under the C++ ContinuousEpisodeRunner; the learned plan
 checked again in Gymnasium itself. Pendulum and MountainCarContinuous from
 Gymnasium's classic control are the test bed (no rendering, so no pygame)."""
 
+import json
+import pathlib
 import subprocess
 import sys
 
@@ -206,3 +208,15 @@ def test_an_exception_of_a_continuous_python_environment_reaches_the_caller_and_
     assert run.stdout.strip() == "raised: a push backwards"
     # Nothing the exception's frames held outlives the interpreter.
     assert "leaked" not in run.stderr, run.stderr
+
+
+def test_the_pendulum_example_reports_what_plots_learn_gives():
+    example = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python" / "pendulum.py"
+    run = subprocess.run([sys.executable, str(example), "--seeds", "3"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    demo = plots.record_demonstration("Pendulum-v1", blocks=PENDULUM_BLOCKS, tolerance=TOLERANCE)
+    assert report["horizon"] == demo.horizon and report["learned"] == {"cobyla-sketch": 3, "cobyla": 3}
+    for agent in ("cobyla-sketch", "cobyla"):
+        episodes = [plots.learn("Pendulum-v1", demo=demo, agent=agent, seed=s).episodes for s in (1, 2, 3)]
+        assert report["mean_episodes"][agent] == sum(episodes) / 3
