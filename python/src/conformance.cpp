@@ -100,11 +100,14 @@ ConformanceReport check(const nb::handle& environment, const nb::handle& demo, s
                         std::uint64_t seed, const std::optional<std::string>& environment_name,
                         std::optional<bool> isolate, double step_timeout) {
   if (!(step_timeout >= 0.0)) throw InputError("step_timeout must be a number of seconds >= 0 (0: no limit)");
+  const ForgettingKeptPythonError forgetting;  // an exception the Python code raises is the failed check
   const ResolvedEnvironment resolved = resolve_environment(environment, environment_name);
   ConformanceOptions options;
   options.random_plans = random_plans;
   options.seed = seed;
-  options.require_rendering = resolved.registered.has_value();
+  // Built-in and plugin environments draw their state; one written in
+  // Python may (render()), registered by name or not.
+  options.require_rendering = resolved.registered.has_value() && !registered_from_python(resolved.registered->name);
   IsolationOptions isolation;
   isolation.step_timeout_seconds = step_timeout;
   const bool in_child = isolate.value_or(!resolved.registered.has_value());

@@ -25,12 +25,31 @@
 
 namespace plots::python {
 
+// An instance's `name` when it is a non-empty str, else its class's name:
+// what a demonstration recorded on a Python environment carries.
+std::string python_name(const nanobind::handle& instance);
+
 // The exception the last Python environment (or agent) call on this thread
 // raised, if any, handed over (and forgotten) once. Needs the GIL.
 std::optional<nanobind::python_error> take_raised_python_error();
 
 // Keeps a copy of `error` for take_raised_python_error().
 void keep_python_error(const nanobind::python_error& error);
+
+// Forgets, when it goes out of scope, the exception a Python call kept for
+// take_raised_python_error(), for calls whose runs report such an exception
+// as a result (a failed check, a benchmark record's error) instead of
+// raising it: a copy left in a thread's storage would hold its traceback
+// until the thread ends, and a Python thread's end is too late to release
+// it (the process aborts). Declare it before releasing the GIL: it is
+// destroyed holding it.
+class ForgettingKeptPythonError {
+ public:
+  ForgettingKeptPythonError() = default;
+  ForgettingKeptPythonError(const ForgettingKeptPythonError&) = delete;
+  ForgettingKeptPythonError& operator=(const ForgettingKeptPythonError&) = delete;
+  ~ForgettingKeptPythonError() { take_raised_python_error(); }
+};
 
 // Calls `call` (which calls into Python), keeping a copy of the exception
 // it raises before letting it go on.
@@ -80,6 +99,9 @@ class PythonEnvironmentSource {
   bool offers_snapshots() const { return snapshots_; }
   int num_actions() const { return num_actions_; }
   std::size_t observation_size() const { return observation_size_; }
+  // Drops the Python object (needs the GIL); instances made after it throw
+  // EnvironmentContractError. For a registry entry at interpreter exit.
+  void release() { object_.reset(); }
 
  private:
   friend class PythonEnvironment;
