@@ -75,6 +75,7 @@ struct SketchTrackerStats {
   long long unfrozen = 0;   // brought back because no active one was consistent
   long long dropped = 0;    // contradicted by the plan (or unable to fit the horizon)
   long long merged = 0;     // found identical to another live hypothesis and removed
+  long long widened = 0;    // times the beam went stale and was widened
   std::size_t peak_live = 0;  // most hypotheses alive (active + frozen) at once
 };
 
@@ -83,6 +84,12 @@ class SketchHypothesisTracker {
   // N1 used when the agent is given 0 (`--hypotheses 0`); chosen from the
   // sweep on Island documented in docs/agents.md.
   static constexpr std::size_t kDefaultActiveHypotheses = 8;
+  // The beam widens when it goes stale (no active hypothesis but the empty
+  // one anchored within the last `patience` steps): N1 doubles up to
+  // kMaxWidening N1, the patience, first kInitialPatience steps, doubles,
+  // and the frozen hypotheses are ranked with the active ones again.
+  static constexpr std::size_t kMaxWidening = 4;
+  static constexpr std::size_t kInitialPatience = 32;
 
   // `sketch` is the demo's sketch (labels), `horizon` the number of actions
   // of the procedure, `active_limit` N1 (0 = kDefaultActiveHypotheses).
@@ -144,7 +151,7 @@ class PlotsSketch final : public ExplorationStrategy {
   std::optional<Action> suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng& rng) override;
   void on_extend(const std::vector<Action>& plan) override;
   void on_backtrack(const std::vector<Action>& plan) override;
-  // hypotheses_created, _frozen, _unfrozen, _dropped, _merged, _peak_live;
+  // hypotheses_created, _frozen, _unfrozen, _dropped, _merged, _widened, _peak_live;
   // suggestions_from_assignment, suggestions_optimistic and
   // suggestions_inexact (actions tried on each kind of suggestion) with
   // their _matched counts.

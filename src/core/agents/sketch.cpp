@@ -67,6 +67,7 @@ void PlotsSketch::add_stats(AgentStats& stats) const {
   stats["hypotheses_unfrozen"] = counts.unfrozen;
   stats["hypotheses_dropped"] = counts.dropped;
   stats["hypotheses_merged"] = counts.merged;
+  stats["hypotheses_widened"] = counts.widened;
   stats["hypotheses_peak_live"] = static_cast<long long>(counts.peak_live);
   stats["suggestions_from_assignment"] = tried_[0];
   stats["suggestions_from_assignment_matched"] = matched_[0];

@@ -118,14 +118,19 @@ Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t 
   const std::size_t length = x1 - x0;
   std::size_t unassigned = 0;
   std::size_t fixed = 0;
-  std::uint32_t free_element = kNone;
+  std::uint32_t free_element = kNone;  // the first unassigned element
+  bool one_free_label = true;          // every unassigned element carries the same label
   for (std::uint32_t i = from; i < to; ++i) {
     const Span& span = assignment[sketch_.of_element[i]];
     if (span.assigned()) {
       fixed += span.length;
     } else {
       ++unassigned;
-      free_element = i;
+      if (free_element == kNone) {
+        free_element = i;
+      } else if (sketch_.of_element[i] != sketch_.of_element[free_element]) {
+        one_free_label = false;
+      }
     }
   }
   if (unassigned == 0) {
@@ -159,6 +164,33 @@ Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t 
     result.free_element = free_element;
     result.free_span = Span{static_cast<std::uint32_t>(left), static_cast<std::uint32_t>(right - left)};
     return result;
+  }
+  if (one_free_label && length >= fixed + unassigned && (length - fixed) % unassigned == 0) {
+    // Several instances of one unassigned label (c c between two r's): all
+    // instances of a label are one sequence, so the split that gives each
+    // the same length is the only one that can hold. Where it does, the
+    // label is implied; where it does not, the stretch is left to the
+    // general rule below (a loose sketch's instances may differ).
+    const auto each = static_cast<std::uint32_t>((length - fixed) / unassigned);
+    std::size_t position = x0;
+    bool holds = true;
+    for (std::uint32_t i = from; i < to && holds; ++i) {
+      const Span& span = assignment[sketch_.of_element[i]];
+      if (span.assigned()) {
+        holds = plan_.same(span.start, position, span.length);
+        position += span.length;
+      } else {
+        if (i == free_element) result.free_span = Span{static_cast<std::uint32_t>(position), each};
+        holds = plan_.same(result.free_span.start, position, each);
+        position += each;
+      }
+    }
+    if (holds) {
+      result.feasible = true;
+      result.free_element = free_element;
+      return result;
+    }
+    result.free_span = Span{};
   }
   if (fixed == 0) {
     result.feasible = length >= unassigned;
@@ -259,6 +291,31 @@ std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assig
     ++y;
   }
   return PlanRepeatIndex::npos;
+}
+
+bool AlignmentFitter::open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                                        std::size_t n) const {
+  const std::uint32_t length = sketch_.length();
+  if (!exact_cover_ || element >= length || span_of(assignment, element).assigned()) return true;
+  const std::uint32_t run = next_assigned(assignment, element);
+  if (run >= length) return true;
+  const std::size_t min_rest = min_length(assignment, element, length);
+  if (start + min_rest > horizon_) return false;
+  const std::size_t slack = horizon_ - start - min_rest;
+  // The latest start of the run: every element before it at its label's
+  // longest.
+  std::size_t latest = start;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) continue;
+    const std::size_t before = sketch_.count(label, element, run);
+    if (before == 0) continue;
+    latest += before * (1 + slack / sketch_.count(label, element, length));
+  }
+  const std::uint32_t run_end = next_unassigned(assignment, run);
+  const std::size_t run_length = min_length(assignment, run, run_end);
+  if (n < latest + run_length) return true;  // the run can still come
+  return first_run_occurrence(assignment, run, run_end, start + (run - element), latest + run_length) !=
+         PlanRepeatIndex::npos;
 }
 
 // The search behind fits_horizon. Call E(i) the positions x <= n such that

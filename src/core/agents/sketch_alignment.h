@@ -52,8 +52,9 @@ struct LengthAtLeast {
 // How a run of sketch elements can cover a stretch of the plan.
 struct Tiling {
   bool feasible = false;
-  // When exactly one element of the run is unassigned, its position is
-  // forced: that element and its span.
+  // When the run's unassigned elements are forced (exactly one of them, or
+  // instances of one label that split the rest equally): the first of them
+  // and its span, which is its label's sequence.
   std::uint32_t free_element = kNone;
   Span free_span;
 };
@@ -156,6 +157,18 @@ class AlignmentFitter {
   // length.
   bool fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start, std::size_t n,
                     HorizonWalk& walk) const;
+
+  // Exact cover's bound on an open stretch (docs/agents.md, "Beam"): with
+  // one length per label and elements [element, L) covering plan positions
+  // [start, H) exactly, an unassigned label with c instances among them is
+  // at most 1 + slack / c long (slack: the actions left beyond every
+  // element's minimum length). So the first assigned run after the
+  // unassigned element `element` starts by the sum of those bounds over
+  // the elements before it; false if the plan (of length n) has passed
+  // that point and the run did not occur in the window. Always true while
+  // exact cover is off or `element` is assigned.
+  bool open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                         std::size_t n) const;
 
   // Exact cover (docs/agents.md, "Exact cover"): whether one length per
   // unassigned label, the same for all its instances, lets elements

@@ -30,6 +30,22 @@ std::uint32_t SketchEvidence::main_subtask(const HypothesisRecord& record, std::
   return first;
 }
 
+// The unassigned label whose next two instances at or after j come first:
+// the element of the first of them, or kNone.
+std::uint32_t SketchEvidence::earliest_repeat(const HypothesisRecord& record, std::uint32_t j) const {
+  std::uint32_t first = kNone;
+  std::uint32_t second = sketch_.length();
+  for (std::uint32_t label = 0; label < record.assignment.size(); ++label) {
+    if (record.assignment[label].assigned()) continue;
+    const std::uint32_t i = sketch_.next_of(label, j);
+    if (i < sketch_.length() && sketch_.next_occurrence[i] < second) {
+      first = i;
+      second = sketch_.next_occurrence[i];
+    }
+  }
+  return first;
+}
+
 std::uint32_t SketchEvidence::first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const {
   const std::uint32_t i = fitter_.next_assigned(record.assignment, j + 1);
   return i < sketch_.length() ? i : kNone;
@@ -326,13 +342,47 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
   const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
   const bool to_assigned = assigned != kNone && (f == kNone || assigned < g);
   if (!to_assigned && f == kNone) return false;
-  const std::uint32_t target = to_assigned ? assigned : g;
-  const bool rest_stretches = fitter_.next_unassigned(record.assignment, target + 1) < sketch_.length();
-  const std::size_t min_rest = fitter_.min_length(record.assignment, target + 1, sketch_.length());
-  if (min_rest > horizon) return false;
-  const std::size_t end_limit = horizon - min_rest;  // the target ends at or (exactly, if fixed) here
+  // Where the guessed element can end: the elements after it need their
+  // minimum length, and if none of them can stretch (all assigned), it must
+  // end exactly there. False if the rest cannot fit at all.
+  bool rest_stretches = false;
+  std::size_t end_limit = 0;  // the target ends at or (exactly, if fixed) here
+  auto limit_after = [&](std::uint32_t target) {
+    rest_stretches = fitter_.next_unassigned(record.assignment, target + 1) < sketch_.length();
+    const std::size_t min_rest = fitter_.min_length(record.assignment, target + 1, sketch_.length());
+    if (min_rest > horizon) return false;
+    end_limit = horizon - min_rest;
+    return true;
+  };
+
+  // A later element whose label has an instance with a fixed start in a gap
+  // is known as well: if it comes before the other known elements, assume
+  // it starts as soon as possible and repeats that instance. Without this,
+  // every element up to the main subtask's next instance or an assigned one
+  // is a first instance to the guesses, however much of it a gap shows.
+  const std::uint32_t later = gap_repeat_subtask(record.assignment, j);
+  GapInstance earlier;
+  if (later != kNone && later > j && (!to_assigned || later < assigned) && (f == kNone || later < g) &&
+      locate_in_gap(record.assignment, record.gaps, sketch_.previous_occurrence[later], earlier) &&
+      earlier.start_fixed && limit_after(later)) {
+    const std::size_t unassigned_before = later - j;  // elements j..later-1, all unassigned
+    const std::size_t longest = earlier.latest_stop - earlier.earliest_start;
+    if (longest >= 1 && n >= s + unassigned_before) {
+      const LengthAtLeast label_of_later{sketch_.of_element[later], 0};
+      for (std::size_t m = std::min(longest - 1, n - s - unassigned_before) + 1; m-- > 0;) {
+        if (n + 1 > end_limit) break;  // it needs one more action at least
+        if (m > 0 && !plan_.same(earlier.earliest_start, n - m, m)) continue;
+        if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, later, s, n - m)}, later,
+                                             n - m, {label_of_later.label, m + 1})) {
+          continue;
+        }
+        if (take(plan_[earlier.earliest_start + m])) return true;
+      }
+    }
+  }
 
   if (to_assigned) {
+    if (!limit_after(assigned)) return false;
     const Span span = record.assignment[sketch_.of_element[assigned]];
     const std::size_t unassigned_before = assigned - j;
     if (n < s + unassigned_before) return false;
@@ -353,47 +403,62 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
     return false;
   }
 
-  const std::size_t before = f - j;   // unassigned elements before the first instance
-  const std::size_t gap = g - f - 1;  // unassigned elements between the instances
-  const std::size_t q_low = s + before;
-  if (n < q_low + gap + 1) return false;
-  // The second instance starts at r = n - m, m = how much of it is done;
-  // the first starts at q and is as long as possible, l = r - gap - q (less
-  // if the horizon says so), and l must exceed m. Smallest r first, then
-  // smallest q.
-  const std::size_t m_high =
-      std::min((n - q_low - gap - 1) / 2, plan_.longest_suffix_ending_in(q_low + 1, n));
-  for (std::size_t m = m_high + 1; m-- > 0;) {
-    const std::size_t r = n - m;
-    if (r < q_low + gap + m + 1 || r >= end_limit) continue;
-    const std::size_t horizon_length = end_limit - r;  // the longest l the horizon allows
-    if (horizon_length < m + 1) continue;                // l must exceed m
-    std::size_t q_high = r - gap - (m + 1);
-    if (!rest_stretches) {
-      if (r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
-      q_high = r - gap - horizon_length;  // l is exactly horizon_length
-    }
-    if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
-    // Exact cover's tail alone, the same for every q: a necessary condition
-    // that spares the full check on most r.
-    const LengthAtLeast longer_than_done{sketch_.of_element[f], m + 1};
-    if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, g, r, longer_than_done)) continue;
-    // The q whose m actions are the ones the plan ends with, first first.
-    for (std::size_t q = q_low; q <= q_high; ++q) {
-      if (m > 0) {
-        const std::size_t x = plan_.next_suffix_occurrence(m, q + m, q_high + m + 1);
-        if (x == PlanRepeatIndex::npos) break;
-        q = x - m;
+  // The second instance g of a label whose first instance f lies in the
+  // open stretch (every element from j to g unassigned) repeats f.
+  auto repeat_guesses = [&](std::uint32_t f, std::uint32_t g) {
+    if (!limit_after(g)) return false;
+    const std::size_t before = f - j;   // unassigned elements before the first instance
+    const std::size_t gap = g - f - 1;  // unassigned elements between the instances
+    const std::size_t q_low = s + before;
+    if (n < q_low + gap + 1) return false;
+    // The second instance starts at r = n - m, m = how much of it is done;
+    // the first starts at q and is as long as possible, l = r - gap - q (less
+    // if the horizon says so), and l must exceed m. Smallest r first, then
+    // smallest q.
+    const std::size_t m_high =
+        std::min((n - q_low - gap - 1) / 2, plan_.longest_suffix_ending_in(q_low + 1, n));
+    for (std::size_t m = m_high + 1; m-- > 0;) {
+      const std::size_t r = n - m;
+      if (r < q_low + gap + m + 1 || r >= end_limit) continue;
+      const std::size_t horizon_length = end_limit - r;  // the longest l the horizon allows
+      if (horizon_length < m + 1) continue;                // l must exceed m
+      std::size_t q_high = r - gap - (m + 1);
+      if (!rest_stretches) {
+        if (r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
+        q_high = r - gap - horizon_length;  // l is exactly horizon_length
       }
-      // Exact cover: elements j..f-1 fill [s, q), f's first instance and
-      // the elements after it fill [q, r), the rest fills [r, H), and f's
-      // instances are longer than m.
-      if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, f, s, q), stretch(f, g, q, r)},
-                                           g, r, longer_than_done)) {
-        continue;
+      if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
+      // Exact cover's tail alone, the same for every q: a necessary condition
+      // that spares the full check on most r.
+      const LengthAtLeast longer_than_done{sketch_.of_element[f], m + 1};
+      if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, g, r, longer_than_done)) continue;
+      // The q whose m actions are the ones the plan ends with, first first.
+      for (std::size_t q = q_low; q <= q_high; ++q) {
+        if (m > 0) {
+          const std::size_t x = plan_.next_suffix_occurrence(m, q + m, q_high + m + 1);
+          if (x == PlanRepeatIndex::npos) break;
+          q = x - m;
+        }
+        // Exact cover: elements j..f-1 fill [s, q), f's first instance and
+        // the elements after it fill [q, r), the rest fills [r, H), and f's
+        // instances are longer than m.
+        if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, f, s, q), stretch(f, g, q, r)},
+                                             g, r, longer_than_done)) {
+          continue;
+        }
+        if (take(plan_[q + m])) return true;
       }
-      if (take(plan_[q + m])) return true;
     }
+    return false;
+  };
+  if (repeat_guesses(f, g)) return true;
+  // A label repeating before the main subtask's next instance (r c c r: c
+  // repeats first) is guessed next: without it, c's second instance is a
+  // first instance to every hypothesis until r has repeated.
+  const std::uint32_t nested = earliest_repeat(record, j);
+  if (nested != kNone && sketch_.next_occurrence[nested] < g &&
+      repeat_guesses(nested, sketch_.next_occurrence[nested])) {
+    return true;
   }
   return false;
 }
@@ -425,7 +490,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     const Span& span = record.assignment[label];
     if (!span.assigned()) continue;
     const std::size_t instances = sketch_.count(label, 0, complete);
-    if (instances > 1) record.explained += static_cast<long long>((instances - 1) * span.length);
+    if (instances > 1) record.explained += static_cast<long long>(span.length);
   }
   if (j >= sketch_.length()) return;
   record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));

@@ -46,6 +46,8 @@ struct StepLog {
   std::vector<Change> changes;
   std::vector<WalkChange> walks;
   std::vector<std::uint32_t> active;  // the beam after the step, in rank order
+  std::size_t width = 0;              // the beam's N1 after the step
+  std::size_t patience = 0;           // and its patience (see SketchHypothesisTracker::State::stale)
 };
 
 int kind_rank(SuggestionKind kind) {
@@ -65,12 +67,18 @@ struct SketchHypothesisTracker::State {
       : labels(sketch),
         horizon(horizon_),
         active_limit(limit),
+        width(limit),
         fitter(labels, plan, position_stamp, horizon_),
         evidence(labels, plan, fitter) {}
 
   detail::SketchLabels labels;
   std::size_t horizon = 0;
   std::size_t active_limit = 0;
+  // The beam's width: N1, doubled (up to kMaxWidening N1) each time the beam
+  // goes stale, and how many steps the beam may go without a fresh anchor
+  // before it counts as stale (doubled each time too).
+  std::size_t width = 0;
+  std::size_t patience = kInitialPatience;
 
   PlanRepeatIndex plan;
   // position_stamp[x]: a number unique to the extension that wrote plan[x];
@@ -92,7 +100,8 @@ struct SketchHypothesisTracker::State {
   }
 
   bool fits_horizon(const HypothesisRecord& record, std::size_t n) const {
-    return fitter.fits_horizon(record.assignment, record.element, record.start, n, record.walk);
+    return fitter.fits_horizon(record.assignment, record.element, record.start, n, record.walk) &&
+           fitter.open_stretch_fits(record.assignment, record.element, record.start, n);
   }
 
   // Brings a record's alignment up to plan length n. Returns false if the
@@ -112,6 +121,37 @@ struct SketchHypothesisTracker::State {
     const bool fits = fits_horizon(record, n);
     if (index < log.records_before && record.walk != walk) log.walks.push_back({index, walk});
     return fits;
+  }
+
+  // Brings every frozen hypothesis up to plan length n, drops those the plan
+  // contradicts, and keeps the best of them and `beam` active.
+  void unfreeze_all(std::vector<std::uint32_t>& beam, std::size_t n, StepLog& log) {
+    for (std::uint32_t index = 0; index < records.size(); ++index) {
+      if (records[index].status != Status::frozen) continue;
+      set_status(index, Status::active, log);
+      ++stats.unfrozen;
+      if (catch_up(index, n, log)) {
+        beam.push_back(index);
+      } else {
+        set_status(index, Status::dropped, log);
+        ++stats.dropped;
+      }
+    }
+    keep_best(beam, log);
+  }
+
+  // Whether no active hypothesis but the empty one has been anchored within
+  // the last `patience` steps (the empty one alone is not stale: every
+  // frozen one is unfrozen then anyway).
+  bool stale(const std::vector<std::uint32_t>& beam, std::size_t n) const {
+    std::size_t freshest = 0;
+    bool any = false;
+    for (std::uint32_t index : beam) {
+      if (index == 0) continue;
+      any = true;
+      freshest = std::max<std::size_t>(freshest, records[index].start);
+    }
+    return any && n > freshest + patience;
   }
 
   void set_status(std::uint32_t index, Status status, StepLog& log) {
@@ -207,6 +247,11 @@ struct SketchHypothesisTracker::State {
     std::sort(beam.begin(), beam.end(), [this](std::uint32_t a, std::uint32_t b) { return ranks_before(a, b); });
   }
 
+  static std::size_t assigned_labels(const HypothesisRecord& record) {
+    return static_cast<std::size_t>(std::count_if(record.assignment.begin(), record.assignment.end(),
+                                                  [](const Span& span) { return span.assigned(); }));
+  }
+
   // Keeps the best active_limit hypotheses active and freezes the rest. The
   // empty hypothesis (record 0) is never frozen and does not count: every
   // instantiation chain starts from it, and once short chance repeats give
@@ -216,12 +261,29 @@ struct SketchHypothesisTracker::State {
   void keep_best(std::vector<std::uint32_t>& beam, StepLog& log) {
     rank(beam);
     std::vector<std::uint32_t> kept;
-    kept.reserve(std::min(beam.size(), active_limit + 1));
+    kept.reserve(std::min(beam.size(), 2 * width + 1));
+    // The best N1 are kept, and so is the parent of each of them that
+    // assigns fewer labels than it: a child that assigned a label from a
+    // chance repeat explains more of the plan than its parent, and freezing
+    // the parent for it would leave no hypothesis that can still assign
+    // that label correctly (docs/agents.md, "Beam").
+    std::vector<std::uint32_t> parents;
     std::size_t counted = 0;
     for (std::uint32_t index : beam) {
-      if (index == 0 || counted < active_limit) {
+      if (index == 0) continue;
+      if (counted++ >= width) break;
+      const HypothesisRecord& record = records[index];
+      if (record.parent != kNone && record.parent != 0 && assigned_labels(records[record.parent]) < assigned_labels(record)) {
+        parents.push_back(record.parent);
+      }
+    }
+    std::sort(parents.begin(), parents.end());
+    counted = 0;
+    for (std::uint32_t index : beam) {
+      const bool protected_parent = std::binary_search(parents.begin(), parents.end(), index);
+      if (index == 0 || counted < width || protected_parent) {
         kept.push_back(index);
-        if (index != 0) ++counted;
+        if (index != 0 && !protected_parent) ++counted;
       } else {
         set_status(index, Status::frozen, log);
         ++stats.frozen;
@@ -256,6 +318,8 @@ SketchHypothesisTracker::SketchHypothesisTracker(std::vector<std::string> sketch
     ++st.stats.dropped;
   }
   st.active = log.active;
+  log.width = st.width;
+  log.patience = st.patience;
   st.logs.push_back(std::move(log));
   st.stats.peak_live = st.live;
 }
@@ -286,18 +350,7 @@ void SketchHypothesisTracker::extend(Action action) {
     // No active hypothesis survived but the empty one (which always does):
     // bring the frozen ones up to date and refill the beam from those still
     // consistent.
-    for (std::uint32_t index = 0; index < st.records.size(); ++index) {
-      if (st.records[index].status != Status::frozen) continue;
-      st.set_status(index, Status::active, log);
-      ++st.stats.unfrozen;
-      if (st.catch_up(index, n, log)) {
-        beam.push_back(index);
-      } else {
-        st.set_status(index, Status::dropped, log);
-        ++st.stats.dropped;
-      }
-    }
-    st.keep_best(beam, log);
+    st.unfreeze_all(beam, n, log);
   }
 
   // Hypotheses whose alignment now ends at the plan's end can coincide (two
@@ -331,8 +384,21 @@ void SketchHypothesisTracker::extend(Action action) {
     });
   }
   st.keep_best(beam, log);
+  if (st.stale(beam, n)) {
+    // Every active hypothesis but the empty one has gone `patience` steps
+    // without a fresh anchor: the beam's evidence has collapsed (chance
+    // hypotheses that stay consistent because their open element can
+    // stretch), and the hypothesis that would explain the plan may be
+    // frozen. Widen the beam and rank the frozen ones with the rest again.
+    st.width = std::min(2 * st.width, kMaxWidening * st.active_limit);
+    st.patience *= 2;
+    ++st.stats.widened;
+    st.unfreeze_all(beam, n, log);
+  }
 
   log.active = beam;
+  log.width = st.width;
+  log.patience = st.patience;
   st.active = beam;
   st.logs.push_back(std::move(log));
   st.stats.peak_live = std::max(st.stats.peak_live, st.live);
@@ -357,6 +423,8 @@ void SketchHypothesisTracker::backtrack() {
   st.records.erase(st.records.begin() + static_cast<std::ptrdiff_t>(log.records_before), st.records.end());
   st.logs.pop_back();
   st.active = st.logs.back().active;
+  st.width = st.logs.back().width;
+  st.patience = st.logs.back().patience;
   st.plan.pop();
   st.position_stamp.pop_back();
   ++st.epoch;
@@ -436,7 +504,9 @@ std::size_t SketchHypothesisTracker::hypothesis_bound(std::size_t horizon, std::
   const std::size_t limit = active_limit == 0 ? kDefaultActiveHypotheses : active_limit;
   std::size_t per_length = 0;
   for (std::size_t n = 1; n <= horizon; ++n) per_length += 2 * (n / 2) + 1;
-  return 1 + (limit + 1) * per_length;  // the empty hypothesis creates besides the N1
+  // Active at once: the empty hypothesis, the beam at its widest and a
+  // protected parent for each of those.
+  return 1 + (2 * kMaxWidening * limit + 1) * per_length;
 }
 
 }  // namespace plots
