@@ -314,6 +314,7 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
   // far and goes on past it, earliest first.
   for (std::size_t q = earlier.earliest_start; q + done + 1 <= earlier.latest_stop;) {
     if (done == 0 || plan_.same(q, s, done)) {
+      support_ = done;
       if (take(plan_[q + done])) return true;
     }
     if (earlier.start_fixed) return false;
@@ -376,6 +377,7 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
                                              n - m, {label_of_later.label, m + 1})) {
           continue;
         }
+        support_ = m;
         if (take(plan_[earlier.earliest_start + m])) return true;
       }
     }
@@ -398,6 +400,7 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
           !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, assigned, s, n - m)}, assigned, n - m)) {
         continue;
       }
+      support_ = m;
       if (take(plan_[span.start + m])) return true;
     }
     return false;
@@ -446,6 +449,7 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
                                              g, r, longer_than_done)) {
           continue;
         }
+        support_ = m;
         if (take(plan_[q + m])) return true;
       }
     }
@@ -482,6 +486,7 @@ std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record
 void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
   record.suggestion.reset();
   record.kind = SuggestionKind::none;
+  record.support = 0;
   record.score = 0;
   record.explained = 0;
   const std::uint32_t j = record.element;
@@ -505,6 +510,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     record.score += static_cast<long long>(current.length - done);
     record.suggestion = plan_[current.start + done];
     record.kind = SuggestionKind::from_assignment;
+    record.support = done;
     return;
   }
   // Exact guesses first; without exact cover (a loose sketch) every guess
@@ -514,6 +520,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     if (exact && !exact_cover) continue;
     const bool taken = guesses(record, n, [&](Action action) {
       record.suggestion = action;
+      record.support = support_;
       record.kind = exact || !exact_cover ? SuggestionKind::optimistic : SuggestionKind::inexact;
       return true;
     }, exact);

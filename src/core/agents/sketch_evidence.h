@@ -78,6 +78,9 @@ class SketchEvidence {
   bool guesses(const HypothesisRecord& record, std::size_t n, const Take& take, bool exact) const;
   bool gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take, bool exact) const;
 
+  // The support of the guess last offered to a Take (see
+  // HypothesisRecord::support).
+  mutable std::size_t support_ = 0;
   const SketchLabels& sketch_;
   const PlanRepeatIndex& plan_;
   const AlignmentFitter& fitter_;

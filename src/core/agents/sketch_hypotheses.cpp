@@ -443,11 +443,24 @@ std::optional<SketchSuggestion> SketchHypothesisTracker::best_suggestion(const s
   // hypotheses' suggestions in rank order, then the optimistic ones' next
   // guesses in the same order, before guessing uniformly.
   for (const bool exact : {true, false}) {
+    // The suggestion that continues the most plan actions, the best ranked
+    // of those: a guess whose element the plan already ends m actions of
+    // holds by chance with probability k^-m, so a hypothesis that ranks
+    // higher on weaker evidence does not override it.
+    const HypothesisRecord* chosen = nullptr;
+    std::uint32_t chosen_index = 0;
     for (std::uint32_t index : st.active) {  // already in rank order
       const HypothesisRecord& record = st.evaluate(index);
       if (!record.suggestion || (record.kind == SuggestionKind::inexact) == exact || !open(*record.suggestion)) continue;
-      return SketchSuggestion{*record.suggestion, record.kind, index};
+      const bool assigned = record.kind == SuggestionKind::from_assignment;
+      const bool chosen_assigned = chosen && chosen->kind == SuggestionKind::from_assignment;
+      if (!chosen || (assigned && !chosen_assigned) ||
+          (assigned == chosen_assigned && !assigned && record.support > chosen->support)) {
+        chosen = &record;
+        chosen_index = index;
+      }
     }
+    if (chosen) return SketchSuggestion{*chosen->suggestion, chosen->kind, chosen_index};
     for (std::uint32_t index : st.active) {
       if (const std::optional<Action> action = st.evidence.alternative(st.evaluate(index), st.plan.size(), failed, exact)) {
         return SketchSuggestion{*action, exact ? SuggestionKind::optimistic : SuggestionKind::inexact, index};

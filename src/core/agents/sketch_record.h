@@ -36,6 +36,10 @@ struct HypothesisRecord {
   // [0, element) after the first. The beam's evidence (see ranks_before).
   mutable long long explained = 0;
   mutable std::optional<Action> suggestion;
+  // How many plan actions the suggestion continues: for a guess, the
+  // actions of the guessed element the plan already ends with; from an
+  // assignment, the assigned length plus the actions done in it.
+  mutable std::size_t support = 0;
   mutable SuggestionKind kind = SuggestionKind::none;
 };
 
