@@ -495,7 +495,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     const Span& span = record.assignment[label];
     if (!span.assigned()) continue;
     const std::size_t instances = sketch_.count(label, 0, complete);
-    if (instances > 1) record.explained += static_cast<long long>(span.length);
+    if (instances > 1) record.explained += static_cast<long long>((instances - 1) * (span.length - 1));
   }
   if (j >= sketch_.length()) return;
   record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));
