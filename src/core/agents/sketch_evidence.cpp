@@ -487,6 +487,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
   record.suggestion.reset();
   record.kind = SuggestionKind::none;
   record.support = 0;
+  record.covers = true;
   record.score = 0;
   record.explained = 0;
   const std::uint32_t j = record.element;
@@ -511,6 +512,10 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     record.suggestion = plan_[current.start + done];
     record.kind = SuggestionKind::from_assignment;
     record.support = done;
+    // An assignment no lengths complete to the demonstration is not the
+    // demonstration's: its suggestions come after those resting on the
+    // sketch, as inexact guesses do.
+    record.covers = !fitter_.exact_cover() || fitter_.covers_exactly(record.assignment, record.gaps, {}, j, record.start);
     return;
   }
   // Exact guesses first; without exact cover (a loose sketch) every guess

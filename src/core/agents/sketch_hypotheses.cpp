@@ -451,7 +451,8 @@ std::optional<SketchSuggestion> SketchHypothesisTracker::best_suggestion(const s
     std::uint32_t chosen_index = 0;
     for (std::uint32_t index : st.active) {  // already in rank order
       const HypothesisRecord& record = st.evaluate(index);
-      if (!record.suggestion || (record.kind == SuggestionKind::inexact) == exact || !open(*record.suggestion)) continue;
+      const bool rests_on_sketch = record.kind != SuggestionKind::inexact && record.covers;
+      if (!record.suggestion || rests_on_sketch != exact || !open(*record.suggestion)) continue;
       const bool assigned = record.kind == SuggestionKind::from_assignment;
       const bool chosen_assigned = chosen && chosen->kind == SuggestionKind::from_assignment;
       if (!chosen || (assigned && !chosen_assigned) ||

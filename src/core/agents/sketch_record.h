@@ -40,6 +40,9 @@ struct HypothesisRecord {
   // actions of the guessed element the plan already ends with; from an
   // assignment, the assigned length plus the actions done in it.
   mutable std::size_t support = 0;
+  // False for a suggestion from an assignment that cannot cover the
+  // demonstration exactly (see AlignmentFitter::covers_exactly).
+  mutable bool covers = true;
   mutable SuggestionKind kind = SuggestionKind::none;
 };
 
