@@ -293,24 +293,29 @@ std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assig
   return PlanRepeatIndex::npos;
 }
 
+std::size_t AlignmentFitter::latest_start(const std::vector<Span>& assignment, std::uint32_t element,
+                                         std::size_t start, std::uint32_t target) const {
+  const std::uint32_t length = sketch_.length();
+  const std::size_t min_rest = min_length(assignment, element, length);
+  const std::size_t slack = start + min_rest <= horizon_ ? horizon_ - start - min_rest : 0;
+  std::size_t latest = start + assigned_length(assignment, element, target);
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) continue;
+    const std::size_t before = sketch_.count(label, element, target);
+    if (before == 0) continue;
+    latest += before * (1 + slack / sketch_.count(label, element, length));
+  }
+  return latest;
+}
+
 bool AlignmentFitter::open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
                                         std::size_t n) const {
   const std::uint32_t length = sketch_.length();
   if (!exact_cover_ || element >= length || span_of(assignment, element).assigned()) return true;
   const std::uint32_t run = next_assigned(assignment, element);
   if (run >= length) return true;
-  const std::size_t min_rest = min_length(assignment, element, length);
-  if (start + min_rest > horizon_) return false;
-  const std::size_t slack = horizon_ - start - min_rest;
-  // The latest start of the run: every element before it at its label's
-  // longest.
-  std::size_t latest = start;
-  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
-    if (assignment[label].assigned()) continue;
-    const std::size_t before = sketch_.count(label, element, run);
-    if (before == 0) continue;
-    latest += before * (1 + slack / sketch_.count(label, element, length));
-  }
+  if (start + min_length(assignment, element, length) > horizon_) return false;
+  const std::size_t latest = latest_start(assignment, element, start, run);
   const std::uint32_t run_end = next_unassigned(assignment, run);
   const std::size_t run_length = min_length(assignment, run, run_end);
   if (n < latest + run_length) return true;  // the run can still come

@@ -167,6 +167,11 @@ class AlignmentFitter {
   // the elements before it; false if the plan (of length n) has passed
   // that point and the run did not occur in the window. Always true while
   // exact cover is off or `element` is assigned.
+  // The latest plan position at which element `target` can start when
+  // elements [element, target) start at `start`, each at its longest by
+  // that bound (exact cover off: the same bound, which then only orders).
+  std::size_t latest_start(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                           std::uint32_t target) const;
   bool open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
                          std::size_t n) const;
 

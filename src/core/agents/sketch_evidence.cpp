@@ -32,11 +32,11 @@ std::uint32_t SketchEvidence::main_subtask(const HypothesisRecord& record, std::
 
 // The unassigned label whose next two instances at or after j come first:
 // the element of the first of them, or kNone.
-std::uint32_t SketchEvidence::earliest_repeat(const HypothesisRecord& record, std::uint32_t j) const {
+std::uint32_t SketchEvidence::earliest_repeat(const std::vector<Span>& assignment, std::uint32_t j) const {
   std::uint32_t first = kNone;
   std::uint32_t second = sketch_.length();
-  for (std::uint32_t label = 0; label < record.assignment.size(); ++label) {
-    if (record.assignment[label].assigned()) continue;
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) continue;
     const std::uint32_t i = sketch_.next_of(label, j);
     if (i < sketch_.length() && sketch_.next_occurrence[i] < second) {
       first = i;
@@ -195,7 +195,9 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     return offer(std::move(child));
   };
 
-  if (f != kNone) {
+  // The repeats of the label of f whose next instance is g (every element
+  // from j to g unassigned), its first instance starting by `latest`.
+  auto repeats = [&](std::uint32_t f, std::uint32_t g, std::size_t latest) {
     const std::size_t min_prefix = fitter_.min_length(base, j, f);
     const std::size_t min_gap = fitter_.min_length(base, f + 1, g);
     const std::size_t q_low = s + min_prefix;
@@ -230,7 +232,7 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         std::size_t x = q_low + 1;
         while (shortest_open <= max_length) {
           x = plan_.next_suffix_occurrence(shortest_open, std::max(x, q_low + shortest_open),
-                                           n - min_gap - shortest_open + 1);
+                                           std::min(n - min_gap - shortest_open, latest + shortest_open) + 1);
           if (x == PlanRepeatIndex::npos) break;
           const std::size_t repeat = plan_.suffix_match(x);
           for (std::size_t l = shortest_open; l <= repeat && l <= max_length; ++l) {
@@ -242,6 +244,17 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         }
       }
     }
+  };
+  if (f != kNone) repeats(f, g, n);
+  // A label repeating before the main subtask's next instance, with at most
+  // one element before its first instance (r c c r: c), is instantiated
+  // too: the guesses expect its second instance, and without this its
+  // assignment would wait for the main subtask to repeat. Its first
+  // instance starts within the bound exact cover puts on that element.
+  const std::uint32_t nested = f == kNone ? kNone : earliest_repeat(base, j);
+  if (nested != kNone && nested <= j + 1 && sketch_.next_occurrence[nested] < g &&
+      (assigned == kNone || assigned > sketch_.next_occurrence[nested])) {
+    repeats(nested, sketch_.next_occurrence[nested], fitter_.latest_start(base, j, s, nested));
   }
 
   // Gap repeat: the label of an element e in a gap recurs at element
@@ -459,7 +472,7 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
   // A label repeating before the main subtask's next instance (r c c r: c
   // repeats first) is guessed next: without it, c's second instance is a
   // first instance to every hypothesis until r has repeated.
-  const std::uint32_t nested = earliest_repeat(record, j);
+  const std::uint32_t nested = earliest_repeat(record.assignment, j);
   if (nested != kNone && sketch_.next_occurrence[nested] < g &&
       repeat_guesses(nested, sketch_.next_occurrence[nested])) {
     return true;

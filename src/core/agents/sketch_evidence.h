@@ -60,7 +60,9 @@ class SketchEvidence {
     return record.assignment[sketch_.of_element[element]];
   }
   std::uint32_t main_subtask(const HypothesisRecord& record, std::uint32_t j) const;
-  std::uint32_t earliest_repeat(const HypothesisRecord& record, std::uint32_t j) const;
+  // The element of the first of the next two instances at or after j of
+  // the unassigned label whose second instance comes first, or kNone.
+  std::uint32_t earliest_repeat(const std::vector<Span>& assignment, std::uint32_t j) const;
   std::uint32_t first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const;
   bool has_unassigned(const std::vector<Span>& assignment, std::uint32_t from, std::uint32_t to) const;
   bool assign(std::vector<Span>& assignment, std::uint32_t label, Span span) const;
