@@ -260,30 +260,49 @@ struct SketchHypothesisTracker::State {
   // instantiating the subtasks whose repeats it has not seen yet.
   void keep_best(std::vector<std::uint32_t>& beam, StepLog& log) {
     rank(beam);
-    std::vector<std::uint32_t> kept;
-    kept.reserve(std::min(beam.size(), 2 * width + 1));
-    // The best N1 are kept, and so is the parent of each of them that
-    // assigns fewer labels than it: a child that assigned a label from a
-    // chance repeat explains more of the plan than its parent, and freezing
-    // the parent for it would leave no hypothesis that can still assign
-    // that label correctly (docs/agents.md, "Beam").
-    std::vector<std::uint32_t> parents;
+    // The best N1 are kept, and hypotheses with as much evidence as the
+    // last of them, up to the widest beam: with the evidence tied (a
+    // periodic stretch split in every way between two labels) the cut-off
+    // would otherwise fall by the score C, which says nothing about which
+    // split is true.
+    std::vector<char> keep(beam.size(), 0);
     std::size_t counted = 0;
-    for (std::uint32_t index : beam) {
-      if (index == 0) continue;
-      if (counted++ >= width) break;
-      const HypothesisRecord& record = records[index];
-      if (record.parent != kNone && record.parent != 0 && assigned_labels(records[record.parent]) < assigned_labels(record)) {
+    long long last_evidence = -1;
+    for (std::size_t k = 0; k < beam.size(); ++k) {
+      const std::uint32_t index = beam[k];
+      if (index == 0) {
+        keep[k] = 1;
+        continue;
+      }
+      const long long evidence = evaluate(index).explained;
+      const bool tied = last_evidence > 0 && evidence == last_evidence && counted < kMaxWidening * active_limit;
+      if (counted < width || tied) {
+        keep[k] = 1;
+        ++counted;
+        last_evidence = evidence;
+      }
+    }
+    // So is the parent of each kept one that assigns fewer labels than it:
+    // a child that assigned a label from a chance repeat explains at least
+    // as much of the plan as its parent, and freezing the parent for it
+    // would leave no hypothesis that can still assign that label correctly
+    // (docs/agents.md, "Beam").
+    std::vector<std::uint32_t> parents;
+    for (std::size_t k = 0; k < beam.size(); ++k) {
+      if (!keep[k] || beam[k] == 0) continue;
+      const HypothesisRecord& record = records[beam[k]];
+      if (record.parent != kNone && record.parent != 0 &&
+          assigned_labels(records[record.parent]) < assigned_labels(record)) {
         parents.push_back(record.parent);
       }
     }
     std::sort(parents.begin(), parents.end());
-    counted = 0;
-    for (std::uint32_t index : beam) {
-      const bool protected_parent = std::binary_search(parents.begin(), parents.end(), index);
-      if (index == 0 || counted < width || protected_parent) {
+    std::vector<std::uint32_t> kept;
+    kept.reserve(counted + parents.size() + 1);
+    for (std::size_t k = 0; k < beam.size(); ++k) {
+      const std::uint32_t index = beam[k];
+      if (keep[k] || std::binary_search(parents.begin(), parents.end(), index)) {
         kept.push_back(index);
-        if (index != 0 && !protected_parent) ++counted;
       } else {
         set_status(index, Status::frozen, log);
         ++stats.frozen;
