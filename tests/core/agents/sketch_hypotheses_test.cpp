@@ -271,13 +271,26 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}})->active);
   CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e}}})->active);
   CHECK(tracker.stats().frozen == 2);
-  CHECK(tracker.suggest({}) == e);  // the active one's second b2 = e
+  // The active one's second b2 = e; but an assignment that cannot cover
+  // the 8 actions (2 x (2 + 1) = 6) is not the demonstration's, so its
+  // suggestion comes after the exact guesses: first the empty hypothesis's
+  // guess that b1's second instance started at 4 (b1 + b2 = 4), which
+  // continues b1 with f.
+  const std::optional<SketchSuggestion> first = tracker.best_suggestion({});
+  REQUIRE(first.has_value());
+  CHECK(first->hypothesis == 0);
+  CHECK(first->action == f);
+  std::vector<bool> failed(5, false);
+  failed[static_cast<std::size_t>(first->action)] = true;
+  const std::optional<SketchSuggestion> next = tracker.best_suggestion(failed);
+  CHECK(next->action == e);
 
   // f contradicts the active one (and [b1 = f, b2 = f e], which also wants
   // e); the frozen ones are brought up to date and [b1 = f, b2 = f e f]
   // survives. The plan's new end, f f repeating b1 = f f, makes the child
-  // [b1 = f f, b2 = e f] (its second b2 at 6..7), which has two actions
-  // repeated to the survivor's one, so the survivor is frozen again.
+  // [b1 = f f, b2 = e f] (its second b2 at 6..7), whose repeat explains
+  // more than the survivor's one action (evidence 1 against 0: a repeated
+  // instance counts its length less one), so the survivor is frozen again.
   tracker.extend(f);
   hypotheses = tracker.hypotheses();
   CHECK(tracker.stats().dropped == 2);
@@ -293,6 +306,46 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   CHECK(child->complete_elements == 3);
   CHECK(child->in_progress_start == 6);
   CHECK(tracker.suggest({}) == e);
+}
+
+TEST_CASE("Instances of one label between two repeats split the stretch equally, so that label is implied") {
+  // Sketch (r c c r) over 8 actions, plan r = 0 1, c = 2 3. When r repeats,
+  // c c covers [2, 6) between its instances: all instances of a label are
+  // one sequence, so each c is 2 actions and c = 2 3 is implied, as a single
+  // element between the instances would be.
+  const SketchHypothesisTracker tracker = tracker_after({"r", "c", "c", "r"}, 8, {0, 1, 2, 3, 2, 3, 0, 1});
+  const std::optional<SketchHypothesis> truth = find(tracker.hypotheses(), {{"r", {0, 1}}, {"c", {2, 3}}});
+  REQUIRE(truth.has_value());
+  CHECK(truth->complete_elements == 4);
+  // Where the split fails (c c over 2 3 2 4 is no repeat) c stays open.
+  const SketchHypothesisTracker broken = tracker_after({"r", "c", "c", "r"}, 8, {0, 1, 2, 3, 2, 4, 0, 1});
+  CHECK(find(broken.hypotheses(), {{"r", {0, 1}}}).has_value());
+  CHECK_FALSE(find(broken.hypotheses(), {{"r", {0, 1}}, {"c", {2, 3}}}).has_value());
+}
+
+TEST_CASE("A label repeating before the main subtask's next instance is expected and assigned") {
+  // Sketch (r c c r c c) over 16 actions, r = 0 1, c = 2 3 4. After
+  // 0 1 2 3 4 the main subtask r cannot repeat now (r + 2c = 5 and
+  // 2r + 4c = 16 have no solution), but c's second instance can: r + c = 5
+  // with 2r + 4c = 16 gives r = 2, c = 3, so it repeats the c at 2.
+  SketchHypothesisTracker tracker({"r", "c", "c", "r", "c", "c"}, 16, 8);
+  const std::vector<Action> plan = {0, 1, 2, 3, 4, 2, 3, 4, 0, 1, 2, 3, 4, 2, 3, 4};
+  for (std::size_t t = 0; t < 5; ++t) tracker.extend(plan[t]);
+  for (std::size_t t = 5; t < 8; ++t) {
+    const std::optional<SketchSuggestion> guess = tracker.best_suggestion({});
+    REQUIRE(guess.has_value());
+    CHECK(guess->action == plan[t]);
+    CHECK(guess->kind == SuggestionKind::optimistic);
+    tracker.extend(plan[t]);
+  }
+  // c's repeat, with r the one element before it, makes [r = 0 1, c = 2 3 4]
+  // before r has repeated: r's second instance is a suggestion from it.
+  const std::optional<SketchHypothesis> truth = find(tracker.hypotheses(), {{"r", {0, 1}}, {"c", {2, 3, 4}}});
+  REQUIRE(truth.has_value());
+  const std::optional<SketchSuggestion> next = tracker.best_suggestion({});
+  REQUIRE(next.has_value());
+  CHECK(next->action == plan[8]);
+  CHECK(next->kind == SuggestionKind::from_assignment);
 }
 
 TEST_CASE("A subtask whose first instance lies in a gap is assigned when it repeats") {
