@@ -25,10 +25,22 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
     }
     last_seen[of_element[i]] = i;
   }
+  const std::size_t stride = static_cast<std::size_t>(length()) + 1;
+  if (names.size() * stride <= kMaxPrefixCounts) {
+    prefix_counts.assign(names.size() * stride, 0);
+    for (std::uint32_t label = 0; label < names.size(); ++label) {
+      std::uint32_t* row = prefix_counts.data() + label * stride;
+      for (std::uint32_t i = 0; i < length(); ++i) row[i + 1] = row[i] + (of_element[i] == label ? 1 : 0);
+    }
+  }
 }
 
 std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const {
   if (from >= to) return 0;
+  if (!prefix_counts.empty()) {
+    const std::uint32_t* row = prefix_counts.data() + static_cast<std::size_t>(label) * (length() + 1);
+    return row[to] - row[from];
+  }
   const std::vector<std::uint32_t>& elements = occurrences[label];
   return static_cast<std::size_t>(std::lower_bound(elements.begin(), elements.end(), to) -
                                   std::lower_bound(elements.begin(), elements.end(), from));
@@ -36,6 +48,11 @@ std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::ui
 
 std::uint32_t SketchLabels::next_of(std::uint32_t label, std::uint32_t from) const {
   const std::vector<std::uint32_t>& elements = occurrences[label];
+  if (!prefix_counts.empty()) {
+    if (from >= length()) return length();
+    const std::uint32_t before = prefix_counts[static_cast<std::size_t>(label) * (length() + 1) + from];
+    return before < elements.size() ? elements[before] : length();
+  }
   auto it = std::lower_bound(elements.begin(), elements.end(), from);
   return it == elements.end() ? length() : *it;
 }
