@@ -166,7 +166,8 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     std::size_t start, stop;
     Tiling tiling;
   };
-  auto try_child = [&](std::uint32_t last, std::vector<Span> assignment, const std::vector<Piece>& pieces) {
+  auto try_child = [&](std::uint32_t last, std::vector<Span> assignment, const std::vector<Piece>& pieces,
+                       std::size_t entered = 0) {
     for (const Piece& piece : pieces) {
       const Tiling& tiling = piece.tiling;
       if (tiling.free_element != kNone &&
@@ -189,6 +190,11 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     child.assignment = std::move(assignment);
     child.element = last + 1;
     child.start = static_cast<std::uint32_t>(n);
+    if (entered > 0) {
+      // Anchored inside the assigned element `last`, `entered` actions in.
+      child.element = last;
+      child.start = static_cast<std::uint32_t>(n - entered);
+    }
     child.created_at = static_cast<std::uint32_t>(n);
     child.parent = parent_index;
     child.status = HypothesisStatus::active;
@@ -302,6 +308,16 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     if (n >= s + unassigned_before + target.length && plan_.same(target.start, n - target.length, target.length)) {
       const std::size_t stop = n - target.length;
       try_child(assigned, base, {Piece{j, assigned, s, stop, fitter_.tile(base, j, assigned, s, stop)}});
+    }
+    // Entering it: the plan's last kEntered actions begin its sequence. The
+    // child stands inside the assigned subtask, so the rest of it comes as
+    // suggestions from the assignment, and the first action that differs
+    // drops the child.
+    constexpr std::size_t kEntered = 2;
+    if (target.length > kEntered && n >= s + unassigned_before + kEntered &&
+        plan_.same(target.start, n - kEntered, kEntered)) {
+      const std::size_t stop = n - kEntered;
+      try_child(assigned, base, {Piece{j, assigned, s, stop, fitter_.tile(base, j, assigned, s, stop)}}, kEntered);
     }
   }
 }
