@@ -536,7 +536,7 @@ const SketchTrackerStats& SketchHypothesisTracker::stats() const { return state_
 std::size_t SketchHypothesisTracker::hypothesis_bound(std::size_t horizon, std::size_t active_limit) {
   const std::size_t limit = active_limit == 0 ? kDefaultActiveHypotheses : active_limit;
   std::size_t per_length = 0;
-  for (std::size_t n = 1; n <= horizon; ++n) per_length += 2 * (n / 2) + 1;
+  for (std::size_t n = 1; n <= horizon; ++n) per_length += 3 * (n / 2) + 2;
   // Active at once: the empty hypothesis, the beam at its widest and a
   // protected parent for each of those.
   return 1 + (2 * kMaxWidening * limit + 1) * per_length;
