@@ -164,20 +164,19 @@ class AlignmentFitter {
   bool fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start, std::size_t n,
                     HorizonWalk& walk) const;
 
-  // Exact cover's bound on an open stretch (docs/agents.md, "Beam"): with
-  // one length per label and elements [element, L) covering plan positions
-  // [start, H) exactly, an unassigned label with c instances among them is
-  // at most 1 + slack / c long (slack: the actions left beyond every
-  // element's minimum length). So the first assigned run after the
-  // unassigned element `element` starts by the sum of those bounds over
-  // the elements before it; false if the plan (of length n) has passed
-  // that point and the run did not occur in the window. Always true while
-  // exact cover is off or `element` is assigned.
-  // The latest plan position at which element `target` can start when
-  // elements [element, target) start at `start`, each at its longest by
-  // that bound (exact cover off: the same bound, which then only orders).
+  // With one length per label and elements [element, L) covering plan
+  // positions [start, H) exactly, an unassigned label with c instances
+  // among them is at most 1 + slack / c long (slack: the actions left
+  // beyond every element's minimum length). The latest plan position at
+  // which element `target` can start when elements [element, target), from
+  // `start`, are each at that longest.
   std::size_t latest_start(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
                            std::uint32_t target) const;
+  // Exact cover's bound on an open stretch (docs/agents.md, "Beam"): the
+  // first assigned run after the unassigned element `element` starts by
+  // latest_start; false if the plan (of length n) has passed that point and
+  // the run did not occur in the window. Always true while exact cover is
+  // off or `element` is assigned.
   bool open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
                          std::size_t n) const;
 

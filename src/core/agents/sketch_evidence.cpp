@@ -397,13 +397,13 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
       earlier.start_fixed && limit_after(later)) {
     const std::size_t unassigned_before = later - j;  // elements j..later-1, all unassigned
     const std::size_t longest = earlier.latest_stop - earlier.earliest_start;
-    if (longest >= 1 && n >= s + unassigned_before) {
-      const LengthAtLeast label_of_later{sketch_.of_element[later], 0};
+    // It needs one more action at least, so it must be able to end after n.
+    if (longest >= 1 && n >= s + unassigned_before && n + 1 <= end_limit) {
+      const std::uint32_t label = sketch_.of_element[later];
       for (std::size_t m = std::min(longest - 1, n - s - unassigned_before) + 1; m-- > 0;) {
-        if (n + 1 > end_limit) break;  // it needs one more action at least
         if (m > 0 && !plan_.same(earlier.earliest_start, n - m, m)) continue;
         if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, later, s, n - m)}, later,
-                                             n - m, {label_of_later.label, m + 1})) {
+                                             n - m, {label, m + 1})) {
           continue;
         }
         support_ = m;

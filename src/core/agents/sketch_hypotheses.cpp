@@ -252,7 +252,7 @@ struct SketchHypothesisTracker::State {
                                                   [](const Span& span) { return span.assigned(); }));
   }
 
-  // Keeps the best active_limit hypotheses active and freezes the rest. The
+  // Keeps the best `width` hypotheses active and freezes the rest. The
   // empty hypothesis (record 0) is never frozen and does not count: every
   // instantiation chain starts from it, and once short chance repeats give
   // N1 others a higher C (one-action assignments of labels with many
