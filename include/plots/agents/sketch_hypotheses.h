@@ -76,6 +76,7 @@ struct PLOTS_API SketchTrackerStats {
   long long unfrozen = 0;   // brought back because no active one was consistent
   long long dropped = 0;    // contradicted by the plan (or unable to fit the horizon)
   long long merged = 0;     // found identical to another live hypothesis and removed
+  long long widened = 0;    // times the beam went stale and was widened
   std::size_t peak_live = 0;  // most hypotheses alive (active + frozen) at once
 };
 
@@ -84,6 +85,12 @@ class PLOTS_API SketchHypothesisTracker {
   // N1 used when the agent is given 0 (`--hypotheses 0`); chosen from the
   // sweep on Island documented in docs/notebook.md.
   static constexpr std::size_t kDefaultActiveHypotheses = 8;
+  // The beam widens when it goes stale (no active hypothesis but the empty
+  // one anchored within the last `patience` steps): N1 doubles up to
+  // kMaxWidening N1, the patience, first kInitialPatience steps, doubles,
+  // and the frozen hypotheses are ranked with the active ones again.
+  static constexpr std::size_t kMaxWidening = 4;
+  static constexpr std::size_t kInitialPatience = 32;
 
   // `sketch` is the demo's sketch (labels), `horizon` the number of actions
   // of the procedure, `active_limit` N1 (0 = kDefaultActiveHypotheses).
@@ -122,12 +129,13 @@ class PLOTS_API SketchHypothesisTracker {
   const SketchTrackerStats& stats() const;
 
   // An upper bound on live hypotheses for a procedure of `horizon` actions
-  // with `active_limit` active ones: at plan length n each of the <= N1 + 1
-  // active hypotheses (the empty one is never frozen) instantiates at most
-  // 2 floor(n/2) + 1 children (one per length of the main subtask, one per
-  // length of a subtask repeating its instance in a gap, both at most n/2,
-  // plus one for a repeated assigned subtask), so
-  // 1 + (N1 + 1) * sum_{n=1..H} (2 floor(n/2) + 1) = O(N1 H^2).
+  // with `active_limit` N1: at plan length n each of the <= 8 N1 + 1 active
+  // hypotheses (the empty one, never frozen; the beam at its widest,
+  // kMaxWidening N1; a protected parent for each of those) instantiates at
+  // most 3 floor(n/2) + 2 children (one per length of the main subtask, of
+  // the nested repeat and of a subtask repeating its instance in a gap, each
+  // at most n/2, plus one for a repeated assigned subtask and one entering
+  // it), so 1 + (8 N1 + 1) * sum_{n=1..H} (3 floor(n/2) + 2) = O(N1 H^2).
   static std::size_t hypothesis_bound(std::size_t horizon, std::size_t active_limit);
 
  private:
@@ -145,7 +153,7 @@ class PLOTS_API PlotsSketch final : public ExplorationStrategy {
   std::optional<Action> suggest(const std::vector<Action>& plan, const std::vector<bool>& failed, Rng& rng) override;
   void on_extend(const std::vector<Action>& plan) override;
   void on_backtrack(const std::vector<Action>& plan) override;
-  // hypotheses_created, _frozen, _unfrozen, _dropped, _merged, _peak_live;
+  // hypotheses_created, _frozen, _unfrozen, _dropped, _merged, _widened, _peak_live;
   // suggestions_from_assignment, suggestions_optimistic and
   // suggestions_inexact (actions tried on each kind of suggestion) with
   // their _matched counts.

@@ -25,10 +25,22 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
     }
     last_seen[of_element[i]] = i;
   }
+  const std::size_t stride = static_cast<std::size_t>(length()) + 1;
+  if (names.size() * stride <= kMaxPrefixCounts) {
+    prefix_counts.assign(names.size() * stride, 0);
+    for (std::uint32_t label = 0; label < names.size(); ++label) {
+      std::uint32_t* row = prefix_counts.data() + label * stride;
+      for (std::uint32_t i = 0; i < length(); ++i) row[i + 1] = row[i] + (of_element[i] == label ? 1 : 0);
+    }
+  }
 }
 
 std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const {
   if (from >= to) return 0;
+  if (!prefix_counts.empty()) {
+    const std::uint32_t* row = prefix_counts.data() + static_cast<std::size_t>(label) * (length() + 1);
+    return row[to] - row[from];
+  }
   const std::vector<std::uint32_t>& elements = occurrences[label];
   return static_cast<std::size_t>(std::lower_bound(elements.begin(), elements.end(), to) -
                                   std::lower_bound(elements.begin(), elements.end(), from));
@@ -36,6 +48,11 @@ std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::ui
 
 std::uint32_t SketchLabels::next_of(std::uint32_t label, std::uint32_t from) const {
   const std::vector<std::uint32_t>& elements = occurrences[label];
+  if (!prefix_counts.empty()) {
+    if (from >= length()) return length();
+    const std::uint32_t before = prefix_counts[static_cast<std::size_t>(label) * (length() + 1) + from];
+    return before < elements.size() ? elements[before] : length();
+  }
   auto it = std::lower_bound(elements.begin(), elements.end(), from);
   return it == elements.end() ? length() : *it;
 }
@@ -118,14 +135,19 @@ Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t 
   const std::size_t length = x1 - x0;
   std::size_t unassigned = 0;
   std::size_t fixed = 0;
-  std::uint32_t free_element = kNone;
+  std::uint32_t free_element = kNone;  // the first unassigned element
+  bool one_free_label = true;          // every unassigned element carries the same label
   for (std::uint32_t i = from; i < to; ++i) {
     const Span& span = assignment[sketch_.of_element[i]];
     if (span.assigned()) {
       fixed += span.length;
     } else {
       ++unassigned;
-      free_element = i;
+      if (free_element == kNone) {
+        free_element = i;
+      } else if (sketch_.of_element[i] != sketch_.of_element[free_element]) {
+        one_free_label = false;
+      }
     }
   }
   if (unassigned == 0) {
@@ -159,6 +181,33 @@ Tiling AlignmentFitter::tile(const std::vector<Span>& assignment, std::uint32_t 
     result.free_element = free_element;
     result.free_span = Span{static_cast<std::uint32_t>(left), static_cast<std::uint32_t>(right - left)};
     return result;
+  }
+  if (one_free_label && length >= fixed + unassigned && (length - fixed) % unassigned == 0) {
+    // Several instances of one unassigned label (c c between two r's): all
+    // instances of a label are one sequence, so the split that gives each
+    // the same length is the only one that can hold. Where it does, the
+    // label is implied; where it does not, the stretch is left to the
+    // general rule below (a loose sketch's instances may differ).
+    const auto each = static_cast<std::uint32_t>((length - fixed) / unassigned);
+    std::size_t position = x0;
+    bool holds = true;
+    for (std::uint32_t i = from; i < to && holds; ++i) {
+      const Span& span = assignment[sketch_.of_element[i]];
+      if (span.assigned()) {
+        holds = plan_.same(span.start, position, span.length);
+        position += span.length;
+      } else {
+        if (i == free_element) result.free_span = Span{static_cast<std::uint32_t>(position), each};
+        holds = plan_.same(result.free_span.start, position, each);
+        position += each;
+      }
+    }
+    if (holds) {
+      result.feasible = true;
+      result.free_element = free_element;
+      return result;
+    }
+    result.free_span = Span{};
   }
   if (fixed == 0) {
     result.feasible = length >= unassigned;
@@ -259,6 +308,36 @@ std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assig
     ++y;
   }
   return PlanRepeatIndex::npos;
+}
+
+std::size_t AlignmentFitter::latest_start(const std::vector<Span>& assignment, std::uint32_t element,
+                                         std::size_t start, std::uint32_t target) const {
+  const std::uint32_t length = sketch_.length();
+  const std::size_t min_rest = min_length(assignment, element, length);
+  const std::size_t slack = start + min_rest <= horizon_ ? horizon_ - start - min_rest : 0;
+  std::size_t latest = start + assigned_length(assignment, element, target);
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) continue;
+    const std::size_t before = sketch_.count(label, element, target);
+    if (before == 0) continue;
+    latest += before * (1 + slack / sketch_.count(label, element, length));
+  }
+  return latest;
+}
+
+bool AlignmentFitter::open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                                        std::size_t n) const {
+  const std::uint32_t length = sketch_.length();
+  if (!exact_cover_ || element >= length || span_of(assignment, element).assigned()) return true;
+  const std::uint32_t run = next_assigned(assignment, element);
+  if (run >= length) return true;
+  if (start + min_length(assignment, element, length) > horizon_) return false;
+  const std::size_t latest = latest_start(assignment, element, start, run);
+  const std::uint32_t run_end = next_unassigned(assignment, run);
+  const std::size_t run_length = min_length(assignment, run, run_end);
+  if (n < latest + run_length) return true;  // the run can still come
+  return first_run_occurrence(assignment, run, run_end, start + (run - element), latest + run_length) !=
+         PlanRepeatIndex::npos;
 }
 
 // The search behind fits_horizon. Call E(i) the positions x <= n such that

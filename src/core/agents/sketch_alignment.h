@@ -52,8 +52,9 @@ struct LengthAtLeast {
 // How a run of sketch elements can cover a stretch of the plan.
 struct Tiling {
   bool feasible = false;
-  // When exactly one element of the run is unassigned, its position is
-  // forced: that element and its span.
+  // When the run's unassigned elements are forced (exactly one of them, or
+  // instances of one label that split the rest equally): the first of them
+  // and its span, which is its label's sequence.
   std::uint32_t free_element = kNone;
   Span free_span;
 };
@@ -75,6 +76,12 @@ struct SketchLabels {
   std::vector<std::uint32_t> next_occurrence;           // by element: next element with the same label, or length()
   std::vector<std::uint32_t> previous_occurrence;       // by element: previous element with the same label, or kNone
   std::vector<std::vector<std::uint32_t>> occurrences;  // by label: its elements, ascending
+  // prefix_counts[label * (L + 1) + i]: the elements before i that carry
+  // `label`, so that count and next_of take O(1); kept only while labels x
+  // (L + 1) is at most kMaxPrefixCounts (16 MB), otherwise both search
+  // `occurrences` in O(log L).
+  static constexpr std::size_t kMaxPrefixCounts = std::size_t{1} << 22;
+  std::vector<std::uint32_t> prefix_counts;
 };
 
 // Where the horizon check's walk (AlignmentFitter::fits_horizon) stands for
@@ -156,6 +163,22 @@ class AlignmentFitter {
   // length.
   bool fits_horizon(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start, std::size_t n,
                     HorizonWalk& walk) const;
+
+  // With one length per label and elements [element, L) covering plan
+  // positions [start, H) exactly, an unassigned label with c instances
+  // among them is at most 1 + slack / c long (slack: the actions left
+  // beyond every element's minimum length). The latest plan position at
+  // which element `target` can start when elements [element, target), from
+  // `start`, are each at that longest.
+  std::size_t latest_start(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                           std::uint32_t target) const;
+  // Exact cover's bound on an open stretch (docs/agents.md, "Beam"): the
+  // first assigned run after the unassigned element `element` starts by
+  // latest_start; false if the plan (of length n) has passed that point and
+  // the run did not occur in the window. Always true while exact cover is
+  // off or `element` is assigned.
+  bool open_stretch_fits(const std::vector<Span>& assignment, std::uint32_t element, std::size_t start,
+                         std::size_t n) const;
 
   // Exact cover (docs/agents.md, "Exact cover"): whether one length per
   // unassigned label, the same for all its instances, lets elements

@@ -30,6 +30,22 @@ std::uint32_t SketchEvidence::main_subtask(const HypothesisRecord& record, std::
   return first;
 }
 
+// The unassigned label whose next two instances at or after j come first:
+// the element of the first of them, or kNone.
+std::uint32_t SketchEvidence::earliest_repeat(const std::vector<Span>& assignment, std::uint32_t j) const {
+  std::uint32_t first = kNone;
+  std::uint32_t second = sketch_.length();
+  for (std::uint32_t label = 0; label < assignment.size(); ++label) {
+    if (assignment[label].assigned()) continue;
+    const std::uint32_t i = sketch_.next_of(label, j);
+    if (i < sketch_.length() && sketch_.next_occurrence[i] < second) {
+      first = i;
+      second = sketch_.next_occurrence[i];
+    }
+  }
+  return first;
+}
+
 std::uint32_t SketchEvidence::first_assigned_after(const HypothesisRecord& record, std::uint32_t j) const {
   const std::uint32_t i = fitter_.next_assigned(record.assignment, j + 1);
   return i < sketch_.length() ? i : kNone;
@@ -150,7 +166,8 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     std::size_t start, stop;
     Tiling tiling;
   };
-  auto try_child = [&](std::uint32_t last, std::vector<Span> assignment, const std::vector<Piece>& pieces) {
+  auto try_child = [&](std::uint32_t last, std::vector<Span> assignment, const std::vector<Piece>& pieces,
+                       std::size_t entered = 0) {
     for (const Piece& piece : pieces) {
       const Tiling& tiling = piece.tiling;
       if (tiling.free_element != kNone &&
@@ -173,13 +190,20 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     child.assignment = std::move(assignment);
     child.element = last + 1;
     child.start = static_cast<std::uint32_t>(n);
+    if (entered > 0) {
+      // Anchored inside the assigned element `last`, `entered` actions in.
+      child.element = last;
+      child.start = static_cast<std::uint32_t>(n - entered);
+    }
     child.created_at = static_cast<std::uint32_t>(n);
     child.parent = parent_index;
     child.status = HypothesisStatus::active;
     return offer(std::move(child));
   };
 
-  if (f != kNone) {
+  // The repeats of the label of f whose next instance is g (every element
+  // from j to g unassigned), its first instance starting by `latest`.
+  auto repeats = [&](std::uint32_t f, std::uint32_t g, std::size_t latest) {
     const std::size_t min_prefix = fitter_.min_length(base, j, f);
     const std::size_t min_gap = fitter_.min_length(base, f + 1, g);
     const std::size_t q_low = s + min_prefix;
@@ -214,7 +238,7 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         std::size_t x = q_low + 1;
         while (shortest_open <= max_length) {
           x = plan_.next_suffix_occurrence(shortest_open, std::max(x, q_low + shortest_open),
-                                           n - min_gap - shortest_open + 1);
+                                           std::min(n - min_gap - shortest_open, latest + shortest_open) + 1);
           if (x == PlanRepeatIndex::npos) break;
           const std::size_t repeat = plan_.suffix_match(x);
           for (std::size_t l = shortest_open; l <= repeat && l <= max_length; ++l) {
@@ -226,6 +250,17 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         }
       }
     }
+  };
+  if (f != kNone) repeats(f, g, n);
+  // A label repeating before the main subtask's next instance, with at most
+  // one element before its first instance (r c c r: c), is instantiated
+  // too: the guesses expect its second instance, and without this its
+  // assignment would wait for the main subtask to repeat. Its first
+  // instance starts within the bound exact cover puts on that element.
+  const std::uint32_t nested = f == kNone ? kNone : earliest_repeat(base, j);
+  if (nested != kNone && nested <= j + 1 && sketch_.next_occurrence[nested] < g &&
+      (assigned == kNone || assigned > sketch_.next_occurrence[nested])) {
+    repeats(nested, sketch_.next_occurrence[nested], fitter_.latest_start(base, j, s, nested));
   }
 
   // Gap repeat: the label of an element e in a gap recurs at element
@@ -274,6 +309,16 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
       const std::size_t stop = n - target.length;
       try_child(assigned, base, {Piece{j, assigned, s, stop, fitter_.tile(base, j, assigned, s, stop)}});
     }
+    // Entering it: the plan's last kEntered actions begin its sequence. The
+    // child stands inside the assigned subtask, so the rest of it comes as
+    // suggestions from the assignment, and the first action that differs
+    // drops the child.
+    constexpr std::size_t kEntered = 2;
+    if (target.length > kEntered && n >= s + unassigned_before + kEntered &&
+        plan_.same(target.start, n - kEntered, kEntered)) {
+      const std::size_t stop = n - kEntered;
+      try_child(assigned, base, {Piece{j, assigned, s, stop, fitter_.tile(base, j, assigned, s, stop)}}, kEntered);
+    }
   }
 }
 
@@ -298,6 +343,7 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
   // far and goes on past it, earliest first.
   for (std::size_t q = earlier.earliest_start; q + done + 1 <= earlier.latest_stop;) {
     if (done == 0 || plan_.same(q, s, done)) {
+      support_ = done;
       if (take(plan_[q + done])) return true;
     }
     if (earlier.start_fixed) return false;
@@ -326,13 +372,48 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
   const std::uint32_t g = f == kNone ? kNone : sketch_.next_occurrence[f];
   const bool to_assigned = assigned != kNone && (f == kNone || assigned < g);
   if (!to_assigned && f == kNone) return false;
-  const std::uint32_t target = to_assigned ? assigned : g;
-  const bool rest_stretches = fitter_.next_unassigned(record.assignment, target + 1) < sketch_.length();
-  const std::size_t min_rest = fitter_.min_length(record.assignment, target + 1, sketch_.length());
-  if (min_rest > horizon) return false;
-  const std::size_t end_limit = horizon - min_rest;  // the target ends at or (exactly, if fixed) here
+  // Where the guessed element can end: the elements after it need their
+  // minimum length, and if none of them can stretch (all assigned), it must
+  // end exactly there. False if the rest cannot fit at all.
+  bool rest_stretches = false;
+  std::size_t end_limit = 0;  // the target ends at or (exactly, if fixed) here
+  auto limit_after = [&](std::uint32_t target) {
+    rest_stretches = fitter_.next_unassigned(record.assignment, target + 1) < sketch_.length();
+    const std::size_t min_rest = fitter_.min_length(record.assignment, target + 1, sketch_.length());
+    if (min_rest > horizon) return false;
+    end_limit = horizon - min_rest;
+    return true;
+  };
+
+  // A later element whose label has an instance with a fixed start in a gap
+  // is known as well: if it comes before the other known elements, assume
+  // it starts as soon as possible and repeats that instance. Without this,
+  // every element up to the main subtask's next instance or an assigned one
+  // is a first instance to the guesses, however much of it a gap shows.
+  const std::uint32_t later = gap_repeat_subtask(record.assignment, j);
+  GapInstance earlier;
+  if (later != kNone && later > j && (!to_assigned || later < assigned) && (f == kNone || later < g) &&
+      locate_in_gap(record.assignment, record.gaps, sketch_.previous_occurrence[later], earlier) &&
+      earlier.start_fixed && limit_after(later)) {
+    const std::size_t unassigned_before = later - j;  // elements j..later-1, all unassigned
+    const std::size_t longest = earlier.latest_stop - earlier.earliest_start;
+    // It needs one more action at least, so it must be able to end after n.
+    if (longest >= 1 && n >= s + unassigned_before && n + 1 <= end_limit) {
+      const std::uint32_t label = sketch_.of_element[later];
+      for (std::size_t m = std::min(longest - 1, n - s - unassigned_before) + 1; m-- > 0;) {
+        if (m > 0 && !plan_.same(earlier.earliest_start, n - m, m)) continue;
+        if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, later, s, n - m)}, later,
+                                             n - m, {label, m + 1})) {
+          continue;
+        }
+        support_ = m;
+        if (take(plan_[earlier.earliest_start + m])) return true;
+      }
+    }
+  }
 
   if (to_assigned) {
+    if (!limit_after(assigned)) return false;
     const Span span = record.assignment[sketch_.of_element[assigned]];
     const std::size_t unassigned_before = assigned - j;
     if (n < s + unassigned_before) return false;
@@ -348,52 +429,69 @@ bool SketchEvidence::guesses(const HypothesisRecord& record, std::size_t n, cons
           !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, assigned, s, n - m)}, assigned, n - m)) {
         continue;
       }
+      support_ = m;
       if (take(plan_[span.start + m])) return true;
     }
     return false;
   }
 
-  const std::size_t before = f - j;   // unassigned elements before the first instance
-  const std::size_t gap = g - f - 1;  // unassigned elements between the instances
-  const std::size_t q_low = s + before;
-  if (n < q_low + gap + 1) return false;
-  // The second instance starts at r = n - m, m = how much of it is done;
-  // the first starts at q and is as long as possible, l = r - gap - q (less
-  // if the horizon says so), and l must exceed m. Smallest r first, then
-  // smallest q.
-  const std::size_t m_high =
-      std::min((n - q_low - gap - 1) / 2, plan_.longest_suffix_ending_in(q_low + 1, n));
-  for (std::size_t m = m_high + 1; m-- > 0;) {
-    const std::size_t r = n - m;
-    if (r < q_low + gap + m + 1 || r >= end_limit) continue;
-    const std::size_t horizon_length = end_limit - r;  // the longest l the horizon allows
-    if (horizon_length < m + 1) continue;                // l must exceed m
-    std::size_t q_high = r - gap - (m + 1);
-    if (!rest_stretches) {
-      if (r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
-      q_high = r - gap - horizon_length;  // l is exactly horizon_length
-    }
-    if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
-    // Exact cover's tail alone, the same for every q: a necessary condition
-    // that spares the full check on most r.
-    const LengthAtLeast longer_than_done{sketch_.of_element[f], m + 1};
-    if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, g, r, longer_than_done)) continue;
-    // The q whose m actions are the ones the plan ends with, first first.
-    for (std::size_t q = q_low; q <= q_high; ++q) {
-      if (m > 0) {
-        const std::size_t x = plan_.next_suffix_occurrence(m, q + m, q_high + m + 1);
-        if (x == PlanRepeatIndex::npos) break;
-        q = x - m;
+  // The second instance g of a label whose first instance f lies in the
+  // open stretch (every element from j to g unassigned) repeats f.
+  auto repeat_guesses = [&](std::uint32_t f, std::uint32_t g) {
+    if (!limit_after(g)) return false;
+    const std::size_t before = f - j;   // unassigned elements before the first instance
+    const std::size_t gap = g - f - 1;  // unassigned elements between the instances
+    const std::size_t q_low = s + before;
+    if (n < q_low + gap + 1) return false;
+    // The second instance starts at r = n - m, m = how much of it is done;
+    // the first starts at q and is as long as possible, l = r - gap - q (less
+    // if the horizon says so), and l must exceed m. Smallest r first, then
+    // smallest q.
+    const std::size_t m_high =
+        std::min((n - q_low - gap - 1) / 2, plan_.longest_suffix_ending_in(q_low + 1, n));
+    for (std::size_t m = m_high + 1; m-- > 0;) {
+      const std::size_t r = n - m;
+      if (r < q_low + gap + m + 1 || r >= end_limit) continue;
+      const std::size_t horizon_length = end_limit - r;  // the longest l the horizon allows
+      if (horizon_length < m + 1) continue;                // l must exceed m
+      std::size_t q_high = r - gap - (m + 1);
+      if (!rest_stretches) {
+        if (r < gap + horizon_length || r - gap - horizon_length < q_low) continue;
+        q_high = r - gap - horizon_length;  // l is exactly horizon_length
       }
-      // Exact cover: elements j..f-1 fill [s, q), f's first instance and
-      // the elements after it fill [q, r), the rest fills [r, H), and f's
-      // instances are longer than m.
-      if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, f, s, q), stretch(f, g, q, r)},
-                                           g, r, longer_than_done)) {
-        continue;
+      if (before == 0) q_high = std::min(q_high, s);  // the first instance starts at the anchor
+      // Exact cover's tail alone, the same for every q: a necessary condition
+      // that spares the full check on most r.
+      const LengthAtLeast longer_than_done{sketch_.of_element[f], m + 1};
+      if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, g, r, longer_than_done)) continue;
+      // The q whose m actions are the ones the plan ends with, first first.
+      for (std::size_t q = q_low; q <= q_high; ++q) {
+        if (m > 0) {
+          const std::size_t x = plan_.next_suffix_occurrence(m, q + m, q_high + m + 1);
+          if (x == PlanRepeatIndex::npos) break;
+          q = x - m;
+        }
+        // Exact cover: elements j..f-1 fill [s, q), f's first instance and
+        // the elements after it fill [q, r), the rest fills [r, H), and f's
+        // instances are longer than m.
+        if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {stretch(j, f, s, q), stretch(f, g, q, r)},
+                                             g, r, longer_than_done)) {
+          continue;
+        }
+        support_ = m;
+        if (take(plan_[q + m])) return true;
       }
-      if (take(plan_[q + m])) return true;
     }
+    return false;
+  };
+  if (repeat_guesses(f, g)) return true;
+  // A label repeating before the main subtask's next instance (r c c r: c
+  // repeats first) is guessed next: without it, c's second instance is a
+  // first instance to every hypothesis until r has repeated.
+  const std::uint32_t nested = earliest_repeat(record.assignment, j);
+  if (nested != kNone && sketch_.next_occurrence[nested] < g &&
+      repeat_guesses(nested, sketch_.next_occurrence[nested])) {
+    return true;
   }
   return false;
 }
@@ -417,6 +515,8 @@ std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record
 void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
   record.suggestion.reset();
   record.kind = SuggestionKind::none;
+  record.support = 0;
+  record.covers = true;
   record.score = 0;
   record.explained = 0;
   const std::uint32_t j = record.element;
@@ -425,7 +525,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     const Span& span = record.assignment[label];
     if (!span.assigned()) continue;
     const std::size_t instances = sketch_.count(label, 0, complete);
-    if (instances > 1) record.explained += static_cast<long long>((instances - 1) * span.length);
+    if (instances > 1) record.explained += static_cast<long long>((instances - 1) * (span.length - 1));
   }
   if (j >= sketch_.length()) return;
   record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));
@@ -440,6 +540,11 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     record.score += static_cast<long long>(current.length - done);
     record.suggestion = plan_[current.start + done];
     record.kind = SuggestionKind::from_assignment;
+    record.support = done;
+    // An assignment no lengths complete to the demonstration is not the
+    // demonstration's: its suggestions come after those resting on the
+    // sketch, as inexact guesses do.
+    record.covers = !fitter_.exact_cover() || fitter_.covers_exactly(record.assignment, record.gaps, {}, j, record.start);
     return;
   }
   // Exact guesses first; without exact cover (a loose sketch) every guess
@@ -449,6 +554,7 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
     if (exact && !exact_cover) continue;
     const bool taken = guesses(record, n, [&](Action action) {
       record.suggestion = action;
+      record.support = support_;
       record.kind = exact || !exact_cover ? SuggestionKind::optimistic : SuggestionKind::inexact;
       return true;
     }, exact);
