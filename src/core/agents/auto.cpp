@@ -173,6 +173,15 @@ std::optional<Action> PlotsAuto::suggest(const std::vector<Action>& plan, const 
     pending_.action[revisit] = memory_.earlier_choice(step, failed);
   }
 
+  // Without the alignment, the sketch's hypothesis is the most informed
+  // source there is: follow it as `sketch` does, unless the memory knows
+  // the answer (the simulator gave it before, from this observation).
+  if (!alignment_ && !pending_.action[transition]) {
+    for (std::size_t s : {assignment, optimistic}) {
+      if (pending_.action[s]) return pending_.action[s];
+    }
+  }
+
   // Each untried action's chance of being right: the best hit rate among
   // the sources suggesting it, but never below a uniform guess among the
   // untried actions (a source worse than that is ignored), and discounted
@@ -207,7 +216,16 @@ std::optional<Action> PlotsAuto::suggest(const std::vector<Action>& plan, const 
     }
     if (candidate.agreeing > 0 || candidate.chance != uniform) any_preference = true;
   }
-  if (!any_preference) return std::nullopt;  // the search's own uniform choice
+  if (!any_preference) {
+    // No source beats a uniform guess here. The sketch's hypothesis, else the
+    // plan's repeats, still carries what a uniform guess lacks (which subtask
+    // a step is likely in), so follow it as `sketch` or `nosketch` would;
+    // without either, the search's own choice.
+    for (std::size_t s : {assignment, optimistic, repeats}) {
+      if (pending_.action[s]) return pending_.action[s];
+    }
+    return std::nullopt;
+  }
 
   auto better = [](const Candidate& x, const Candidate& y) {
     if (x.chance != y.chance) return x.chance > y.chance;
