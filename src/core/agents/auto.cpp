@@ -337,8 +337,9 @@ void register_auto_agent(Registry& registry) {
        string_parameter("sources", "all",
                         "sources to use: 'all' or sketch, alignment, repeats, memory separated by '.'")},
       /*needs=*/{}, /*table1_column=*/std::nullopt,
-      // Not in the default benchmark: it misses its targets (within the best
-      // agent of its information) on CPR and the sketched chains (docs/agents.md, "PLOTS-Auto"); run it by name.
+      // Not in the default benchmark: only the variant with the alignment
+      // meets every target against the paper agents of its information
+      // (docs/notebook.md, "PLOTS-Auto measured"); run it by name.
       /*benchmarked_by_default=*/false, AgentFamily::plan_search};
   // With every source it reads the alignment when the demo has one, so it
   // is the oracle's peer; `sources` without alignment (sketch) lowers that.
