@@ -32,6 +32,8 @@ if(SKBUILD)
 endif()
 
 include(GNUInstallDirs)
+# Before any target: PLOTS_BUILD_PROGRESS wraps the compiler launcher.
+include(cmake/build_progress.cmake)
 
 # Every library plots builds against, with the Debian package that has it
 # (scripts/setup.sh installs them all). CLI11 only for the command-line
