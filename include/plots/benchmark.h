@@ -114,7 +114,7 @@ PLOTS_API RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJ
 // demo, Table 1's figure, B_p), as run_benchmark_job starts it. For records
 // rebuilt from what a run reported elsewhere (plots.bench's rows, which a
 // worker process made), whose counts the caller fills in.
-RunRecord job_record(const Registry& registry, const BenchmarkJob& job);
+PLOTS_API RunRecord job_record(const Registry& registry, const BenchmarkJob& job);
 
 // Where a benchmark run stands, for a progress display.
 using BenchmarkProgress = std::function<void(std::size_t finished, std::size_t total)>;
