@@ -2,13 +2,14 @@
 
 The C++ library bound to Python (plots._core), with what is Python's own:
 
-- ``plots.learn(env, agent="sketch", demo=..., seed=..., max_episodes=...)``
+- ``plots.learn(env, agent=None, demo=..., seed=..., max_episodes=...)``
   learns a plan that reproduces a demonstration, on a registered environment
   (by spec, ``"island"`` or ``"chain(horizon=9,actions=3)"``), on any
   Gymnasium environment with Discrete actions, or Box actions for the
   continuous agents (an id, an instance or a factory: ``plots.gymnasium_env``), or on an environment written in Python
   (``num_actions``, ``reset()``, ``step(a)`` returning a sequence of
-  integers), which the C++ runner drives and checks.
+  integers), which the C++ runner drives and checks. With no agent named it
+  uses plots-run's default for the demo, ``plots.default_agent(demo)``.
 - ``plots.record_demonstration(env, plan=... | blocks=... | policy=...)``
   records one, from an expert's actions or an expert callable.
 - ``agent=`` takes a registered agent spec or an agent written in Python
@@ -45,6 +46,7 @@ from ._core import (
     agents,
     continuous_agents,
     continuous_environments,
+    default_agent,
     demonstration,
     environment_info,
     environments,
@@ -102,6 +104,7 @@ __all__ = [
     "check",
     "continuous_agents",
     "continuous_environments",
+    "default_agent",
     "demonstration",
     "environment_info",
     "environments",

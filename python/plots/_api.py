@@ -16,7 +16,10 @@ from .gymnasium_env import GymnasiumEnvironment, is_gymnasium_class, is_gymnasiu
 EnvironmentArgument = Any
 DemoArgument = Union[Demonstration, str, "os.PathLike[str]", None]
 
-_DEFAULT_AGENT = "sketch"
+# A continuous run's agent when none is named, as plots-run's. A discrete
+# run with none named gets the C++ default for its demo (plots.default_agent,
+# the function plots-run calls), which the engine chooses once the demo is
+# read.
 _DEFAULT_CONTINUOUS_AGENT = "cobyla-sketch"
 
 
@@ -191,7 +194,9 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
     continuous agent ('cobyla-sketch' by default) from a
     plots.ContinuousDemonstration (plots.record_demonstration with
     tolerance=) and returns a plots.ContinuousLearnResult.
-    agent: a registered agent spec; None means 'sketch' ('cobyla-sketch' for
+    agent: a registered agent spec; None means the default plots-run uses
+    for the demonstration, plots.default_agent(demo): 'sketch' when it has
+    a sketch, 'nosketch' when it has observations only ('cobyla-sketch' for
     a continuous environment); or an agent written in Python (an instance,
     or a class or factory that makes one) with start(task),
     begin_episode() -> bool, propose(step, observation, rng) -> action and
@@ -236,8 +241,8 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
                                       bool(record_curve), stop, progress, environment_name)
     if tolerance is not None:
         raise _core.InputError("tolerance: only continuous environments match within a tolerance")
-    return _core.learn(chosen.core, _DEFAULT_AGENT if agent is None else agent, demo, seed, max_episodes, bool(check),
-                       bool(record_curve), stop, progress, environment_name)
+    return _core.learn(chosen.core, agent, demo, seed, max_episodes, bool(check), bool(record_curve), stop, progress,
+                       environment_name)
 
 
 _Action = int
@@ -463,7 +468,9 @@ def check(environment: EnvironmentArgument, demo: DemoArgument = None, random_pl
     _check_name("environment_name", environment_name)
     chosen = _choose(environment)
     if chosen.continuous:
-        if isinstance(chosen.core, str):
+        from .registration import registrations
+        from_python = {entry[1] for entry in registrations()}
+        if isinstance(chosen.core, str) and _registered_name(chosen.core) not in from_python:
             raise _core.InputError("check: runs the discrete environment contract; plots-run --check --env "
                                    f"{chosen.core} checks a continuous one")
         raise _core.InputError("check: runs the discrete environment contract; a continuous environment written in "

@@ -62,32 +62,47 @@ def register_agent(name: str, factory: Callable[[], Any], reads: str = "observat
     _registrations.append(("agent", name, factory, (reads, family), description))
 
 
-def register_environment(name: str, factory: Any, demo: Union[_core.Demonstration, str], *,
+def register_environment(name: str, factory: Any,
+                         demo: Union[_core.Demonstration, _core.ContinuousDemonstration, str], *,
                          description: str = "") -> None:
     """Registers an environment written in Python (num_actions, reset(),
     step(action); or a Gymnasium environment: an id, a factory, a
     plots.GymnasiumEnvironment) as `name`, with `demo` (a plots.Demonstration or a
     file) as its demonstration, whose `environment` must be `name` (record
-    it with environment_name=name). `factory` makes a fresh instance for each
+    it with environment_name=name). A continuous one (action_lower,
+    action_upper, reset(), step(action) over floats; or a Gymnasium
+    environment with Box actions) takes a plots.ContinuousDemonstration (or
+    its file) and is then a continuous environment by name: plots.learn with
+    'cobyla' or 'cobyla-sketch' and plots.continuous_environments() list it.
+    `factory` makes a fresh instance for each
     run (an instance is shared and relies on reset()). The environment must
     fit the demonstration (checked now). With gymnasium installed,
     plots/Name-v0 is registered too. Raises plots.InputError for a name that
-    is taken or is not a spec name, or a demo of another environment."""
+    is taken or is not a spec name, or a demo of another environment or of
+    the other kind."""
     if not isinstance(name, str):
         raise _core.InputError(f"name: {name!r} is not a string")
     _check_description(description)
-    if isinstance(demo, _core.Demonstration):
-        loaded = demo
-    elif isinstance(demo, str) or hasattr(demo, "__fspath__"):
-        loaded = _core.load_demonstration(str(demo))
-    else:
-        raise _core.InputError(f"demo: expected a plots.Demonstration or a file path, got {demo!r}")
     from ._api import _choose  # the environment argument's rule, Gymnasium environments included
     chosen = _choose(factory)
-    if chosen.continuous or isinstance(chosen.core, str):
-        raise _core.InputError(f"environment '{name}': register_environment takes an environment written in Python "
-                               "(discrete); a registered one already has a name")
-    _core.register_environment(name, chosen.core, loaded, description)
+    if isinstance(chosen.core, str):
+        raise _core.InputError(f"environment '{name}': register_environment takes an environment written in Python; "
+                               f"'{chosen.core}' is registered already")
+    kind, demo_type, load = (("continuous", _core.ContinuousDemonstration, _core.ContinuousDemonstration.load)
+                             if chosen.continuous else ("discrete", _core.Demonstration, _core.load_demonstration))
+    if isinstance(demo, demo_type):
+        loaded = demo
+    elif isinstance(demo, (_core.Demonstration, _core.ContinuousDemonstration)):
+        raise _core.InputError(f"demo: a {type(demo).__name__} for the {kind} environment '{name}', which takes a "
+                               f"plots.{demo_type.__name__}")
+    elif isinstance(demo, str) or hasattr(demo, "__fspath__"):
+        loaded = load(str(demo))
+    else:
+        raise _core.InputError(f"demo: expected a plots.{demo_type.__name__} or a file path, got {demo!r}")
+    if chosen.continuous:
+        _core.register_continuous_environment(name, chosen.core, loaded, description)
+    else:
+        _core.register_environment(name, chosen.core, loaded, description)
     _registrations.append(("environment", name, factory, loaded, description))
     if importlib.util.find_spec("gymnasium") is not None:
         from . import gym
@@ -107,7 +122,7 @@ def ensure_registered(entries) -> None:
             if name not in _core.agents():
                 reads, family = extra
                 register_agent(name, factory, reads, family=family, description=description)
-        elif name not in _core.environments():
+        elif name not in _core.environments() and name not in _core.continuous_environments():
             register_environment(name, factory, extra, description=description)
 
 

@@ -123,8 +123,11 @@ ContinuousLearnResult learn_continuous(const nb::handle& environment, const std:
   return result;
 }
 
-// `agent`: a registered agent spec (str), or an agent written in Python
-// (python_agent.h), which the same EpisodeRunner drives.
+// `agent`: a registered agent spec (str), an agent written in Python
+// (python_agent.h), which the same EpisodeRunner drives, or None: the
+// default for the demonstration, chosen as plots-run chooses it
+// (plots::default_agent_for), once the demo is read. A named agent is
+// chosen first, so that a typo fails before the demo is read.
 LearnResult learn(const nb::handle& environment, const nb::handle& agent, const nb::handle& demo,
                   std::uint64_t seed, std::uint64_t max_episodes, bool check, bool record_curve, StopToken* stop,
                   const nb::object& progress, const std::optional<std::string>& environment_name) {
@@ -134,14 +137,17 @@ LearnResult learn(const nb::handle& environment, const nb::handle& agent, const 
   std::string agent_name;
   if (nb::isinstance<nb::str>(agent)) {
     registered = module_registry().choose_agent(nb::cast<std::string>(agent));
-    learner = registered->make();
-    agent_name = registered->name;
-  } else {
+  } else if (!agent.is_none()) {
     auto python_agent = std::make_unique<PythonAgent>(nb::borrow<nb::object>(agent));
     agent_name = python_agent->name();
     learner = std::move(python_agent);
   }
   Demonstration chosen = resolve_demo(resolved, demo);
+  if (agent.is_none()) registered = module_registry().choose_agent(default_agent_for(chosen));
+  if (registered) {
+    learner = registered->make();
+    agent_name = registered->name;
+  }
   if (resolved.python_source && check) check_python_environment(resolved, chosen);
   RunnerOptions options = runner_options(seed, max_episodes, record_curve);
   LearnResult result = run_without_gil(options, stop, progress, [&](RunnerOptions& with_progress) {
@@ -311,7 +317,7 @@ void init_learning(nb::module_& m) {
 
   // The engines under plots.learn (python/plots/_api.py), which checks the
   // arguments, chooses the kind and adapts Gymnasium environments.
-  m.def("learn", &learn, "environment"_a, "agent"_a, "demo"_a.none(), "seed"_a, "max_episodes"_a, "check"_a,
+  m.def("learn", &learn, "environment"_a, "agent"_a.none(), "demo"_a.none(), "seed"_a, "max_episodes"_a, "check"_a,
         "record_curve"_a, "stop"_a.none(), "progress"_a.none(), "environment_name"_a.none(),
         "plots.learn on a discrete environment: a registered spec, a plots.Environment, an object with plots_spec, "
         "or an environment written in Python (with check, the contract's checks run on it first).");

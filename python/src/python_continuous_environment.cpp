@@ -106,6 +106,7 @@ void PythonContinuousSource::set_name(std::string name) {
 }
 
 nb::object PythonContinuousSource::make_instance() const {
+  if (!object_.is_valid()) throw Error("python continuous environment " + label_ + " was released at interpreter exit");
   if (shared_instance_) return object_;
   nb::object instance = object_();
   if (!PythonEnvironmentSource::is_environment(instance)) {

@@ -45,6 +45,9 @@ class PythonContinuousSource {
   bool shares_instance() const { return shared_instance_; }
   const ActionBounds& bounds() const { return bounds_; }
   std::size_t observation_dimension() const { return observation_dimension_; }
+  // Drops the Python object (at interpreter exit, for an entry registered by
+  // name); an instance made after it is an Error saying so. Needs the GIL.
+  void release() { object_.reset(); }
 
  private:
   friend class PythonContinuousEnvironment;

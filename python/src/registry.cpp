@@ -14,6 +14,7 @@
 #include "bindings.h"
 #include "plots/plugin.h"
 #include "python_agent.h"
+#include "python_continuous_environment.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -136,6 +137,11 @@ std::vector<std::shared_ptr<PythonEnvironmentSource>>& python_entry_sources() {
   return *sources;
 }
 
+std::vector<std::shared_ptr<PythonContinuousSource>>& python_entry_continuous_sources() {
+  static auto* sources = new std::vector<std::shared_ptr<PythonContinuousSource>>();
+  return *sources;
+}
+
 std::set<std::string>& python_environment_names() {
   static auto* names = new std::set<std::string>();
   return *names;
@@ -149,6 +155,7 @@ std::shared_ptr<nb::object> kept(nb::handle object) {
 void release_python_entries() {
   for (auto& object : python_entry_objects()) object->reset();
   for (auto& source : python_entry_sources()) source->release();
+  for (auto& source : python_entry_continuous_sources()) source->release();
 }
 
 // A name a spec can hold, not taken by any entry of either kind.
@@ -213,6 +220,32 @@ void register_environment(const std::string& name, const nb::handle& factory, co
   module_registry().add(std::move(entry));
 }
 
+// The continuous counterpart: the entry's demonstration is `demo` (what
+// ContinuousSection::default_demo gives for an entry without a file), and the
+// environment must fit it now.
+void register_continuous_environment(const std::string& name, const nb::handle& factory,
+                                     const ContinuousDemonstration& demo, const std::string& description) {
+  check_new_name(name, "environment", module_registry().environment_kind(name).has_value());
+  if (demo.environment != name) {
+    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the environment is '" +
+                     name + "' (record it with environment_name='" + name + "')");
+  }
+  auto source = std::make_shared<PythonContinuousSource>(nb::borrow<nb::object>(factory));
+  source->set_name(name);
+  python_entry_continuous_sources().push_back(source);
+  python_environment_names().insert(name);
+  ContinuousEnvironmentEntry entry;
+  entry.name = name;
+  entry.description = description.empty() ? "a continuous environment written in Python" : description;
+  entry.make = PythonContinuousSource::factory(source);
+  entry.record_demo = [demo] { return demo; };
+  {
+    auto instance = entry.make();
+    check_fits(demo, *instance);
+  }
+  continuous_section(module_registry()).add(std::move(entry));
+}
+
 }  // namespace
 
 bool registered_from_python(const std::string& environment) {
@@ -265,6 +298,11 @@ void init_registry(nb::module_& m) {
   m.def("is_continuous_environment", &is_continuous_environment, "spec"_a,
         "Whether the spec names a registered continuous environment.");
   m.def(
+      "default_agent", [](const Demonstration& demo) { return default_agent_for(demo); }, "demo"_a,
+      "The agent plots.learn and plots-run use when none is named, by what the demonstration carries: 'sketch' "
+      "when it has a sketch, 'nosketch' when it has observations only (a discrete demonstration; a continuous "
+      "environment's default is 'cobyla-sketch').");
+  m.def(
       "agent_spec_reads", [](const std::string& spec) { return reads_name(module_registry().choose_agent(spec).reads); },
       "spec"_a, "What the agent a spec chooses reads of the demonstration: 'observations', 'sketch' or 'alignment'.");
   m.def("register_agent", &register_agent, "name"_a, "factory"_a, "reads"_a, "family"_a, "description"_a,
@@ -274,6 +312,10 @@ void init_registry(nb::module_& m) {
   m.def("register_environment", &register_environment, "name"_a, "factory"_a, "demo"_a, "description"_a,
         "Registers an environment written in Python by name, with its demonstration (the engine under "
         "plots.register_environment).");
+  m.def("register_continuous_environment", &register_continuous_environment, "name"_a, "factory"_a, "demo"_a,
+        "description"_a,
+        "Registers a continuous environment written in Python by name, with its demonstration (the engine under "
+        "plots.register_environment for real actions).");
   m.def("loaded_plugins", [] { return loaded_plugins(); }, "Paths of the plugins loaded so far, in order.");
 }
 

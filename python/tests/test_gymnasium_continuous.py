@@ -90,6 +90,23 @@ def test_the_continuous_agents_learn_pendulum_and_the_plan_replays_in_gymnasium(
     assert result.distances == pytest.approx(distances[1:], abs=1e-12)
 
 
+def test_a_continuous_gymnasium_environment_registered_by_name_learns_as_given_directly():
+    import functools
+    pendulum = functools.partial(gymnasium.make, "Pendulum-v1")
+    demo = plots.record_demonstration(pendulum, blocks=PENDULUM_BLOCKS, tolerance=TOLERANCE,
+                                      environment_name="reg-pendulum")
+    plots.register_environment("reg-pendulum", pendulum, demo=demo)
+    assert "reg-pendulum" in plots.continuous_environments()
+    by_name = plots.learn("reg-pendulum", agent="cobyla-sketch", seed=1, max_episodes=5000)
+    given = plots.learn(pendulum, demo=demo, agent="cobyla-sketch", seed=1, max_episodes=5000,
+                        environment_name="reg-pendulum")
+    assert by_name.learned and by_name.environment == "reg-pendulum"
+    assert (by_name.episodes, by_name.plan) == (given.episodes, given.plan)
+    # The name is a Gymnasium environment too, with the torque box.
+    env = gymnasium.make("plots/RegPendulum-v0")
+    assert list(env.action_space.low) == [-2.0] and list(env.action_space.high) == [2.0]
+
+
 def test_the_sketch_saves_episodes_over_seeds():
     # The paper's continuous result: starting the repeated subtask from the
     # first instance's actions needs fewer episodes than random starts.

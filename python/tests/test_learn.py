@@ -35,6 +35,29 @@ def test_learn_gives_the_episodes_plots_run_gives(plots_run, environment, agent,
     assert result.agent_parameters == expected["agent_parameters"]
 
 
+@pytest.mark.parametrize("sketched", [True, False])
+def test_no_agent_named_is_the_agent_plots_run_picks(plots_run, tmp_path, sketched):
+    # Island's committed demo has a sketch; recorded again from the plan
+    # that reproduces it, the same observations come without one.
+    demo = plots.demonstration("island")
+    if not sketched:
+        demo = plots.record_demonstration("island", plan=plots.learn("island", agent="oracle", seed=1).plan)
+        assert demo.observations == plots.demonstration("island").observations
+    assert (demo.sketch is not None) == sketched
+    path = tmp_path / "island.json"
+    plots.save_demonstration(demo, str(path))
+    result = plots.learn("island", demo=str(path), seed=3)
+    cli = subprocess.run([plots_run, "--env", "island", "--demo", str(path), "--seed", "3", "--json"],
+                         capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    expected = json.loads(cli.stdout)
+    assert result.agent == expected["agent"] == plots.default_agent(demo) == ("sketch" if sketched else "nosketch")
+    assert (result.episodes, result.plan, result.agent_stats) == (expected["episodes"], expected["plan"],
+                                                                  expected["agent_stats"])
+    # The demo given as an object chooses as its file does.
+    assert plots.learn("island", demo=demo, seed=3).agent == result.agent
+
+
 def test_learn_result_holds_the_plan_with_action_names():
     result = plots.learn("island", agent="sketch", seed=1)
     assert result.learned and result.outcome == "learned"

@@ -34,7 +34,7 @@ def test_type_stubs_are_installed_beside_the_module_and_cover_its_api():
 
 def test_the_public_functions_say_their_defaults_and_types():
     learn = inspect.signature(plots.learn)
-    assert learn.parameters["agent"].default is None and "None means 'sketch'" in plots.learn.__doc__
+    assert learn.parameters["agent"].default is None and "plots.default_agent(demo)" in plots.learn.__doc__
     assert learn.parameters["seed"].default == 1 and learn.parameters["max_episodes"].default == 100000
     assert typing.get_type_hints(plots.check)["return"] is plots.ConformanceReport
     # The overloads: a continuous environment gives a ContinuousLearnResult,

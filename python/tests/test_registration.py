@@ -138,6 +138,80 @@ def test_a_factory_a_worker_process_cannot_import_is_refused_before_anything_run
         assert plots.bench(["island"], ["reg-lambda"], executor=executor, progress=False)[0]["outcome"] == "learned"
 
 
+class RegisteredCart:
+    """A point on a line, written in Python: the action is a velocity in
+    [-1, 1] (a continuous environment)."""
+
+    action_lower, action_upper = [-1.0], [1.0]
+
+    def reset(self):
+        self.x = 0.0
+        return [self.x]
+
+    def step(self, action):
+        self.x += 0.1 * action[0]
+        return [self.x]
+
+
+CART_BLOCKS = [("right", [[0.5]] * 3), ("back", [[-1.0]] * 2), ("right", [[0.5]] * 3)]
+
+
+def cart_demo(name):
+    return plots.record_demonstration(RegisteredCart, blocks=CART_BLOCKS, tolerance=1e-3, environment_name=name)
+
+
+def test_a_registered_continuous_environment_learns_by_name_as_it_learns_given_directly():
+    demo = cart_demo("reg-cart")
+    plots.register_environment("reg-cart", RegisteredCart, demo=demo, description="a point on a line")
+    assert "reg-cart" in plots.continuous_environments() and "reg-cart" not in plots.environments()
+    info = plots.environment_info("reg-cart")
+    assert info["kind"] == "continuous" and info["description"] == "a point on a line"
+    for agent in ("cobyla", "cobyla-sketch"):
+        by_name = plots.learn("reg-cart", agent=agent, seed=2)
+        given = plots.learn(RegisteredCart, agent=agent, demo=demo, seed=2, environment_name="reg-cart")
+        assert isinstance(by_name, plots.ContinuousLearnResult)
+        assert by_name.learned and by_name.agent == agent and by_name.environment == "reg-cart"
+        assert (by_name.episodes, by_name.steps, by_name.plan) == (given.episodes, given.steps, given.plan)
+    # No agent named: the continuous default, as for the arm.
+    assert plots.learn("reg-cart", seed=2).agent == "cobyla-sketch"
+    # The registered demonstration is the one given, sketch included.
+    assert plots.ContinuousEnvironment("reg-cart").demonstration().sketch == ["right", "back", "right"]
+    # plots.check runs the discrete contract; the continuous one was checked
+    # when the demo was recorded (twice, bit for bit) and registered (it fits).
+    with pytest.raises(plots.InputError, match="checked when its demonstration is recorded"):
+        plots.check("reg-cart")
+    gymnasium = pytest.importorskip("gymnasium")
+    env = gymnasium.make("plots/RegCart-v0")
+    env.reset(seed=0)
+    learned = plots.learn("reg-cart", agent="cobyla-sketch", seed=2)
+    rewards = [env.step(action)[1] for action in learned.plan]
+    assert rewards == [1.0] * demo.horizon
+
+
+def test_a_continuous_registration_takes_a_continuous_demo_that_fits():
+    with pytest.raises(plots.InputError, match="a Demonstration for the continuous environment 'reg-cart-kind'.*"
+                                               "ContinuousDemonstration"):
+        plots.register_environment("reg-cart-kind", RegisteredCart, demo=corridor_demo("reg-cart-kind"))
+    with pytest.raises(plots.InputError, match="a ContinuousDemonstration for the discrete environment"):
+        plots.register_environment("reg-corridor-kind", RegisteredCorridor, demo=cart_demo("reg-corridor-kind"))
+    with pytest.raises(plots.InputError, match="field 'environment' is 'elsewhere' but the environment is "
+                                               "'reg-cart-mismatch'"):
+        plots.register_environment("reg-cart-mismatch", RegisteredCart, demo=cart_demo("elsewhere"))
+    # A demo whose start the environment does not reproduce is refused now.
+    class FarCart(RegisteredCart):
+        def reset(self):
+            self.x = 5.0
+            return [self.x]
+
+    far = plots.record_demonstration(FarCart, plan=[0.5], tolerance=1e-3, environment_name="reg-cart-far")
+    with pytest.raises(plots.InputError, match="reg-cart-far|reset|initial"):
+        plots.register_environment("reg-cart-far", RegisteredCart, demo=far)
+    with pytest.raises(plots.InputError, match="environment name 'arm' is already registered"):
+        plots.register_environment("arm", RegisteredCart, demo=cart_demo("arm"))
+    assert not {"reg-cart-kind", "reg-corridor-kind", "reg-cart-mismatch", "reg-cart-far"} & (
+        set(plots.environments()) | set(plots.continuous_environments()))
+
+
 def test_bad_registrations_are_input_errors_naming_the_problem():
     plots.register_agent("reg-once", RegisteredDepthFirst)
     with pytest.raises(plots.InputError, match="agent name 'reg-once' is already registered"):
@@ -163,7 +237,7 @@ def test_bad_registrations_are_input_errors_naming_the_problem():
         plots.register_environment("reg-mismatch", RegisteredCorridor, demo=corridor_demo("elsewhere"))
     with pytest.raises(plots.InputError, match="demo: expected a plots.Demonstration or a file path"):
         plots.register_environment("reg-no-demo", RegisteredCorridor, demo=None)
-    with pytest.raises(plots.InputError, match="a registered one already has a name"):
+    with pytest.raises(plots.InputError, match="'island' is registered already"):
         plots.register_environment("reg-spec", "island", demo=corridor_demo("reg-spec"))
     # A demo the environment does not reproduce from its start is refused now.
     wrong_start = plots.Demonstration("reg-wrong-start", [[3], [2]])
@@ -190,11 +264,22 @@ def test_what_registered_entries_hold_is_released_at_exit():
               "demo = plots.record_demonstration(Walk, plan=[1, 1], environment_name='walk')\n"
               "plots.register_environment('walk', Walk, demo=demo)\n"
               "plots.register_agent('ones', Ones)\n"
-              "print(plots.learn('walk', agent='ones').outcome)\n")
+              "print(plots.learn('walk', agent='ones').outcome)\n"
+              "class Cart:\n"
+              "    action_lower, action_upper = [-1.0], [1.0]\n"
+              "    def reset(self):\n"
+              "        self.x = 0.0\n"
+              "        return [self.x]\n"
+              "    def step(self, action):\n"
+              "        self.x += action[0]\n"
+              "        return [self.x]\n"
+              "cart_demo = plots.record_demonstration(Cart, plan=[0.5], tolerance=1e-3, environment_name='cart')\n"
+              "plots.register_environment('cart', Cart, demo=cart_demo)\n"
+              "print(plots.learn('cart', agent='cobyla').outcome)\n")
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
-    assert run.returncode == 0 and run.stdout.strip() == "learned", run.stderr
+    assert run.returncode == 0 and run.stdout.split() == ["learned", "learned"], run.stderr
     # The registry outlives the interpreter; the Python objects its entries
-    # hold (and what their modules hold: `demo`) must not.
+    # hold (and what their modules hold: `demo`, `cart_demo`) must not.
     assert "leaked" not in run.stderr, run.stderr
 
 

@@ -48,8 +48,11 @@ std::vector<std::string> ContinuousSection::environment_names() const { return s
 std::vector<std::string> ContinuousSection::agent_names() const { return sorted_names(agents_); }
 
 ContinuousDemonstration ContinuousSection::default_demo(const std::string& environment_name) const {
-  return detail::load_registered_demo(environment(environment_name).demo_file, environment_name,
-                                      load_continuous_demonstration);
+  // As a discrete entry's: an entry without a committed file (one registered
+  // from Python) records or holds its demonstration.
+  const ContinuousEnvironmentEntry& entry = environment(environment_name);
+  if (entry.demo_file.empty() && entry.record_demo) return entry.record_demo();
+  return detail::load_registered_demo(entry.demo_file, environment_name, load_continuous_demonstration);
 }
 
 ContinuousAgentChoice ContinuousSection::choose_agent(const std::string& spec,

@@ -54,7 +54,9 @@ class PLOTS_API ContinuousSection final : public RegistrySection {
   std::vector<std::string> agent_names() const;        // sorted
   bool has_environment(const std::string& name) const { return environments_.count(name) != 0; }
 
-  // The committed demo of a registered continuous environment, loaded and checked.
+  // The committed demo of a registered continuous environment, loaded and
+  // checked; for an entry without a file (one registered from Python), what
+  // its record_demo gives.
   ContinuousDemonstration default_demo(const std::string& environment_name) const;
 
   // The agent a spec NAME or NAME(key=value,...) chooses (with `extra`
