@@ -44,7 +44,11 @@ def test_the_public_functions_say_their_defaults_and_types():
         returns = [typing.get_type_hints(o)["return"] for o in overloads]
         assert returns == [plots.ContinuousLearnResult] * 3 + [plots.LearnResult]
         literal = typing.get_type_hints(overloads[0])["environment"]
-        assert list(typing.get_args(literal)) == plots.continuous_environments()
+        # (Built in: another test module of the session may have registered
+        # a continuous environment from Python, which no annotation names.)
+        from_python = {entry[1] for entry in plots.registration.registrations()}
+        assert list(typing.get_args(literal)) == [name for name in plots.continuous_environments()
+                                                  if name not in from_python]
         # The third: a continuous demonstration (a Gymnasium environment
         # with Box actions, or a Python one with real actions).
         assert typing.get_type_hints(overloads[2])["demo"] is plots.ContinuousDemonstration
