@@ -34,7 +34,7 @@ def test_type_stubs_are_installed_beside_the_module_and_cover_its_api():
 
 def test_the_public_functions_say_their_defaults_and_types():
     learn = inspect.signature(plots.learn)
-    assert learn.parameters["agent"].default is None and "None means 'sketch'" in plots.learn.__doc__
+    assert learn.parameters["agent"].default is None and "plots.default_agent(demo)" in plots.learn.__doc__
     assert learn.parameters["seed"].default == 1 and learn.parameters["max_episodes"].default == 100000
     assert typing.get_type_hints(plots.check)["return"] is plots.ConformanceReport
     # The overloads: a continuous environment gives a ContinuousLearnResult,
@@ -44,7 +44,11 @@ def test_the_public_functions_say_their_defaults_and_types():
         returns = [typing.get_type_hints(o)["return"] for o in overloads]
         assert returns == [plots.ContinuousLearnResult] * 3 + [plots.LearnResult]
         literal = typing.get_type_hints(overloads[0])["environment"]
-        assert list(typing.get_args(literal)) == plots.continuous_environments()
+        # (Built in: another test module of the session may have registered
+        # a continuous environment from Python, which no annotation names.)
+        from_python = {entry[1] for entry in plots.registration.registrations()}
+        assert list(typing.get_args(literal)) == [name for name in plots.continuous_environments()
+                                                  if name not in from_python]
         # The third: a continuous demonstration (a Gymnasium environment
         # with Box actions, or a Python one with real actions).
         assert typing.get_type_hints(overloads[2])["demo"] is plots.ContinuousDemonstration
