@@ -36,6 +36,15 @@ struct StepLog {
   std::size_t repeated_before = 0;
 };
 
+// Entries with one repeat count, in no order: their indices, some stale.
+struct CountBucket {
+  std::vector<std::uint32_t> items;
+  std::size_t live = 0;
+};
+
+// How many extensions pass between two rises of the ordered part's floor.
+constexpr std::size_t kRaiseEvery = 256;
+
 // The consultation order: more repeats first, then longer, then found
 // earlier (a lower index).
 struct Rank {
@@ -186,8 +195,46 @@ class RankOrder {
     insert(to);
   }
 
+  // Adds `rank`, which must come after every rank in the order.
+  void append(const Rank& rank) {
+    const Key key = key_of(rank);
+    assert(blocks_.empty() || lasts_.back() < key);
+    if (blocks_.empty() || blocks_.back().size() >= 2 * kBlock) {
+      blocks_.emplace_back();
+      blocks_.back().reserve(2 * kBlock);
+      lasts_.push_back(key);
+    }
+    blocks_.back().push_back(key);
+    lasts_.back() = key;
+    ++size_;
+  }
+  // The last rank; requires a non-empty order.
+  Rank back() const { return rank_of(lasts_.back()); }
+  void pop_back() {
+    blocks_.back().pop_back();
+    if (blocks_.back().empty()) {
+      blocks_.pop_back();
+      lasts_.pop_back();
+    } else {
+      lasts_.back() = blocks_.back().back();
+    }
+    --size_;
+  }
+
   std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
   Cursor begin() const { return Cursor{}; }
+  // Where a rank appended now will be; valid across appends only.
+  Cursor past_last() const {
+    return blocks_.empty() ? Cursor{} : Cursor{blocks_.size() - 1, blocks_.back().size()};
+  }
+  // A cursor from past_last() once appends may have started a new block.
+  void settle(Cursor& cursor) const {
+    if (cursor.block < blocks_.size() && cursor.offset == blocks_[cursor.block].size()) {
+      ++cursor.block;
+      cursor.offset = 0;
+    }
+  }
   bool at_end(const Cursor& cursor) const { return cursor.block >= blocks_.size(); }
   Rank at(const Cursor& cursor) const { return rank_of(blocks_[cursor.block][cursor.offset]); }
   void advance(Cursor& cursor) const {
@@ -248,7 +295,20 @@ struct RepeatedSubsequences::State {
   RepeatedSuffixes suffixes;
   std::vector<Entry> entries;
   ChildLinks children;
-  RankOrder order;  // every entry, in consultation order, kept up to date as counts change
+  // The consultation order is read from the top, and only as far as a
+  // suggestion needs; most of each extension's count changes are to long,
+  // rare sequences far below that. So only entries with at least
+  // `ordered_from` repeats are kept in order; the others wait in a bucket
+  // per count, unordered, where a change of count is an append. A walk that
+  // reaches the end of the ordered entries orders the next bucket down
+  // (lowering ordered_from); every kRaiseEvery extensions ordered_from
+  // rises to the fewest repeats a walk has read since, returning the
+  // entries below it to their buckets. The order read is the same.
+  RankOrder order;
+  std::uint32_t ordered_from = 2;  // every entry has at least 2 repeats
+  std::vector<CountBucket> buckets;  // by repeat count, below ordered_from
+  mutable std::uint32_t fewest_read = kNoEntry;  // repeats, since ordered_from last rose
+  std::size_t extensions_to_raise = kRaiseEvery;
   std::vector<StepLog> logs;
   std::vector<std::uint32_t> repeated_log;
   // The entries of the plan's suffixes, by length (index 0 unused), as the
@@ -281,9 +341,88 @@ struct RepeatedSubsequences::State {
   Rank rank_of(std::uint32_t index) const { return Rank{entries[index].repeats, entries[index].length, index}; }
 
   void set_repeats(std::uint32_t index, std::uint32_t repeats) {
-    const Rank before = rank_of(index);
+    if (entries[index].repeats >= ordered_from && repeats >= ordered_from) {
+      const Rank before = rank_of(index);
+      entries[index].repeats = repeats;
+      order.replace(before, rank_of(index));
+      return;
+    }
+    unplace(index);
     entries[index].repeats = repeats;
-    order.replace(before, rank_of(index));
+    place(index);
+  }
+
+  // Puts the entry, at its count, into the order or its bucket.
+  void place(std::uint32_t index) {
+    const std::uint32_t repeats = entries[index].repeats;
+    if (repeats >= ordered_from) {
+      order.insert(rank_of(index));
+      return;
+    }
+    CountBucket& bucket = buckets[repeats];
+    bucket.items.push_back(index);
+    ++bucket.live;
+    if (bucket.items.size() > 2 * bucket.live + 64) bucket.items = live_items(repeats);
+  }
+  // Takes the entry, at its count, out of the order or its bucket (where
+  // its item goes stale: no longer counted live, dropped when the bucket
+  // is next filtered).
+  void unplace(std::uint32_t index) {
+    const std::uint32_t repeats = entries[index].repeats;
+    if (repeats >= ordered_from) {
+      order.erase(rank_of(index));
+    } else {
+      --buckets[repeats].live;
+    }
+  }
+
+  // The entries with `repeats` repeats (below ordered_from), each once, by
+  // index. An item of a bucket is stale if its entry has since changed
+  // count or been removed; an entry can have left and come back, so an
+  // index can be there more than once.
+  std::vector<std::uint32_t> live_items(std::uint32_t repeats) const {
+    std::vector<std::uint32_t> items;
+    items.reserve(buckets[repeats].live);
+    for (std::uint32_t index : buckets[repeats].items) {
+      if (index < entries.size() && entries[index].repeats == repeats) items.push_back(index);
+    }
+    std::sort(items.begin(), items.end());
+    items.erase(std::unique(items.begin(), items.end()), items.end());
+    assert(items.size() == buckets[repeats].live);
+    return items;
+  }
+  // Within a count the order is longer first, then a lower index.
+  std::vector<Rank> bucket_in_order(std::uint32_t repeats) const {
+    std::vector<Rank> ranks;
+    for (std::uint32_t index : live_items(repeats)) ranks.push_back(rank_of(index));
+    std::sort(ranks.begin(), ranks.end());
+    return ranks;
+  }
+
+  // Orders the fullest-count bucket that has entries, moving ordered_from
+  // down to its count; false if every entry is ordered.
+  bool order_next_bucket() {
+    std::uint32_t repeats = ordered_from;
+    while (repeats > 2 && buckets[repeats - 1].live == 0) --repeats;
+    if (repeats == 2) return false;
+    --repeats;
+    for (const Rank& rank : bucket_in_order(repeats)) order.append(rank);
+    buckets.resize(repeats);  // the buckets above held only stale items
+    ordered_from = repeats;
+    return true;
+  }
+  // Returns the ordered entries with fewer than `repeats` repeats to their
+  // buckets (they are the last in the order).
+  void raise_ordered_from(std::uint32_t repeats) {
+    if (repeats <= ordered_from) return;
+    buckets.resize(repeats);
+    while (!order.empty() && order.back().repeats < repeats) {
+      const Rank last = order.back();
+      order.pop_back();
+      buckets[last.repeats].items.push_back(last.index);
+      ++buckets[last.repeats].live;
+    }
+    ordered_from = repeats;
   }
 
   // The action the entry predicts for step n: the one after the longest
@@ -360,13 +499,18 @@ void RepeatedSubsequences::extend(Action action) {
                                static_cast<std::uint32_t>(n), parent});
     assert(st.children.child(parent, action) == kNoEntry);
     st.children.set(parent, action, index);
-    st.order.insert(st.rank_of(index));
+    st.place(index);
     found[length] = index;
   }
   // The next extension reads these entries' rows of children.
   for (std::size_t length = 1; length <= longest; ++length) st.children.prefetch(found[length]);
   st.suffix_entries.swap(found);
   st.logs.push_back(log);
+  if (--st.extensions_to_raise == 0) {
+    st.extensions_to_raise = kRaiseEvery;
+    if (st.fewest_read != kNoEntry) st.raise_ordered_from(st.fewest_read);
+    st.fewest_read = kNoEntry;
+  }
 }
 
 void RepeatedSubsequences::backtrack() {
@@ -380,7 +524,7 @@ void RepeatedSubsequences::backtrack() {
   st.repeated_log.resize(log.repeated_before);
   const Action last = st.plan[st.plan.size() - 1];
   for (std::size_t index = st.entries.size(); index-- > log.entries_before;) {
-    st.order.erase(st.rank_of(static_cast<std::uint32_t>(index)));
+    st.unplace(static_cast<std::uint32_t>(index));
     st.children.set(st.entries[index].parent, last, kNoEntry);  // every entry it added ends with `last`
   }
   st.entries.resize(log.entries_before);
@@ -399,8 +543,8 @@ std::vector<RepeatedSubsequences::Subtask> RepeatedSubsequences::subtasks() cons
   const State& st = *state_;
   const std::size_t longest = st.longest_alignable();
   std::vector<Subtask> result;
-  result.reserve(st.order.size());
-  st.order.for_each([&](const Rank& rank) {
+  result.reserve(st.entries.size());
+  auto add = [&](const Rank& rank) {
     const Entry& entry = st.entries[rank.index];
     Subtask subtask;
     for (std::uint32_t k = 0; k < entry.length; ++k) subtask.actions.push_back(st.plan[entry.start + k]);
@@ -408,12 +552,18 @@ std::vector<RepeatedSubsequences::Subtask> RepeatedSubsequences::subtasks() cons
     subtask.found_at = entry.found_at;
     subtask.prediction = st.prediction(entry, longest);
     result.push_back(std::move(subtask));
-  });
+  };
+  st.order.for_each(add);
+  for (std::uint32_t repeats = st.ordered_from; repeats-- > 2;) {
+    for (const Rank& rank : st.bucket_in_order(repeats)) add(rank);
+  }
   return result;
 }
 
 std::optional<Action> RepeatedSubsequences::suggest(const std::vector<bool>& failed) const {
-  const State& st = *state_;
+  // Reading further down the order may order another bucket: the order
+  // read is the same, so this is not a visible change.
+  State& st = *state_;
   auto usable = [&](Action action) {
     const auto a = static_cast<std::size_t>(action);
     return a >= failed.size() || !failed[a];
@@ -423,26 +573,33 @@ std::optional<Action> RepeatedSubsequences::suggest(const std::vector<bool>& fai
     st.distinct_actions.clear();
     st.walked = st.order.begin();
     st.longest_match = st.longest_alignable();
-    if (st.longest_match == 0) st.walked = st.order.end();  // nothing is aligned with the plan's end
   }
+  if (st.longest_match == 0) return std::nullopt;  // nothing is aligned with the plan's end
   for (Action action : st.distinct_actions) {
     if (usable(action)) return action;
   }
-  for (; !st.order.at_end(st.walked); st.order.advance(st.walked)) {
-    const Entry& entry = st.entries[st.order.at(st.walked).index];
-    if (entry.length < 2) continue;  // no proper beginning to continue
-    const std::optional<Action> action = st.prediction(entry, st.longest_match);
-    if (!action || std::find(st.distinct_actions.begin(), st.distinct_actions.end(), *action) !=
-                       st.distinct_actions.end()) {
-      continue;
+  for (;;) {
+    for (; !st.order.at_end(st.walked); st.order.advance(st.walked)) {
+      const Rank rank = st.order.at(st.walked);
+      st.fewest_read = std::min(st.fewest_read, rank.repeats);
+      const Entry& entry = st.entries[rank.index];
+      if (entry.length < 2) continue;  // no proper beginning to continue
+      const std::optional<Action> action = st.prediction(entry, st.longest_match);
+      if (!action || std::find(st.distinct_actions.begin(), st.distinct_actions.end(), *action) !=
+                         st.distinct_actions.end()) {
+        continue;
+      }
+      st.distinct_actions.push_back(*action);
+      if (usable(*action)) {
+        st.order.advance(st.walked);
+        return action;
+      }
     }
-    st.distinct_actions.push_back(*action);
-    if (usable(*action)) {
-      st.order.advance(st.walked);
-      return action;
-    }
+    RankOrder::Cursor next = st.order.past_last();
+    if (!st.order_next_bucket()) return std::nullopt;
+    st.order.settle(next);
+    st.walked = next;
   }
-  return std::nullopt;
 }
 
 void PlotsNoSketch::start(const Task&) {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -153,6 +154,44 @@ TEST_CASE("NoSketch's table matches its definition over random extensions and ba
         REQUIRE(subtasks[k].actions == expected[k].actions);
         REQUIRE(subtasks[k].repeats == expected[k].repeats);
         REQUIRE(subtasks[k].found_at == expected[k].found_at);
+      }
+    }
+  }
+}
+
+TEST_CASE("NoSketch's suggestions follow its consultation order over long runs") {
+  // Long enough for the table to keep only the top of its order sorted
+  // (the rest by count, sorted when a suggestion reads that far), with
+  // suggestions that stop early and others that read to the end.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    std::mt19937_64 random(seed);
+    RepeatedSubsequences table;
+    for (int move = 0; move < 2500; ++move) {
+      if (!table.plan().empty() && random() % 5 == 0) {
+        table.backtrack();
+      } else {
+        const std::vector<Action>& plan = table.plan();
+        const bool repetitive = (move / 200) % 2 == 0 && plan.size() >= 7;
+        table.extend(repetitive ? plan[plan.size() - 7] : static_cast<Action>(random() % 4));
+      }
+      const std::vector<RepeatedSubsequences::Subtask> subtasks = table.subtasks();
+      // Most suggestions need a prediction or two; in alternate stretches
+      // every 16th reads all of them.
+      const bool read_all = (move / 600) % 2 == 1 && move % 16 == 0;
+      const std::size_t failures = read_all ? 4 : random() % 2;
+      std::vector<bool> failed(4, false);
+      for (std::size_t tried = 0; tried <= failures; ++tried) {
+        std::optional<Action> expected;
+        for (const RepeatedSubsequences::Subtask& subtask : subtasks) {
+          if (subtask.prediction && !failed[static_cast<std::size_t>(*subtask.prediction)]) {
+            expected = subtask.prediction;
+            break;
+          }
+        }
+        INFO("seed " << seed << ", move " << move << ", try " << tried);
+        REQUIRE(table.suggest(failed) == expected);
+        if (!expected) break;
+        failed[static_cast<std::size_t>(*expected)] = true;
       }
     }
   }
