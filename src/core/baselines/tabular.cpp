@@ -33,6 +33,63 @@ struct StateRow {
   int untried = 0;
 };
 
+// RMax+'s cached values V(state, t), by a 64-bit key of the pair: open
+// addressing with linear probing in a power-of-two table (std::unordered_map
+// spent a division and a pointer chase a lookup, a tenth of a Piano run's
+// CPU, where an episode is three steps and every step asks).
+template <class Value>
+class ValueTable {
+ public:
+  const Value* find(std::uint64_t key) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = home(key);; i = (i + 1) & mask()) {
+      if (slots_[i].key == key) return &slots_[i].value;
+      if (slots_[i].key == kEmpty) return nullptr;
+    }
+  }
+  void store(std::uint64_t key, const Value& value) {
+    if (2 * (used_ + 1) > slots_.size()) grow();
+    std::size_t i = home(key);
+    while (slots_[i].key != key && slots_[i].key != kEmpty) i = (i + 1) & mask();
+    if (slots_[i].key == kEmpty) ++used_;
+    slots_[i] = Slot{key, value};
+  }
+  void clear() {
+    slots_.clear();
+    used_ = 0;
+    shift_ = 64;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // no key reaches it
+  struct Slot {
+    std::uint64_t key;
+    Value value;
+  };
+  std::size_t mask() const { return slots_.size() - 1; }
+  // Fibonacci hashing: the key's high product bits, since keys of one state
+  // are consecutive.
+  std::size_t home(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_) & mask();
+  }
+  void grow() {
+    std::vector<Slot> old;
+    old.swap(slots_);
+    const std::size_t size = old.empty() ? 64 : 2 * old.size();
+    slots_.assign(size, Slot{kEmpty, Value{}});
+    shift_ = 64;
+    for (std::size_t s = size; s > 1; s >>= 1) --shift_;
+    used_ = 0;
+    for (const Slot& slot : old) {
+      if (slot.key != kEmpty) store(slot.key, slot.value);
+    }
+  }
+
+  std::vector<Slot> slots_;
+  std::size_t used_ = 0;
+  unsigned shift_ = 64;
+};
+
 StateKey finer(StateKey key) { return key == StateKey::observation ? StateKey::step : StateKey::action_history; }
 
 }  // namespace
@@ -115,7 +172,7 @@ struct TabularAgent::Model {
     std::uint64_t model_version;
     bool permanent;
   };
-  std::unordered_map<std::uint64_t, CachedValue> value_cache;
+  ValueTable<CachedValue> value_cache;
   std::uint64_t model_version = 0;
 
   std::vector<Action> candidates;  // scratch for choose()
@@ -318,7 +375,7 @@ struct TabularAgent::Model {
       }
       if (descended) continue;
       const long best = frame.best;
-      value_cache[cache_key(frame.state, frame.step)] = CachedValue{best, model_version, best < most};
+      value_cache.store(cache_key(frame.state, frame.step), CachedValue{best, model_version, best < most});
       value_stack.pop_back();
       if (value_stack.empty()) return best;
       value_stack.back().best = std::max(value_stack.back().best, 1 + best);
@@ -340,9 +397,9 @@ struct TabularAgent::Model {
       value_out = static_cast<long>(horizon - step);
       return true;
     }
-    if (auto it = value_cache.find(cache_key(state, step));
-        it != value_cache.end() && (it->second.permanent || it->second.model_version == model_version)) {
-      value_out = it->second.value;
+    if (const CachedValue* cached = value_cache.find(cache_key(state, step));
+        cached != nullptr && (cached->permanent || cached->model_version == model_version)) {
+      value_out = cached->value;
       return true;
     }
     return false;
