@@ -42,8 +42,10 @@ struct CountBucket {
   std::size_t live = 0;
 };
 
-// How many extensions pass between two rises of the ordered part's floor.
+// How many extensions pass between two rises of the ordered part's floor,
+// and the fewest repeats read when no walk has read any.
 constexpr std::size_t kRaiseEvery = 256;
+constexpr std::uint32_t kNothingRead = std::numeric_limits<std::uint32_t>::max();
 
 // The consultation order: more repeats first, then longer, then found
 // earlier (a lower index).
@@ -307,7 +309,7 @@ struct RepeatedSubsequences::State {
   RankOrder order;
   std::uint32_t ordered_from = 2;  // every entry has at least 2 repeats
   std::vector<CountBucket> buckets;  // by repeat count, below ordered_from
-  mutable std::uint32_t fewest_read = kNoEntry;  // repeats, since ordered_from last rose
+  std::uint32_t fewest_read = kNothingRead;  // repeats, since ordered_from last rose
   std::size_t extensions_to_raise = kRaiseEvery;
   std::vector<StepLog> logs;
   std::vector<std::uint32_t> repeated_log;
@@ -508,8 +510,8 @@ void RepeatedSubsequences::extend(Action action) {
   st.logs.push_back(log);
   if (--st.extensions_to_raise == 0) {
     st.extensions_to_raise = kRaiseEvery;
-    if (st.fewest_read != kNoEntry) st.raise_ordered_from(st.fewest_read);
-    st.fewest_read = kNoEntry;
+    if (st.fewest_read != kNothingRead) st.raise_ordered_from(st.fewest_read);
+    st.fewest_read = kNothingRead;
   }
 }
 
