@@ -195,13 +195,21 @@ void register_agent(const std::string& name, const nb::handle& factory, const st
   module_registry().add(std::move(entry));
 }
 
-void register_environment(const std::string& name, const nb::handle& factory, const Demonstration& demo,
-                          const std::string& description) {
+// A name an environment may be registered under, with a demonstration
+// recorded for that name (a demo of another environment learned here would
+// fail at its first step, or worse, not).
+void check_new_environment(const std::string& name, const std::string& demo_environment,
+                           const std::string& demo_source) {
   check_new_name(name, "environment", module_registry().environment_kind(name).has_value());
-  if (demo.environment != name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the environment is '" +
+  if (demo_environment != name) {
+    throw InputError(demo_source + ": field 'environment' is '" + demo_environment + "' but the environment is '" +
                      name + "' (record it with environment_name='" + name + "')");
   }
+}
+
+void register_environment(const std::string& name, const nb::handle& factory, const Demonstration& demo,
+                          const std::string& description) {
+  check_new_environment(name, demo.environment, demo.source);
   auto source = std::make_shared<PythonEnvironmentSource>(nb::borrow<nb::object>(factory), "'" + name + "'");
   source->set_name(name);
   python_entry_sources().push_back(source);
@@ -225,11 +233,7 @@ void register_environment(const std::string& name, const nb::handle& factory, co
 // environment must fit it now.
 void register_continuous_environment(const std::string& name, const nb::handle& factory,
                                      const ContinuousDemonstration& demo, const std::string& description) {
-  check_new_name(name, "environment", module_registry().environment_kind(name).has_value());
-  if (demo.environment != name) {
-    throw InputError(demo.source + ": field 'environment' is '" + demo.environment + "' but the environment is '" +
-                     name + "' (record it with environment_name='" + name + "')");
-  }
+  check_new_environment(name, demo.environment, demo.source);
   auto source = std::make_shared<PythonContinuousSource>(nb::borrow<nb::object>(factory));
   source->set_name(name);
   python_entry_continuous_sources().push_back(source);
