@@ -2,6 +2,7 @@
 // plus --tolerance and --plot.
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "plot_scripts.h"
 #include "plots/continuous/conformance.h"
@@ -13,10 +14,6 @@
 namespace plots::cli {
 
 namespace {
-
-// The discrete default agent means nothing here; without --agent take the
-// agent that uses the demo's structure.
-constexpr const char* kDefaultContinuousAgent = "cobyla-sketch";
 
 ContinuousDemonstration choose_continuous_demo(const ContinuousSection& section, const RunOptions& options) {
   ContinuousDemonstration demo = options.demo_file.empty() ? section.default_demo(options.environment)
@@ -72,9 +69,13 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
     throw InputError("environment '" + parse_spec(options.environment, "--env").name + "' takes no parameters");
   }
   const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
-  const ContinuousAgentChoice agent =
-      section.choose_agent(options.agent_given ? options.agent : kDefaultContinuousAgent, options.agent_arguments);
+  // As for a discrete environment: a named agent is checked before the demo
+  // is read, the default depends on what the demo carries.
+  std::optional<ContinuousAgentChoice> named_agent;
+  if (options.agent_given) named_agent = section.choose_agent(options.agent, options.agent_arguments);
   ContinuousDemonstration demo = choose_continuous_demo(section, options);
+  const ContinuousAgentChoice agent =
+      named_agent ? *named_agent : section.choose_agent(default_agent_for(demo), options.agent_arguments);
   if (options.tolerance_given) {
     check_tolerance(options.tolerance, "--tolerance");
     demo.tolerance = options.tolerance;

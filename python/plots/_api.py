@@ -20,7 +20,6 @@ DemoArgument = Union[Demonstration, str, "os.PathLike[str]", None]
 # run with none named gets the C++ default for its demo (plots.default_agent,
 # the function plots-run calls), which the engine chooses once the demo is
 # read.
-_DEFAULT_CONTINUOUS_AGENT = "cobyla-sketch"
 
 
 def _check_count(name, value, least):
@@ -191,13 +190,15 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
     Continuous: a Gymnasium environment with a Box action space, or a
     Python environment with action_lower, action_upper (the action box),
     reset() and step(action) over sequences of floats; it learns with a
-    continuous agent ('cobyla-sketch' by default) from a
+    continuous agent (by default cobyla-sketch, or cobyla when the demo has
+    no sketch with an alignment) from a
     plots.ContinuousDemonstration (plots.record_demonstration with
     tolerance=) and returns a plots.ContinuousLearnResult.
     agent: a registered agent spec; None means the default plots-run uses
     for the demonstration, plots.default_agent(demo): 'sketch' when it has
-    a sketch, 'nosketch' when it has observations only ('cobyla-sketch' for
-    a continuous environment); or an agent written in Python (an instance,
+    a sketch, 'nosketch' when it has observations only (for a continuous
+    environment 'cobyla-sketch' with a sketch and its alignment, 'cobyla'
+    without); or an agent written in Python (an instance,
     or a class or factory that makes one) with start(task),
     begin_episode() -> bool, propose(step, observation, rng) -> action and
     observe(step, action, next_observation, matched), which the same C++
@@ -236,7 +237,7 @@ def learn(environment, agent=None, demo=None, seed=1, max_episodes=100000, check
             raise _core.InputError(f"agent: {agent!r}: a continuous environment takes a registered agent spec")
         if tolerance is not None and (isinstance(tolerance, bool) or not isinstance(tolerance, (int, float))):
             raise _core.InputError(f"tolerance: {tolerance!r} is not a number")
-        return _core.learn_continuous(chosen.core, agent or _DEFAULT_CONTINUOUS_AGENT, demo,
+        return _core.learn_continuous(chosen.core, agent or "", demo,
                                       None if tolerance is None else float(tolerance), seed, max_episodes,
                                       bool(record_curve), stop, progress, environment_name)
     if tolerance is not None:

@@ -107,8 +107,13 @@ ContinuousLearnResult learn_continuous(const nb::handle& environment, const std:
                                        const nb::object& progress, const std::optional<std::string>& environment_name) {
   const ContinuousSection& section = continuous_section(module_registry());
   const ResolvedContinuousEnvironment resolved = resolve_continuous_environment(environment, environment_name);
-  const ContinuousAgentChoice agent = section.choose_agent(agent_spec);
+  // An empty spec is the default for what the demo carries
+  // (plots::default_agent_for), as plots-run chooses it; a named agent is
+  // checked before the demo is read.
+  std::optional<ContinuousAgentChoice> named_agent;
+  if (!agent_spec.empty()) named_agent = section.choose_agent(agent_spec);
   ContinuousDemonstration chosen = resolve_continuous_demo(resolved, demo);
+  const ContinuousAgentChoice agent = named_agent ? *named_agent : section.choose_agent(default_agent_for(chosen));
   if (tolerance) {
     check_tolerance(*tolerance, "tolerance");
     chosen.tolerance = *tolerance;

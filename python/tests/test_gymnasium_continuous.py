@@ -118,6 +118,21 @@ def test_the_sketch_saves_episodes_over_seeds():
     assert sum(run.episodes for run in seeded) < sum(run.episodes for run in random)
 
 
+def test_no_agent_named_is_cobyla_sketch_with_a_sketch_and_cobyla_without():
+    # cobyla-sketch needs a sketch with its alignment: a demo recorded from a
+    # plain plan learns with cobyla rather than being refused, as plots-run
+    # chooses (plots::default_agent_for).
+    env = gymnasium.make("Pendulum-v1")
+    sketched = plots.learn(env, demo=pendulum_demo(), seed=1)
+    plain_demo = plots.record_demonstration(env, plan=[a for _, block in PENDULUM_BLOCKS for a in block],
+                                            tolerance=TOLERANCE)
+    plain = plots.learn(env, demo=plain_demo, seed=1)
+    assert (sketched.agent, plain.agent) == ("cobyla-sketch", "cobyla")
+    assert plain.learned
+    named = plots.learn(env, demo=plain_demo, agent="cobyla", seed=1)
+    assert (plain.episodes, plain.steps) == (named.episodes, named.steps)
+
+
 def test_mountain_car_continuous_learns_from_a_plan():
     # Inside the box: a demo at full throttle leaves the step-by-step search
     # no room to make up for what an earlier step's match (within

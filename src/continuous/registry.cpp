@@ -61,6 +61,10 @@ ContinuousAgentChoice ContinuousSection::choose_agent(const std::string& spec,
   return ContinuousAgentChoice::of(agent(parsed.name), parsed, extra);
 }
 
+std::string default_agent_for(const ContinuousDemonstration& demo) {
+  return demo.structure.sketch && demo.structure.alignment ? "cobyla-sketch" : "cobyla";
+}
+
 ContinuousSection& continuous_section(Registry& registry) {
   if (RegistrySection* section = registry.section(ContinuousSection::kKind)) {
     return dynamic_cast<ContinuousSection&>(*section);

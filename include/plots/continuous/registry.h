@@ -75,6 +75,13 @@ PLOTS_API ContinuousSection& continuous_section(Registry& registry);
 // The continuous section of `registry`, or an empty one if it has none.
 PLOTS_API const ContinuousSection& continuous_section(const Registry& registry);
 
+// The agent plots-run and plots.learn use on a continuous environment when
+// none is named, chosen by what the demonstration carries as
+// plots::default_agent_for chooses for a discrete one: cobyla-sketch when it
+// has a sketch with its alignment (which cobyla-sketch needs), cobyla
+// otherwise.
+PLOTS_API std::string default_agent_for(const ContinuousDemonstration& demo);
+
 // Adds the continuous library's entries (the generated list of
 // plots_add_continuous_registrar calls) to `registry`'s continuous section.
 PLOTS_API void add_continuous_builtin_entries(Registry& registry);
