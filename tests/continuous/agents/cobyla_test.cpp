@@ -226,3 +226,19 @@ TEST_CASE("COBYLA stops at the runner's budget with the matched prefix") {
   CHECK(!result.plan.empty());
   CHECK(result.plan.size() < demo.horizon());
 }
+
+TEST_CASE("The continuous default agent is cobyla-sketch for a demo with a sketch and its alignment, cobyla otherwise") {
+  const ContinuousSection& registry = continuous_section(builtin_with_continuous());
+  ContinuousDemonstration demo = registry.default_demo("arm");
+  REQUIRE(demo.structure.sketch);
+  REQUIRE(demo.structure.alignment);
+  CHECK(default_agent_for(demo) == "cobyla-sketch");
+  // Whatever it picks must take the demo: cobyla-sketch needs both parts.
+  CHECK_FALSE(registry.choose_agent(default_agent_for(demo)).needs.unmet(demo.structure, demo.source));
+
+  demo.structure.alignment.reset();
+  CHECK(default_agent_for(demo) == "cobyla");
+  demo.structure.sketch.reset();
+  CHECK(default_agent_for(demo) == "cobyla");
+  CHECK_FALSE(registry.choose_agent(default_agent_for(demo)).needs.unmet(demo.structure, demo.source));
+}
