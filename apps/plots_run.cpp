@@ -76,7 +76,8 @@ void print_list(const Registry& registry) {
   const ContinuousSection& continuous = continuous_section(registry);
   std::printf("continuous environments:\n");
   for (const std::string& name : continuous.environment_names()) {
-    print_entry(name, continuous.environment(name).description, {});
+    const ContinuousEnvironmentEntry& entry = continuous.environment(name);
+    print_entry(name, entry.description, entry.parameters);
   }
   std::printf("continuous agents:\n");
   for (const std::string& name : continuous.agent_names()) {

@@ -15,19 +15,22 @@ namespace plots::cli {
 
 namespace {
 
-ContinuousDemonstration choose_continuous_demo(const ContinuousSection& section, const RunOptions& options) {
-  ContinuousDemonstration demo = options.demo_file.empty() ? section.default_demo(options.environment)
-                                                           : load_continuous_demonstration(options.demo_file);
-  if (demo.environment != options.environment) {
+// --demo's file, or the demo the environment's spec chooses (the committed
+// one for the defaults, the expert's recording for other values).
+ContinuousDemonstration choose_continuous_demo(const ContinuousEnvironmentChoice& environment, const RunOptions& options) {
+  ContinuousDemonstration demo =
+      options.demo_file.empty() ? environment.demo() : load_continuous_demonstration(options.demo_file);
+  if (demo.environment != environment.name) {
     throw InputError(demo.source + ": field 'environment' is " + quote_input(demo.environment) + " but --env is " +
-                     quote_input(options.environment));
+                     quote_input(environment.name));
   }
   return demo;
 }
 
 void print_continuous_summary(const ContinuousLearnResult& result) {
-  std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(), result.horizon,
-              result.tolerance, result.demo_source.c_str());
+  std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n",
+              result.environment_parameters.spec(result.environment).c_str(), result.horizon, result.tolerance,
+              result.demo_source.c_str());
   print_report_lines(result);
   const char* label = result.learned() ? "plan" : "longest matched prefix";
   std::printf("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
@@ -42,7 +45,7 @@ void print_continuous_summary(const ContinuousLearnResult& result) {
 PathFigure path_figure(const ContinuousLearnResult& result, const ContinuousDemonstration& demo,
                        const ContinuousEnvironmentFactory& make) {
   PathFigure figure;
-  figure.title = result.environment + ": demonstrated and learned end-effector paths (H = " +
+  figure.title = result.environment_parameters.spec(result.environment) + ": demonstrated and learned end-effector paths (H = " +
                  std::to_string(result.horizon) + ")";
   figure.tolerance = result.tolerance;
   figure.structure = demo.structure;
@@ -65,15 +68,12 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
     throw InputError("--save-plan: plan files hold discrete plans; '" + options.environment + "' is continuous");
   }
   const ContinuousSection& section = continuous_section(registry);
-  if (parse_spec(options.environment, "--env").name != options.environment) {
-    throw InputError("environment '" + parse_spec(options.environment, "--env").name + "' takes no parameters");
-  }
-  const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
+  const ContinuousEnvironmentChoice environment = section.choose_environment(options.environment);
   // As for a discrete environment: a named agent is checked before the demo
   // is read, the default depends on what the demo carries.
   std::optional<ContinuousAgentChoice> named_agent;
   if (options.agent_given) named_agent = section.choose_agent(options.agent, options.agent_arguments);
-  ContinuousDemonstration demo = choose_continuous_demo(section, options);
+  ContinuousDemonstration demo = choose_continuous_demo(environment, options);
   const ContinuousAgentChoice agent =
       named_agent ? *named_agent : section.choose_agent(default_agent_for(demo), options.agent_arguments);
   if (options.tolerance_given) {
@@ -94,6 +94,7 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
   auto learner = agent.make();
   ContinuousLearnResult result = runner.learn(*learner, agent.name);
   progress.clear();
+  result.environment_parameters = environment.parameters;
   result.agent_parameters = agent.parameters;
 
   print_result(options, result, environment.make, print_continuous_summary);
@@ -106,10 +107,9 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
 }
 
 int check_continuous(const RunOptions& options, const Registry& registry) {
-  const ContinuousSection& section = continuous_section(registry);
-  const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
-  const ContinuousDemonstration demo = choose_continuous_demo(section, options);
-  return print_conformance(options, environment.name, demo.source,
+  const ContinuousEnvironmentChoice environment = continuous_section(registry).choose_environment(options.environment);
+  const ContinuousDemonstration demo = choose_continuous_demo(environment, options);
+  return print_conformance(options, environment.spec(), demo.source,
                            check_continuous_environment(environment.make, &demo));
 }
 

@@ -50,13 +50,18 @@ struct PLOTS_API PaperTableRow {
   std::map<std::string, PaperFigure> episodes;
 };
 
-// What a parameterised environment builds for one choice of its parameters.
-struct PLOTS_API ConfiguredEnvironment {
-  EnvironmentFactory make;
+// What a parameterised environment builds for one choice of its parameters,
+// for an environment of either kind (`Factory` makes its environments,
+// `Demo` is its demonstration type).
+template <class Factory, class Demo>
+struct BasicConfiguredEnvironment {
+  Factory make;
   // Records the demonstration from the domain's expert plan for these
   // parameters; empty when the domain has no expert plan.
-  std::function<Demonstration()> record_demo;
+  std::function<Demo()> record_demo;
 };
+
+using ConfiguredEnvironment = BasicConfiguredEnvironment<EnvironmentFactory, Demonstration>;
 
 struct PLOTS_API EnvironmentEntry {
   std::string name;
@@ -163,21 +168,24 @@ struct BasicAgentEntry {
 using AgentEntry = BasicAgentEntry<Agent>;
 using AgentFactory = AgentEntry::Factory;
 
-// An environment chosen by a spec: the entry's name, every parameter's
-// value, and what a run needs for them.
-struct PLOTS_API EnvironmentChoice {
+// An environment of either kind chosen by a spec: the entry's name, every
+// parameter's value, and what a run needs for them.
+template <class Factory, class Demo>
+struct BasicEnvironmentChoice {
   std::string name;
   Parameters parameters;
-  EnvironmentFactory make;
+  Factory make;
   // The committed demonstration when no parameter was given (or, for an
   // entry without one, the one recorded from its expert plan); otherwise
   // the one recorded from the expert plan for these parameters.
-  std::function<Demonstration()> demo;
+  std::function<Demo()> demo;
   DemoOrigin demo_origin = DemoOrigin::committed;
 
   // The canonical spec, NAME(key=value,...) with the given parameters.
   std::string spec() const { return parameters.spec(name); }
 };
+
+using EnvironmentChoice = BasicEnvironmentChoice<EnvironmentFactory, Demonstration>;
 
 // An agent chosen by a spec: its name, every parameter's value, and what
 // makes it.

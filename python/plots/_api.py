@@ -90,7 +90,7 @@ def _choose(environment):
     if isinstance(environment, (_core.Environment,)):
         return _registered(environment.spec)
     if isinstance(environment, _core.ContinuousEnvironment):
-        return _registered(environment.name)
+        return _registered(environment.spec)
     if is_gymnasium_environment(environment):
         if hasattr(environment.unwrapped, "plots_spec"):
             return _of_plots_gymnasium(environment.unwrapped)

@@ -161,9 +161,9 @@ class PlotsContinuousEnv(_ProcedureEnv):
     """A registered continuous plots environment (the arm): Box actions, and a
     step reproduces the demonstration within its tolerance."""
 
-    def __init__(self, spec, demo=None, render_mode=None, max_steps=None, tolerance=None):
-        self._environment = _core.ContinuousEnvironment(spec)
-        self.plots_spec = self._environment.name
+    def __init__(self, spec, demo=None, render_mode=None, max_steps=None, tolerance=None, **parameters):
+        self._environment = _core.ContinuousEnvironment(_spec(spec, parameters))
+        self.plots_spec = self._environment.spec
         self.demonstration = _demonstration(demo, self._environment.demonstration, _core.ContinuousDemonstration)
         self.tolerance = float(tolerance if tolerance is not None else self.demonstration.tolerance)
         if not (np.isfinite(self.tolerance) and self.tolerance > 0):

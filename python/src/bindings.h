@@ -103,8 +103,9 @@ std::optional<std::string> spec_of(const nanobind::handle& environment);
 ResolvedEnvironment resolve_environment(const nanobind::handle& environment,
                                         const std::optional<std::string>& name = std::nullopt);
 
-// A registered continuous environment's entry; its spec takes no parameters.
-const ContinuousEnvironmentEntry& continuous_entry(const std::string& spec);
+// The registered continuous environment a spec NAME or NAME(key=value,...)
+// chooses (ContinuousSection::choose_environment).
+ContinuousEnvironmentChoice continuous_choice(const std::string& spec);
 
 std::vector<double> to_vector(const Eigen::VectorXd& values);
 Eigen::VectorXd to_eigen(const std::vector<double>& values);

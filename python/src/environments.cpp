@@ -32,10 +32,8 @@ Eigen::VectorXd to_eigen(const std::vector<double>& values) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
-const ContinuousEnvironmentEntry& continuous_entry(const std::string& spec) {
-  const ParsedSpec parsed = parse_spec(spec, "environment");
-  if (!parsed.arguments.empty()) throw InputError("environment '" + parsed.name + "' takes no parameters");
-  return continuous_section(module_registry()).environment(parsed.name);
+ContinuousEnvironmentChoice continuous_choice(const std::string& spec) {
+  return continuous_section(module_registry()).choose_environment(spec);
 }
 
 std::optional<std::string> spec_of(const nb::handle& environment) {
@@ -62,9 +60,10 @@ std::string python_label(const nb::handle& environment) {
 class RegisteredContinuousEnvironment {
  public:
   explicit RegisteredContinuousEnvironment(const std::string& spec)
-      : entry_(continuous_entry(spec)), environment_(entry_.make()) {}
+      : choice_(continuous_choice(spec)), environment_(choice_.make()) {}
 
-  const std::string& name() const { return entry_.name; }
+  const std::string& name() const { return choice_.name; }
+  std::string spec() const { return choice_.spec(); }
   std::vector<double> action_lower() const { return to_vector(environment_->action_bounds().lower); }
   std::vector<double> action_upper() const { return to_vector(environment_->action_bounds().upper); }
   std::vector<std::string> action_names() const {
@@ -76,10 +75,10 @@ class RegisteredContinuousEnvironment {
   std::vector<double> reset() { return to_vector(environment_->reset()); }
   std::vector<double> step(const std::vector<double>& action) { return to_vector(environment_->step(to_eigen(action))); }
   std::string render() const { return environment_->render(); }
-  ContinuousDemonstration demonstration() const { return continuous_section(module_registry()).default_demo(entry_.name); }
+  ContinuousDemonstration demonstration() const { return choice_.demo(); }
 
  private:
-  const ContinuousEnvironmentEntry& entry_;
+  ContinuousEnvironmentChoice choice_;
   std::unique_ptr<ContinuousEnvironment> environment_;
 };
 
@@ -119,9 +118,11 @@ void init_environments(nb::module_& m) {
       .def("demonstration", &RegisteredEnvironment::demonstration, "The demonstration runs on this spec use.");
 
   nb::class_<RegisteredContinuousEnvironment>(m, "ContinuousEnvironment",
-                                              "A registered continuous environment (real actions in a box).")
+                                              "A registered continuous environment (real actions in a box), chosen "
+                                              "by a spec NAME or NAME(key=value,...).")
       .def(nb::init<const std::string&>(), "name"_a)
       .def_prop_ro("name", &RegisteredContinuousEnvironment::name)
+      .def_prop_ro("spec", &RegisteredContinuousEnvironment::spec)
       .def_prop_ro("action_lower", &RegisteredContinuousEnvironment::action_lower)
       .def_prop_ro("action_upper", &RegisteredContinuousEnvironment::action_upper)
       .def_prop_ro("action_names", &RegisteredContinuousEnvironment::action_names)
@@ -130,7 +131,7 @@ void init_environments(nb::module_& m) {
       .def("step", &RegisteredContinuousEnvironment::step, "action"_a,
            "Applies one action (a point of the box); raises ActionOutOfRange outside it.")
       .def("render", &RegisteredContinuousEnvironment::render)
-      .def("demonstration", &RegisteredContinuousEnvironment::demonstration);
+      .def("demonstration", &RegisteredContinuousEnvironment::demonstration, "The demonstration runs on this spec use.");
 }
 
 }  // namespace plots::python

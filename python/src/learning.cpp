@@ -124,6 +124,7 @@ ContinuousLearnResult learn_continuous(const nb::handle& environment, const std:
     ContinuousEpisodeRunner runner(resolved.make, std::move(chosen), with_progress);
     return runner.learn(*learner, agent.name);
   });
+  if (resolved.registered) result.environment_parameters = resolved.registered->parameters;
   result.agent_parameters = agent.parameters;
   return result;
 }

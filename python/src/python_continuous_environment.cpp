@@ -169,7 +169,7 @@ ResolvedContinuousEnvironment resolve_continuous_environment(const nb::handle& e
   if (name && name->empty()) throw InputError("environment_name: empty; name the environment or leave it out");
   ResolvedContinuousEnvironment resolved;
   if (nb::isinstance<nb::str>(environment)) {
-    resolved.registered = &continuous_entry(nb::cast<std::string>(environment));
+    resolved.registered = continuous_choice(nb::cast<std::string>(environment));
     resolved.make = resolved.registered->make;
     resolved.name = name ? *name : resolved.registered->name;
     return resolved;
@@ -189,7 +189,7 @@ ContinuousDemonstration resolve_continuous_demo(const ResolvedContinuousEnvironm
       throw InputError("demo: an environment written in Python has no registered demonstration; pass demo= (a "
                        "plots.ContinuousDemonstration or a file)");
     }
-    chosen = continuous_section(module_registry()).default_demo(environment.registered->name);
+    chosen = environment.registered->demo();
   } else if (nb::isinstance<ContinuousDemonstration>(demo)) {
     chosen = nb::cast<ContinuousDemonstration>(demo);
   } else if (nb::isinstance<nb::str>(demo) || nb::hasattr(demo, "__fspath__")) {

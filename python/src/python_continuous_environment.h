@@ -84,7 +84,7 @@ class PythonContinuousEnvironment final : public ContinuousEnvironment {
 // (str), or an environment written in Python (an instance, a class or a
 // factory of the shape above).
 struct ResolvedContinuousEnvironment {
-  const ContinuousEnvironmentEntry* registered = nullptr;  // null for a Python environment
+  std::optional<ContinuousEnvironmentChoice> registered;  // empty for a Python environment
   std::shared_ptr<PythonContinuousSource> python_source;
   ContinuousEnvironmentFactory make;
   std::string name;  // what a demonstration for it carries

@@ -63,7 +63,7 @@ nb::dict environment_info(const std::string& name) {
     const ContinuousEnvironmentEntry& entry = continuous_section(registry).environment(name);
     info["kind"] = ContinuousSection::kKind;
     info["description"] = entry.description;
-    info["parameters"] = nb::list();
+    info["parameters"] = parameter_specs_to_python(entry.parameters);
     info["is_fixture"] = false;
     return info;
   }

@@ -9,8 +9,10 @@ using detail::joined;
 using detail::sorted_names;
 
 void ContinuousSection::add(ContinuousEnvironmentEntry entry) {
+  const std::string label = detail::entry_label("continuous environment", entry.name);
+  detail::prepare_parameters(entry, label);
   if (!entry.make) throw Error("registry: continuous environment " + detail::quoted(entry.name) + " has no factory");
-  entry.make = detail::checked_factory(std::move(entry.make), detail::entry_label("continuous environment", entry.name));
+  entry.make = detail::checked_factory(std::move(entry.make), label);
   registry().claim_environment_name(entry.name, kKind);
   const std::string name = entry.name;
   environments_.emplace(name, std::move(entry));
@@ -47,12 +49,26 @@ const ContinuousAgentEntry& ContinuousSection::agent(const std::string& name) co
 std::vector<std::string> ContinuousSection::environment_names() const { return sorted_names(environments_); }
 std::vector<std::string> ContinuousSection::agent_names() const { return sorted_names(agents_); }
 
+namespace {
+
+ContinuousDemonstration load_committed_demo(const std::string& demo_file, const std::string& environment_name) {
+  return detail::load_registered_demo(demo_file, environment_name, load_continuous_demonstration);
+}
+
+}  // namespace
+
 ContinuousDemonstration ContinuousSection::default_demo(const std::string& environment_name) const {
   // As a discrete entry's: an entry without a committed file (one registered
   // from Python) records or holds its demonstration.
   const ContinuousEnvironmentEntry& entry = environment(environment_name);
   if (entry.demo_file.empty() && entry.record_demo) return entry.record_demo();
-  return detail::load_registered_demo(entry.demo_file, environment_name, load_continuous_demonstration);
+  return load_committed_demo(entry.demo_file, environment_name);
+}
+
+ContinuousEnvironmentChoice ContinuousSection::choose_environment(const std::string& spec) const {
+  const ParsedSpec parsed = parse_spec(spec, "environment");
+  return detail::choose_environment<ContinuousEnvironmentChoice>(environment(parsed.name), parsed, spec,
+                                                                 load_committed_demo);
 }
 
 ContinuousAgentChoice ContinuousSection::choose_agent(const std::string& spec,

@@ -174,19 +174,7 @@ std::string Registry::list_agents() const { return listing(agent_kinds_, "agents
 
 void Registry::add(EnvironmentEntry entry) {
   const std::string label = detail::entry_label("environment", entry.name);
-  if (!entry.parameters.empty()) {
-    if (!entry.configure) throw Error("registry: environment " + detail::quoted(entry.name) + " has parameters but no configure");
-    // Every environment it configures is built through the same check.
-    entry.configure = [configure = detail::defaults_when_empty(std::move(entry.configure), entry.parameters),
-                       label](const Parameters& parameters) {
-      ConfiguredEnvironment configured = configure(parameters);
-      if (configured.make) configured.make = detail::checked_factory(std::move(configured.make), label);
-      return configured;
-    };
-    const ConfiguredEnvironment defaults = entry.configure(default_parameters(entry.parameters));
-    if (!entry.make) entry.make = defaults.make;
-    if (!entry.record_demo) entry.record_demo = defaults.record_demo;
-  }
+  detail::prepare_parameters(entry, label);
   if (!entry.make) throw Error("registry: environment " + detail::quoted(entry.name) + " has no factory");
   entry.make = detail::checked_factory(std::move(entry.make), label);
   claim_environment_name(entry.name, kDiscrete, entry.defined_by_file);
@@ -255,33 +243,7 @@ Demonstration Registry::default_demo(const std::string& environment_name) const 
 
 EnvironmentChoice Registry::choose_environment(const std::string& spec) const {
   const ParsedSpec parsed = parse_spec(spec, "environment");
-  const EnvironmentEntry& entry = environment(parsed.name);
-  const std::string owner = "environment " + detail::quoted(entry.name);
-  if (entry.parameters.empty() && !parsed.arguments.empty()) {
-    throw InputError(owner + " takes no parameters (given: " + detail::quoted(spec) + ")");
-  }
-  EnvironmentChoice choice;
-  choice.name = entry.name;
-  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, owner);
-  if (!choice.parameters.any_given()) {
-    choice.make = entry.make;
-    if (entry.demo_file.empty() && entry.record_demo) {
-      choice.demo = entry.record_demo;
-      choice.demo_origin = DemoOrigin::recorded;
-    } else {
-      choice.demo = [demo_file = entry.demo_file, name = entry.name] { return load_committed_demo(demo_file, name); };
-    }
-    return choice;
-  }
-  ConfiguredEnvironment configured = entry.configure(choice.parameters);
-  if (!configured.record_demo) {
-    throw InputError(owner + " has no expert plan to record a demonstration for '" + choice.spec() +
-                     "'; give one with --demo");
-  }
-  choice.make = std::move(configured.make);
-  choice.demo = std::move(configured.record_demo);
-  choice.demo_origin = DemoOrigin::recorded;
-  return choice;
+  return detail::choose_environment<EnvironmentChoice>(environment(parsed.name), parsed, spec, load_committed_demo);
 }
 
 AgentChoice Registry::choose_agent(const std::string& spec,

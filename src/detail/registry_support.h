@@ -1,8 +1,9 @@
 // Internal: what the registry and the sections of other kinds share, so
-// that entries of every kind are listed and loaded alike: the names of a map
-// of entries, a list of names in a message, and an entry's committed
+// that entries of every kind are listed, loaded and chosen alike: the names
+// of a map of entries, a list of names in a message, an entry's committed
 // demonstration with the same checks (the entry has one, the file says it
-// is this environment's).
+// is this environment's), and an environment's parameters from its
+// declaration to the choice a spec makes.
 #pragma once
 
 #include <memory>
@@ -14,6 +15,7 @@
 #include "plots/data_files.h"
 #include "plots/errors.h"
 #include "plots/parameters.h"
+#include "plots/registry.h"
 
 namespace plots::detail {
 
@@ -93,6 +95,68 @@ Factory defaults_when_empty(Factory make, const ParameterSpecs& specs) {
   return [make = std::move(make), defaults = default_parameters(specs)](const Parameters& parameters) {
     return make(parameters.empty() ? defaults : parameters);
   };
+}
+
+// Prepares an environment entry of either kind (EnvironmentEntry,
+// ContinuousEnvironmentEntry) for the registry: an entry with parameters
+// must have `configure`, which is kept wrapped so that every environment it
+// configures goes through checked_factory and an empty Parameters means the
+// defaults; `make` and `record_demo`, when left empty, come from the
+// defaults. `label` names the entry (entry_label).
+template <class Entry>
+void prepare_parameters(Entry& entry, const std::string& label) {
+  if (entry.parameters.empty()) return;
+  if (!entry.configure) throw Error("registry: " + label + " has parameters but no configure");
+  entry.configure = [configure = defaults_when_empty(std::move(entry.configure), entry.parameters),
+                     label](const Parameters& parameters) {
+    auto configured = configure(parameters);
+    if (configured.make) configured.make = checked_factory(std::move(configured.make), label);
+    return configured;
+  };
+  const auto defaults = entry.configure(default_parameters(entry.parameters));
+  if (!entry.make) entry.make = defaults.make;
+  if (!entry.record_demo) entry.record_demo = defaults.record_demo;
+}
+
+// The environment `parsed` (the spec `spec`) chooses of `entry`, an entry of
+// either kind: with no parameter given, the entry's own factory and its
+// committed demonstration (`load_committed(demo_file, name)`), or for an
+// entry without one the demonstration its expert plan records; otherwise
+// what `configure` builds for the values, with the demonstration recorded
+// from the expert plan for them. Throws InputError for parameters given to
+// an entry that takes none, a bad key or value, or values the entry has no
+// expert plan for.
+template <class Choice, class Entry, class LoadCommitted>
+Choice choose_environment(const Entry& entry, const ParsedSpec& parsed, const std::string& spec,
+                          const LoadCommitted& load_committed) {
+  const std::string owner = "environment " + quoted(entry.name);
+  if (entry.parameters.empty() && !parsed.arguments.empty()) {
+    throw InputError(owner + " takes no parameters (given: " + quoted(spec) + ")");
+  }
+  Choice choice;
+  choice.name = entry.name;
+  choice.parameters = resolve_parameters(entry.parameters, parsed.arguments, owner);
+  if (!choice.parameters.any_given()) {
+    choice.make = entry.make;
+    if (entry.demo_file.empty() && entry.record_demo) {
+      choice.demo = entry.record_demo;
+      choice.demo_origin = DemoOrigin::recorded;
+    } else {
+      choice.demo = [load_committed, demo_file = entry.demo_file, name = entry.name] {
+        return load_committed(demo_file, name);
+      };
+    }
+    return choice;
+  }
+  auto configured = entry.configure(choice.parameters);
+  if (!configured.record_demo) {
+    throw InputError(owner + " has no expert plan to record a demonstration for '" + choice.spec() +
+                     "'; give one with --demo");
+  }
+  choice.make = std::move(configured.make);
+  choice.demo = std::move(configured.record_demo);
+  choice.demo_origin = DemoOrigin::recorded;
+  return choice;
 }
 
 }  // namespace plots::detail

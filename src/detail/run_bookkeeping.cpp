@@ -93,6 +93,7 @@ nlohmann::json parameters_json(const Parameters& parameters) {
 nlohmann::json run_report_json(const RunReport& report, const JsonOptions& options) {
   nlohmann::json document;
   document["environment"] = report.environment;
+  document["environment_spec"] = report.environment_parameters.spec(report.environment);
   document["environment_parameters"] = parameters_json(report.environment_parameters);
   document["agent"] = report.agent;
   document["agent_parameters"] = parameters_json(report.agent_parameters);

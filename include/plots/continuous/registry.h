@@ -20,13 +20,29 @@
 
 namespace plots {
 
+// What a parameterised continuous environment builds for one choice of its
+// parameters, and the environment a spec chooses: a discrete one's
+// (plots/registry.h) with the continuous factory and demonstration.
+using ContinuousConfiguredEnvironment = BasicConfiguredEnvironment<ContinuousEnvironmentFactory, ContinuousDemonstration>;
+using ContinuousEnvironmentChoice = BasicEnvironmentChoice<ContinuousEnvironmentFactory, ContinuousDemonstration>;
+
 struct PLOTS_API ContinuousEnvironmentEntry {
   std::string name;
   std::string description;
+  // Builds the environment with its parameters' defaults; may be left empty
+  // for an entry with `configure` (filled from the defaults), as for a
+  // discrete entry.
   ContinuousEnvironmentFactory make;
-  // The committed demonstration: absolute, or relative to <data>/demos/.
+  // The committed demonstration for the defaults: absolute, or relative to
+  // <data>/demos/.
   std::string demo_file;
   std::function<ContinuousDemonstration()> record_demo;  // from the expert plan; may be empty
+
+  // Parameters NAME(key=value,...) may set, and what they configure, with
+  // the meaning of EnvironmentEntry's: required together; `configure` may
+  // throw InputError for values it refuses.
+  ParameterSpecs parameters;
+  std::function<ContinuousConfiguredEnvironment(const Parameters&)> configure;
 };
 
 // The entry and the choice of a continuous agent are those of a discrete one
@@ -42,7 +58,9 @@ class PLOTS_API ContinuousSection final : public RegistrySection {
   std::string kind() const override { return kKind; }
   std::unique_ptr<RegistrySection> clone() const override { return std::make_unique<ContinuousSection>(*this); }
 
-  // Throw Error on a missing factory or a name taken by an entry of any kind.
+  // Throw Error on a missing factory, an entry with parameters but no
+  // `configure`, or a name taken by an entry of any kind; the factories are
+  // kept wrapped as Registry::add wraps a discrete entry's.
   void add(ContinuousEnvironmentEntry entry);
   void add(ContinuousAgentEntry entry);
 
@@ -58,6 +76,11 @@ class PLOTS_API ContinuousSection final : public RegistrySection {
   // checked; for an entry without a file (one registered from Python), what
   // its record_demo gives.
   ContinuousDemonstration default_demo(const std::string& environment_name) const;
+
+  // The environment a spec NAME or NAME(key=value,...) chooses, as
+  // Registry::choose_environment: the committed demo for the defaults, the
+  // one recorded from the expert plan for other values.
+  ContinuousEnvironmentChoice choose_environment(const std::string& spec) const;
 
   // The agent a spec NAME or NAME(key=value,...) chooses (with `extra`
   // arguments from flags), as Registry::choose_agent.

@@ -100,4 +100,10 @@ PLOTS_API SketchAnnotation arm_stirring_structure();
 // data/demos/arm.json holds).
 PLOTS_API ContinuousDemonstration record_arm_demonstration();
 
+// The same plan's demonstration in an arm built from `spec`: what
+// `arm(key=value,...)` learns from. The registered entry refuses a spec for
+// which the plan's actions leave the action box or its spoon does not stir
+// inside the bowl.
+PLOTS_API ContinuousDemonstration record_arm_demonstration(const ArmSpec& spec);
+
 }  // namespace plots

@@ -1,7 +1,9 @@
 #include "plots/domains/arm.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include <box2d/box2d.h>
@@ -44,6 +46,7 @@ void validate(const ArmSpec& spec) {
   if (!(spec.time_step > 0.0) || !std::isfinite(spec.time_step)) throw InputError("arm: time_step must be positive");
   if (!(spec.max_motor_torque > 0.0)) throw InputError("arm: max_motor_torque must be positive");
   if (!(spec.link_width > 0.0)) throw InputError("arm: link_width must be positive");
+  if (!(spec.bowl_radius > 0.0) || !std::isfinite(spec.bowl_radius)) throw InputError("arm: bowl_radius must be positive");
 }
 
 void build(ArmEnvironment::World& world, const ArmSpec& spec);
@@ -214,19 +217,128 @@ SketchAnnotation arm_stirring_structure() {
   return structure;
 }
 
-ContinuousDemonstration record_arm_demonstration() {
-  ArmEnvironment arm;
+ContinuousDemonstration record_arm_demonstration() { return record_arm_demonstration(ArmSpec{}); }
+
+ContinuousDemonstration record_arm_demonstration(const ArmSpec& spec) {
+  ArmEnvironment arm(spec);
   return record_continuous_demonstration(kArmEnvironmentName, arm, arm_stirring_expert_plan(), kArmDemoTolerance,
                                          arm_stirring_structure());
 }
 
+namespace {
+
+// The parameters of `arm(...)`: what a user may change of an ArmSpec and
+// the expert plan still make sense of. The initial posture, the link width
+// and the time step stay: the expert plan's speeds were designed for that
+// posture, and the others change nothing a user would look for.
+ParameterSpecs arm_parameters() {
+  const ArmSpec defaults;
+  return {
+      real_parameter("upper_arm_length", defaults.link_lengths[0], "length of the first link, shoulder to elbow (m)"),
+      real_parameter("forearm_length", defaults.link_lengths[1], "length of the second link, elbow to spoon (m)"),
+      real_parameter("speed_limit", defaults.speed_limit, "bound on every joint's target speed (rad/s)"),
+      unsigned_parameter("physics_steps_per_action", static_cast<std::uint64_t>(defaults.physics_steps_per_action),
+                         "Box2D steps of 1/60 s an action is held for"),
+      real_parameter("bowl_radius", defaults.bowl_radius, "radius of the bowl the spoon stirs in (m)"),
+  };
+}
+
+// A physics step costs microseconds; this bound keeps one action below a
+// second of simulation and the count inside an int.
+constexpr std::uint64_t kMostPhysicsStepsPerAction = 1000;
+
+// "arm(speed_limit=1.5)": how messages name the configuration.
+std::string arm_label(const Parameters& parameters) { return parameters.spec(kArmEnvironmentName); }
+
+// Every parameter that moves where the expert plan's spoon goes, as the user
+// gave them: "forearm_length=0.5, bowl_radius=0.2", for a message saying
+// which values keep the plan from the bowl.
+std::string given_geometry(const Parameters& parameters) {
+  std::string text;
+  for (const char* name : {"upper_arm_length", "forearm_length", "physics_steps_per_action", "bowl_radius"}) {
+    if (!parameters.given(name)) continue;
+    text += (text.empty() ? "" : ", ") + std::string(name) + "=" + format_value(parameters.values().at(name));
+  }
+  return text;
+}
+
+ArmSpec arm_spec_of(const Parameters& parameters) {
+  const std::string label = arm_label(parameters);
+  ArmSpec spec;
+  for (const char* name : {"upper_arm_length", "forearm_length", "speed_limit", "bowl_radius"}) {
+    const double value = parameters.real(name);
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw InputError(label + ": " + name + " is " + format_value(value) + "; it must be positive and finite");
+    }
+  }
+  spec.link_lengths = {parameters.real("upper_arm_length"), parameters.real("forearm_length")};
+  spec.speed_limit = parameters.real("speed_limit");
+  spec.bowl_radius = parameters.real("bowl_radius");
+  const std::uint64_t steps = parameters.unsigned_integer("physics_steps_per_action");
+  if (steps < 1 || steps > kMostPhysicsStepsPerAction) {
+    throw InputError(label + ": physics_steps_per_action is " + std::to_string(steps) + "; it must be 1 to " +
+                     std::to_string(kMostPhysicsStepsPerAction));
+  }
+  spec.physics_steps_per_action = static_cast<int>(steps);
+  return spec;
+}
+
+// Refuses a configuration in which the expert cannot show the procedure: a
+// speed limit below the plan's fastest joint speed (its actions would leave
+// the action box), or a geometry in which its reach ends outside the bowl
+// (the plan's speeds were designed for the default arm; on a changed one
+// they draw another path, which must still start its stirring in the bowl).
+void check_expert_plan_fits(const ArmSpec& spec, const Parameters& parameters) {
+  const std::string label = arm_label(parameters);
+  const std::vector<ContinuousAction> plan = arm_stirring_expert_plan();
+  double fastest = 0.0;
+  for (const ContinuousAction& action : plan) fastest = std::max(fastest, action.cwiseAbs().maxCoeff());
+  if (spec.speed_limit < fastest) {
+    throw InputError(label + ": speed_limit " + format_value(spec.speed_limit) +
+                     " rad/s is below the expert plan's fastest joint speed, " + format_value(fastest) +
+                     " rad/s, so the expert cannot demonstrate the procedure; use speed_limit >= " +
+                     format_value(fastest));
+  }
+  ArmEnvironment arm(spec);
+  const std::vector<ContinuousObservation> path = continuous_rollout(arm, plan);
+  const std::size_t reach_end = (*arm_stirring_structure().alignment)[1];  // where the first stroke starts
+  const double distance = (path[reach_end] - spec.bowl_center).norm();
+  if (distance <= spec.bowl_radius) return;
+  char where[200];
+  std::snprintf(where, sizeof where, "(%.3f, %.3f) m, %.3f m from the bowl's centre (%.2f, %.2f)", path[reach_end].x(),
+                path[reach_end].y(), distance, spec.bowl_center.x(), spec.bowl_center.y());
+  const std::string given = given_geometry(parameters);
+  throw InputError(label + ": the expert plan does not reach the bowl: its reach ends at " + where +
+                   ", outside bowl_radius " + format_value(spec.bowl_radius) +
+                   (given.empty() ? "" : "; with " + given + " the expert cannot demonstrate the procedure"));
+}
+
+ContinuousConfiguredEnvironment configure_arm(const Parameters& parameters) {
+  const ArmSpec spec = arm_spec_of(parameters);
+  check_expert_plan_fits(spec, parameters);
+  ContinuousConfiguredEnvironment configured;
+  configured.make = [spec] { return std::make_unique<ArmEnvironment>(spec); };
+  configured.record_demo = [spec] { return record_arm_demonstration(spec); };
+  return configured;
+}
+
+}  // namespace
+
 namespace registrars {
 
 void register_arm_environment(Registry& registry) {
-  continuous_section(registry).add(ContinuousEnvironmentEntry{
-      kArmEnvironmentName,
-      "Box2D planar arm, 2 links, joint speeds in [-2, 2] rad/s; reach a bowl, stir 3 times, withdraw (H = 34)",
-      [] { return std::make_unique<ArmEnvironment>(); }, kArmDemoFile, record_arm_demonstration});
+  ContinuousEnvironmentEntry entry;
+  entry.name = kArmEnvironmentName;
+  entry.description =
+      "Box2D planar arm, 2 links, joint speeds in [-2, 2] rad/s; reach a bowl, stir 3 times, withdraw (H = 34)";
+  entry.demo_file = kArmDemoFile;
+  entry.parameters = arm_parameters();
+  entry.configure = configure_arm;
+  // The defaults' factory and recorder are the ones of ArmSpec{} (the
+  // committed demo was recorded by record_arm_demonstration()).
+  entry.make = [] { return std::make_unique<ArmEnvironment>(); };
+  entry.record_demo = [] { return record_arm_demonstration(); };
+  continuous_section(registry).add(std::move(entry));
 }
 
 }  // namespace registrars

@@ -120,3 +120,55 @@ TEST_CASE("An out-of-bounds action names the component and its bounds") {
   CHECK_THROWS_WITH(arm.step((ContinuousAction(2) << 0.0, 2.5).finished()),
                     Contains("component 1 = 2.5 is outside its bounds [-2, 2]"));
 }
+
+TEST_CASE("arm(...) chooses an arm of those parameters and the expert's demo recorded on it") {
+  const ContinuousSection& section = continuous_section(builtin_with_continuous());
+  // The defaults: the committed demo, the default arm.
+  const ContinuousEnvironmentChoice plain = section.choose_environment("arm");
+  CHECK(plain.spec() == "arm");
+  CHECK(plain.demo_origin == DemoOrigin::committed);
+  const ContinuousDemonstration committed = plain.demo();
+  CHECK(committed.source.find("arm.json") != std::string::npos);
+  CHECK(plain.parameters.real("speed_limit") == 2.0);
+
+  const ContinuousEnvironmentChoice slower = section.choose_environment("arm(speed_limit=1.5,bowl_radius=0.25)");
+  CHECK(slower.spec() == "arm(bowl_radius=0.25,speed_limit=1.5)");
+  CHECK(slower.demo_origin == DemoOrigin::recorded);
+  auto arm = slower.make();
+  CHECK(arm->action_bounds().upper == Eigen::Vector2d(1.5, 1.5));
+  const auto& built = dynamic_cast<const ArmEnvironment&>(*arm);
+  CHECK(built.spec().bowl_radius == 0.25);
+  // The demo is the expert plan's on that arm: its observations are what the
+  // plan reaches there, and the speed limit does not change the path (every
+  // expert speed is within 1.5 rad/s), so they are the committed demo's.
+  const ContinuousDemonstration recorded = slower.demo();
+  CHECK(recorded.environment == "arm");
+  CHECK(identical(recorded.observations, continuous_rollout(*arm, arm_stirring_expert_plan())));
+  CHECK(identical(recorded.observations, committed.observations));
+  CHECK(recorded.structure.sketch == committed.structure.sketch);
+
+  // A longer forearm moves the spoon: another demonstration.
+  const ContinuousEnvironmentChoice longer = section.choose_environment("arm(forearm_length=0.85)");
+  auto longer_arm = longer.make();
+  CHECK(dynamic_cast<const ArmEnvironment&>(*longer_arm).spec().link_lengths == std::vector<double>{1.0, 0.85});
+  CHECK(longer.demo().observations.back() != committed.observations.back());
+}
+
+TEST_CASE("arm(...) refuses values the expert plan cannot demonstrate, naming the parameter") {
+  const ContinuousSection& section = continuous_section(builtin_with_continuous());
+  CHECK_THROWS_WITH(section.choose_environment("arm(speed_limit=1.2)"),
+                    Contains("arm(speed_limit=1.2): speed_limit 1.2 rad/s is below the expert plan's fastest joint "
+                             "speed, 1.47 rad/s"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(forearm_length=0.6)"),
+                    Contains("the expert plan does not reach the bowl") && Contains("with forearm_length=0.6"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(bowl_radius=0.2)"),
+                    Contains("outside bowl_radius 0.2") && Contains("with bowl_radius=0.2"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(bowl_radius=-1)"), Contains("bowl_radius is -1; it must be positive"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(upper_arm_length=0)"),
+                    Contains("upper_arm_length is 0; it must be positive"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(physics_steps_per_action=0)"),
+                    Contains("physics_steps_per_action is 0; it must be 1 to 1000"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(elbow=2)"),
+                    Contains("environment 'arm' has no parameter 'elbow'") && Contains("forearm_length (real, default 0.8)"));
+  CHECK_THROWS_WITH(section.choose_environment("arm(speed_limit=fast)"), Contains("speed_limit"));
+}
