@@ -147,14 +147,7 @@ int run_discrete(const RunOptions& options, const Registry& registry) {
   result.agent_parameters = agent.parameters;
 
   print_result(options, result, environment.make, print_summary);
-  if (!options.save_plan.empty()) {
-    if (result.learned()) {
-      save_plan_file(plan_file_of(result, chosen.origin), options.save_plan);
-      if (!options.quiet && !options.json && !options.json_line) std::printf("plan file    %s\n", options.save_plan.c_str());
-    } else {
-      std::cerr << "plots-run: note: --save-plan: nothing saved, the procedure was not learned\n";
-    }
-  }
+  if (!options.save_plan.empty()) save_learned_plan(options, result, plan_file_of(result, chosen.origin));
   return result.learned() ? kLearned : kNotLearned;
 }
 
@@ -169,11 +162,14 @@ int check_discrete(const RunOptions& options, const Registry& registry) {
 
 int replay(const std::string& path, const RunOptions& options, const Registry& registry) {
   const PlanFile plan = load_plan_file(path);
+  // The file's kind is the environment's: a plan of one kind cannot run on
+  // an environment of the other.
   if (auto kind = registry.environment_kind(parse_spec(plan.environment_spec, path + ": environment").name);
-      kind && *kind != Registry::kDiscrete) {
-    throw InputError(path + ": environment " + quote_input(plan.environment_spec) + " is " + *kind +
-                     "; plan files hold discrete plans");
+      kind && *kind != plan.kind) {
+    throw InputError(path + ": field 'kind' is " + quote_input(plan.kind) + " but environment " +
+                     quote_input(plan.environment_spec) + " is " + *kind);
   }
+  if (plan.continuous()) return replay_continuous(path, plan, options, registry);
   const EnvironmentChoice environment = registry.choose_environment(plan.environment_spec);
   auto fresh = environment.make();
   // Every field is checked against what it names before anything is
@@ -188,20 +184,7 @@ int replay(const std::string& path, const RunOptions& options, const Registry& r
   if (demo_file.empty() && plan.demo_origin == DemoOrigin::file) demo_file = plan.demo_source;
   const ChosenDemo chosen = choose_demo(environment, demo_file);
   const Demonstration& demo = chosen.demo;
-  const std::string hash = demonstration_sha256(demo);
-  if (hash != plan.demo_sha256) {
-    if (chosen.origin != DemoOrigin::file) {
-      // The demonstration comes from the environment itself: the environment changed.
-      throw InputError(path + ": environment " + quote_input(environment.spec()) + " has changed since the plan was " +
-                       "saved: its " + (chosen.origin == DemoOrigin::committed ? "committed demonstration " : "") +
-                       (chosen.origin == DemoOrigin::recorded ? "demonstration recorded from its expert plan " : "") +
-                       "(" + demo.source + ", H = " + std::to_string(demo.horizon()) + ") is not the one the plan " +
-                       "was learned on (" + std::to_string(plan.plan.size()) + " actions; SHA-256 " + plan.demo_sha256 +
-                       " then, " + hash + " now)");
-    }
-    throw InputError(path + ": the plan was learned on a demonstration with SHA-256 " + plan.demo_sha256 + ", but " +
-                     demo.source + " has SHA-256 " + hash + "; the demonstration is not the same");
-  }
+  check_plan_demo(plan, chosen.origin, demo.source, demo.horizon(), demonstration_sha256(demo), environment.spec(), path);
   const ReplayReport report = replay_plan(plan, *fresh, demo);
   if (!options.quiet) {
     std::printf("plan         %s (%zu actions, agent %s, seed %llu)\n", path.c_str(), plan.plan.size(),
@@ -332,7 +315,7 @@ int run(int argc, char** argv) {
   add_memory_option(app, options.max_memory_mebibytes);
   reads(app.get_option("--max-memory"), kEveryMode);
   reads(app.add_option("--save-plan", options.save_plan, "write the learned plan to this plan file (JSON)")->type_name("FILE"),
-        kLearningDiscrete);
+        kLearning);
   add_isolation_options(app, options.isolation, "--check");
   reads(app.get_option("--isolate"), kCheckingDiscrete);
   reads(app.get_option("--step-timeout"), kCheckingDiscrete);
@@ -430,6 +413,15 @@ int print_conformance(const RunOptions& options, const std::string& environment,
   }
   if (!options.quiet) std::cout << "conforms: all " << report.checks.size() << " checks passed\n";
   return kLearned;
+}
+
+void save_learned_plan(const RunOptions& options, const RunReport& result, const PlanFile& plan) {
+  if (!result.learned()) {
+    std::cerr << "plots-run: note: --save-plan: nothing saved, the procedure was not learned\n";
+    return;
+  }
+  save_plan_file(plan, options.save_plan);
+  if (!options.quiet && !options.json && !options.json_line) std::printf("plan file    %s\n", options.save_plan.c_str());
 }
 
 JsonOptions json_options(const RunOptions& options) {

@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "plots/conformance.h"
+#include "plots/plan_file.h"
 #include "plots/registry.h"
 #include "plots/run_report.h"
 
@@ -52,6 +53,11 @@ RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progre
 int print_conformance(const RunOptions& options, const std::string& environment, const std::string& demo_source,
                       const ConformanceReport& report);
 
+// --save-plan: writes `plan` when `result` learned the procedure (saying so
+// unless the output is JSON or quiet), else notes on stderr that nothing was
+// saved.
+void save_learned_plan(const RunOptions& options, const RunReport& result, const PlanFile& plan);
+
 // JSON of a result as --json or --jsonl asks.
 JsonOptions json_options(const RunOptions& options);
 
@@ -60,6 +66,10 @@ int run_continuous(const RunOptions& options, const Registry& registry);
 
 // --check on a continuous environment.
 int check_continuous(const RunOptions& options, const Registry& registry);
+
+// --replay of a continuous plan file (`plan`, read from `path`).
+int replay_continuous(const std::string& path, const PlanFile& plan, const RunOptions& options,
+                      const Registry& registry);
 
 // Prints a result of either kind as the options ask: JSON, JSON Lines or
 // `print_summary`, then with --render the initial state and the state the

@@ -1,5 +1,5 @@
 // plots-run on a continuous environment: the same flags where they apply,
-// plus --tolerance and --plot.
+// plus --tolerance and --plot; and --replay of a continuous plan file.
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -7,6 +7,7 @@
 #include "plot_scripts.h"
 #include "plots/continuous/conformance.h"
 #include "plots/continuous/figure.h"
+#include "plots/continuous/plan_file.h"
 #include "plots/continuous/registry.h"
 #include "plots/continuous/runner.h"
 #include "plots_run.h"
@@ -15,16 +16,29 @@ namespace plots::cli {
 
 namespace {
 
-// --demo's file, or the demo the environment's spec chooses (the committed
-// one for the defaults, the expert's recording for other values).
-ContinuousDemonstration choose_continuous_demo(const ContinuousEnvironmentChoice& environment, const RunOptions& options) {
-  ContinuousDemonstration demo =
-      options.demo_file.empty() ? environment.demo() : load_continuous_demonstration(options.demo_file);
-  if (demo.environment != environment.name) {
-    throw InputError(demo.source + ": field 'environment' is " + quote_input(demo.environment) + " but --env is " +
-                     quote_input(environment.name));
+// The demo a continuous run uses, and where it came from: `demo_file`, or
+// the demo the environment's spec chooses (the committed one for the
+// defaults, the expert's recording for other values).
+struct ChosenContinuousDemo {
+  ContinuousDemonstration demo;
+  DemoOrigin origin = DemoOrigin::committed;
+};
+
+ChosenContinuousDemo choose_continuous_demo(const ContinuousEnvironmentChoice& environment,
+                                            const std::string& demo_file) {
+  ChosenContinuousDemo chosen;
+  if (demo_file.empty()) {
+    chosen.demo = environment.demo();
+    chosen.origin = environment.demo_origin;
+  } else {
+    chosen.demo = load_continuous_demonstration(demo_file);
+    chosen.origin = DemoOrigin::file;
   }
-  return demo;
+  if (chosen.demo.environment != environment.name) {
+    throw InputError(chosen.demo.source + ": field 'environment' is " + quote_input(chosen.demo.environment) +
+                     " but --env is " + quote_input(environment.name));
+  }
+  return chosen;
 }
 
 void print_continuous_summary(const ContinuousLearnResult& result) {
@@ -64,16 +78,15 @@ PathFigure path_figure(const ContinuousLearnResult& result, const ContinuousDemo
 }  // namespace
 
 int run_continuous(const RunOptions& options, const Registry& registry) {
-  if (!options.save_plan.empty()) {
-    throw InputError("--save-plan: plan files hold discrete plans; '" + options.environment + "' is continuous");
-  }
   const ContinuousSection& section = continuous_section(registry);
   const ContinuousEnvironmentChoice environment = section.choose_environment(options.environment);
   // As for a discrete environment: a named agent is checked before the demo
   // is read, the default depends on what the demo carries.
   std::optional<ContinuousAgentChoice> named_agent;
   if (options.agent_given) named_agent = section.choose_agent(options.agent, options.agent_arguments);
-  ContinuousDemonstration demo = choose_continuous_demo(environment, options);
+  check_writable(options.save_plan, "--save-plan");
+  ChosenContinuousDemo chosen = choose_continuous_demo(environment, options.demo_file);
+  ContinuousDemonstration& demo = chosen.demo;
   const ContinuousAgentChoice agent =
       named_agent ? *named_agent : section.choose_agent(default_agent_for(demo), options.agent_arguments);
   if (options.tolerance_given) {
@@ -103,14 +116,50 @@ int run_continuous(const RunOptions& options, const Registry& registry) {
     plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), "", options.plot_file);
     if (!options.quiet && !options.json && !options.json_line) std::cout << "figure       " << options.plot_file << "\n";
   }
+  if (!options.save_plan.empty()) save_learned_plan(options, result, plan_file_of(result, chosen.origin));
   return result.learned() ? kLearned : kNotLearned;
 }
 
 int check_continuous(const RunOptions& options, const Registry& registry) {
   const ContinuousEnvironmentChoice environment = continuous_section(registry).choose_environment(options.environment);
-  const ContinuousDemonstration demo = choose_continuous_demo(environment, options);
+  const ContinuousDemonstration demo = choose_continuous_demo(environment, options.demo_file).demo;
   return print_conformance(options, environment.spec(), demo.source,
                            check_continuous_environment(environment.make, &demo));
+}
+
+int replay_continuous(const std::string& path, const PlanFile& plan, const RunOptions& options,
+                      const Registry& registry) {
+  const ContinuousSection& section = continuous_section(registry);
+  const ContinuousEnvironmentChoice environment = section.choose_environment(plan.environment_spec);
+  auto fresh = environment.make();
+  // The checks of a discrete replay, in the same order: the environment's
+  // parameters and action components, the agent's parameters (when the
+  // agent is registered), then the demonstration.
+  std::vector<std::string> component_names;
+  for (std::size_t i = 0; i < fresh->action_dimension(); ++i) component_names.push_back(fresh->action_component_name(i));
+  check_plan_environment(plan, environment.parameters, component_names, path);
+  const std::string agent_name = parse_spec(plan.agent_spec, path + ": field 'agent'").name;
+  if (registry.agent_kind(agent_name) == std::optional<std::string>(ContinuousSection::kKind)) {
+    check_plan_agent(plan, section.choose_agent(plan.agent_spec).parameters, path);
+  }
+  std::string demo_file = options.demo_file;
+  if (demo_file.empty() && plan.demo_origin == DemoOrigin::file) demo_file = plan.demo_source;
+  ChosenContinuousDemo chosen = choose_continuous_demo(environment, demo_file);
+  // The run learned on the demo with the tolerance the file records (its
+  // own, or --tolerance's); a demo made in memory is hashed with it.
+  chosen.demo.tolerance = plan.tolerance;
+  const ContinuousDemonstration& demo = chosen.demo;
+  check_plan_demo(plan, chosen.origin, demo.source, demo.horizon(), continuous_demonstration_sha256(demo),
+                  environment.spec(), path);
+  const ContinuousReplayReport report = replay_continuous_plan(plan, *fresh, demo, path);
+  if (!options.quiet) {
+    std::printf("plan         %s (%zu actions, agent %s, seed %llu)\n", path.c_str(), plan.length(),
+                plan.agent_spec.c_str(), static_cast<unsigned long long>(plan.seed));
+    std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", environment.spec().c_str(), demo.horizon(),
+                plan.tolerance, demo.source.c_str());
+    std::printf("replay       %s\n", report.text().c_str());
+  }
+  return report.reproduced ? kLearned : kNotLearned;
 }
 
 }  // namespace plots::cli

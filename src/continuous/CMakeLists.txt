@@ -23,6 +23,7 @@ target_sources(plots_continuous PRIVATE
   demonstration.cpp
   environment.cpp
   figure.cpp
+  plan_file.cpp
   registry.cpp
   runner.cpp)
 

@@ -1,5 +1,6 @@
 #include "plots/plan_file.h"
 
+#include <cmath>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -57,12 +58,21 @@ std::map<std::string, ParameterValue> parse_values(const nlohmann::json& object,
 std::string plan_file_json(const PlanFile& plan) {
   nlohmann::json document;
   document["format"] = "plots-plan";
-  document["format_version"] = plan.format_version;
+  // Always the current version: a plan read from an older file is written
+  // in the format this plots reads and writes.
+  document["format_version"] = kPlanFileFormatVersion;
+  document["kind"] = plan.kind;
   document["environment"] = plan.environment_spec;
   document["environment_parameters"] = values_json(plan.environment_parameters);
   document["action_names"] = plan.action_names;
-  document["plan"] = plan.plan;
-  document["plan_names"] = plan.plan_names();
+  if (plan.continuous()) {
+    // nlohmann prints a double in the shortest form that reads back to it.
+    document["plan"] = plan.continuous_plan;
+    document["tolerance"] = plan.tolerance;
+  } else {
+    document["plan"] = plan.plan;
+    document["plan_names"] = plan.plan_names();
+  }
   document["demo"] = {{"origin", describe(plan.demo_origin)}, {"source", plan.demo_source}, {"sha256", plan.demo_sha256}};
   document["agent"] = plan.agent_spec;
   document["agent_parameters"] = values_json(plan.agent_parameters);
@@ -73,38 +83,11 @@ std::string plan_file_json(const PlanFile& plan) {
   return document.dump(2) + "\n";
 }
 
-PlanFile parse_plan_file(const std::string& json_text, const std::string& source) {
+namespace {
+
+void parse_discrete_plan(const nlohmann::json& document, const std::string& source, PlanFile& plan) {
   using detail::at;
-  using detail::require;
-  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
-  const nlohmann::json& document = parsed.value();
-  detail::expect_object(document, source, "(top level)");
-  detail::expect_known_fields(document,
-                              {"format", "format_version", "environment", "environment_parameters", "action_names",
-                               "plan", "plan_names", "demo", "agent", "agent_parameters", "seed", "episodes",
-                               "plots_version", "git_commit"},
-                              source, "");
-  if (detail::expect_string(require(document, "format", source), source, "format") != "plots-plan") {
-    throw InputError(at(source, "format") + " is not \"plots-plan\": this is not a plots plan file");
-  }
-  PlanFile plan;
-  const long long version = detail::expect_integer(require(document, "format_version", source), source, "format_version",
-                                                   0, std::numeric_limits<int>::max());
-  if (version != kPlanFileFormatVersion) {
-    throw InputError(at(source, "format_version") + " is " + std::to_string(version) + "; this plots reads version " +
-                     std::to_string(kPlanFileFormatVersion));
-  }
-  plan.format_version = static_cast<int>(version);
-  plan.environment_spec = detail::expect_string(require(document, "environment", source), source, "environment");
-  if (auto it = document.find("environment_parameters"); it != document.end()) {
-    plan.environment_parameters = parse_values(*it, source, "environment_parameters");
-  }
-  const nlohmann::json& names = require(document, "action_names", source);
-  detail::expect_array(names, source, "action_names");
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    plan.action_names.push_back(detail::expect_string(names[i], source, detail::indexed("action_names", i)));
-  }
-  const nlohmann::json& actions = require(document, "plan", source);
+  const nlohmann::json& actions = detail::require(document, "plan", source);
   detail::expect_array(actions, source, "plan");
   for (std::size_t t = 0; t < actions.size(); ++t) {
     const std::string field = detail::indexed("plan", t);
@@ -134,6 +117,91 @@ PlanFile parse_plan_file(const std::string& json_text, const std::string& source
                          " in 'action_names'");
       }
     }
+  }
+}
+
+// A finite JSON number; `field` names it.
+double expect_finite(const nlohmann::json& value, const std::string& source, const std::string& field) {
+  const double number = detail::expect_number(value, source, field);
+  if (!std::isfinite(number)) throw InputError(detail::at(source, field) + " is not a finite number");
+  return number;
+}
+
+void parse_continuous_plan(const nlohmann::json& document, const std::string& source, PlanFile& plan) {
+  using detail::at;
+  const nlohmann::json& actions = detail::require(document, "plan", source);
+  detail::expect_array(actions, source, "plan");
+  const std::size_t components = plan.action_names.size();
+  if (components == 0) throw InputError(at(source, "action_names") + " is empty; a continuous action has components");
+  for (std::size_t t = 0; t < actions.size(); ++t) {
+    const std::string field = detail::indexed("plan", t);
+    detail::expect_array(actions[t], source, field);
+    if (actions[t].size() != components) {
+      throw InputError(at(source, field) + " has " + std::to_string(actions[t].size()) + " values, but 'action_names' " +
+                       "names " + std::to_string(components) + " action components");
+    }
+    std::vector<double> action;
+    for (std::size_t i = 0; i < components; ++i) {
+      action.push_back(expect_finite(actions[t][i], source, field + "[" + std::to_string(i) + "]"));
+    }
+    plan.continuous_plan.push_back(std::move(action));
+  }
+  plan.tolerance = expect_finite(detail::require(document, "tolerance", source), source, "tolerance");
+  if (!(plan.tolerance > 0.0)) {
+    throw InputError(at(source, "tolerance") + " is " + format_value(plan.tolerance) + "; it must be positive");
+  }
+}
+
+}  // namespace
+
+PlanFile parse_plan_file(const std::string& json_text, const std::string& source) {
+  using detail::at;
+  using detail::require;
+  const detail::JsonDocument parsed = detail::parse_json(json_text, source);
+  const nlohmann::json& document = parsed.value();
+  detail::expect_object(document, source, "(top level)");
+  if (detail::expect_string(require(document, "format", source), source, "format") != "plots-plan") {
+    throw InputError(at(source, "format") + " is not \"plots-plan\": this is not a plots plan file");
+  }
+  PlanFile plan;
+  const long long version = detail::expect_integer(require(document, "format_version", source), source, "format_version",
+                                                   0, std::numeric_limits<int>::max());
+  if (version != 1 && version != kPlanFileFormatVersion) {
+    throw InputError(at(source, "format_version") + " is " + std::to_string(version) + "; this plots reads versions 1 to " +
+                     std::to_string(kPlanFileFormatVersion));
+  }
+  plan.format_version = static_cast<int>(version);
+  // Version 1 files hold discrete plans and have no kind.
+  if (version == 1) {
+    plan.kind = kDiscretePlan;
+  } else {
+    plan.kind = detail::expect_string(require(document, "kind", source), source, "kind");
+    if (plan.kind != kDiscretePlan && plan.kind != kContinuousPlan) {
+      throw InputError(at(source, "kind") + " is " + detail::quoted(plan.kind) + "; it is " + kDiscretePlan + " or " +
+                       kContinuousPlan);
+    }
+  }
+  // The fields of every kind, then the kind's own: a discrete plan's names
+  // of its actions, a continuous plan's tolerance; version 1 had no kind.
+  std::vector<std::string> known = {"format", "format_version", "environment", "environment_parameters", "action_names",
+                                    "plan", "demo", "agent", "agent_parameters", "seed", "episodes", "plots_version",
+                                    "git_commit"};
+  if (version != 1) known.push_back("kind");
+  known.push_back(plan.continuous() ? "tolerance" : "plan_names");
+  detail::expect_known_fields(document, known, source, "");
+  plan.environment_spec = detail::expect_string(require(document, "environment", source), source, "environment");
+  if (auto it = document.find("environment_parameters"); it != document.end()) {
+    plan.environment_parameters = parse_values(*it, source, "environment_parameters");
+  }
+  const nlohmann::json& names = require(document, "action_names", source);
+  detail::expect_array(names, source, "action_names");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    plan.action_names.push_back(detail::expect_string(names[i], source, detail::indexed("action_names", i)));
+  }
+  if (plan.continuous()) {
+    parse_continuous_plan(document, source, plan);
+  } else {
+    parse_discrete_plan(document, source, plan);
   }
   const nlohmann::json& demo = require(document, "demo", source);
   detail::expect_object(demo, source, "demo");
@@ -213,43 +281,72 @@ void check_values(const std::map<std::string, ParameterValue>& stored, const Par
 
 void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
                             const std::string& source) {
+  std::vector<std::string> names;
+  for (Action a = 0; a < environment.num_actions(); ++a) names.push_back(environment.action_name(a));
+  check_plan_environment(plan, parameters, names, source);
+}
+
+void check_plan_environment(const PlanFile& plan, const Parameters& parameters,
+                            const std::vector<std::string>& action_names, const std::string& source) {
   const std::string owner = "environment " + detail::quoted(plan.environment_spec);
   check_values(plan.environment_parameters, parameters, source, "environment_parameters", owner);
-  const auto actions = static_cast<std::size_t>(environment.num_actions());
-  if (actions != plan.action_names.size()) {
-    throw InputError(detail::at(source, "action_names") + " lists " + std::to_string(plan.action_names.size()) +
-                     " actions but " + owner + " has " + std::to_string(actions) +
+  const char* noun = plan.continuous() ? " action components" : " actions";
+  const char* names_one = plan.continuous() ? " calls action component " : " calls action ";
+  if (action_names.size() != plan.action_names.size()) {
+    throw InputError(detail::at(source, "action_names") + " lists " + std::to_string(plan.action_names.size()) + noun +
+                     " but " + owner + " has " + std::to_string(action_names.size()) +
                      " now; the environment changed since the plan was saved");
   }
-  for (std::size_t a = 0; a < actions; ++a) {
-    const std::string name = environment.action_name(static_cast<Action>(a));
-    if (name != plan.action_names[a]) {
+  for (std::size_t a = 0; a < action_names.size(); ++a) {
+    if (action_names[a] != plan.action_names[a]) {
       throw InputError(detail::at(source, detail::indexed("action_names", a)) + " is " +
-                       detail::quoted(plan.action_names[a]) + " but " + owner + " calls action " + std::to_string(a) +
-                       " " + detail::quoted(name) + " now; the environment changed since the plan was saved");
+                       detail::quoted(plan.action_names[a]) + " but " + owner + names_one + std::to_string(a) + " " +
+                       detail::quoted(action_names[a]) + " now; the environment changed since the plan was saved");
     }
   }
+}
+
+void check_plan_demo(const PlanFile& plan, DemoOrigin origin, const std::string& demo_source, std::size_t demo_horizon,
+                     const std::string& demo_sha256, const std::string& environment_spec, const std::string& source) {
+  if (demo_sha256 == plan.demo_sha256) return;
+  if (origin != DemoOrigin::file) {
+    // The demonstration comes from the environment itself: the environment changed.
+    throw InputError(source + ": environment " + detail::quoted(environment_spec) + " has changed since the plan was " +
+                     "saved: its " + (origin == DemoOrigin::committed ? "committed demonstration " : "") +
+                     (origin == DemoOrigin::recorded ? "demonstration recorded from its expert plan " : "") + "(" +
+                     demo_source + ", H = " + std::to_string(demo_horizon) + ") is not the one the plan was learned on (" +
+                     std::to_string(plan.length()) + " actions; SHA-256 " + plan.demo_sha256 + " then, " + demo_sha256 +
+                     " now)");
+  }
+  throw InputError(source + ": the plan was learned on a demonstration with SHA-256 " + plan.demo_sha256 + ", but " +
+                   demo_source + " has SHA-256 " + demo_sha256 + "; the demonstration is not the same");
 }
 
 void check_plan_agent(const PlanFile& plan, const Parameters& parameters, const std::string& source) {
   check_values(plan.agent_parameters, parameters, source, "agent_parameters", "agent " + detail::quoted(plan.agent_spec));
 }
 
-PlanFile plan_file_of(const LearnResult& result, DemoOrigin origin) {
+PlanFile plan_file_fields(const RunReport& report, DemoOrigin origin) {
   PlanFile plan;
-  plan.environment_spec = result.environment_parameters.spec(result.environment);
-  plan.environment_parameters = result.environment_parameters.values();
-  plan.action_names = result.action_names;
-  plan.plan = result.plan;
+  plan.environment_spec = report.environment_parameters.spec(report.environment);
+  plan.environment_parameters = report.environment_parameters.values();
   plan.demo_origin = origin;
-  plan.demo_source = result.demo_source;
-  plan.demo_sha256 = result.demo_sha256;
-  plan.agent_spec = result.agent_parameters.spec(result.agent);
-  plan.agent_parameters = result.agent_parameters.values();
-  plan.seed = result.seed;
-  plan.episodes = result.episodes;
+  plan.demo_source = report.demo_source;
+  plan.demo_sha256 = report.demo_sha256;
+  plan.agent_spec = report.agent_parameters.spec(report.agent);
+  plan.agent_parameters = report.agent_parameters.values();
+  plan.seed = report.seed;
+  plan.episodes = report.episodes;
   plan.plots_version = version();
   plan.git_commit = git_commit();
+  return plan;
+}
+
+PlanFile plan_file_of(const LearnResult& result, DemoOrigin origin) {
+  PlanFile plan = plan_file_fields(result, origin);
+  plan.kind = kDiscretePlan;
+  plan.action_names = result.action_names;
+  plan.plan = result.plan;
   return plan;
 }
 
@@ -259,25 +356,35 @@ void save_plan_file(const PlanFile& plan, const std::string& path) {
   write_text_file_atomically(path, plan_file_json(plan));
 }
 
+std::string replay_text(const ReplayCounts& counts, const std::string& expected, const std::string& reached,
+                        const std::string& action, const std::string& detail) {
+  if (!counts.reset_matches) {
+    return "diverges at reset: the environment starts at " + reached + ", the demonstration at " + expected + detail;
+  }
+  if (counts.reproduced) {
+    return "reproduces the demonstration: " + std::to_string(counts.matched) + " of " + std::to_string(counts.horizon) +
+           " steps";
+  }
+  if (counts.matched < counts.plan_length && counts.matched < counts.horizon) {
+    return "diverges at step " + std::to_string(counts.matched) + (action.empty() ? "" : " (" + action + ")") +
+           " after " + std::to_string(counts.matched) + " matching steps: expected " + expected + ", reached " +
+           reached + detail;
+  }
+  return "matches " + std::to_string(counts.matched) + " steps but the plan has " + std::to_string(counts.plan_length) +
+         " actions and the demonstration " + std::to_string(counts.horizon);
+}
+
 std::string ReplayReport::text(const std::vector<std::string>& plan_names) const {
   auto values = [](const Observation& observation) { return nlohmann::json(observation).dump(); };
-  if (!reset_matches) {
-    return "diverges at reset: the environment starts at " + values(reached) + ", the demonstration at " +
-           values(expected);
-  }
-  if (reproduced) {
-    return "reproduces the demonstration: " + std::to_string(matched) + " of " + std::to_string(horizon) + " steps";
-  }
-  if (matched < plan_length && matched < horizon) {
-    const std::string action = matched < plan_names.size() ? " ('" + plan_names[matched] + "')" : "";
-    return "diverges at step " + std::to_string(matched) + action + " after " + std::to_string(matched) +
-           " matching steps: expected " + values(expected) + ", reached " + values(reached);
-  }
-  return "matches " + std::to_string(matched) + " steps but the plan has " + std::to_string(plan_length) +
-         " actions and the demonstration " + std::to_string(horizon);
+  const std::string action = matched < plan_names.size() ? "'" + plan_names[matched] + "'" : "";
+  return replay_text(*this, values(expected), values(reached), action);
 }
 
 ReplayReport replay_plan(const PlanFile& plan, Environment& environment, const Demonstration& demo) {
+  if (plan.continuous()) {
+    throw InputError("the plan file holds a continuous plan; environment '" + plan.environment_spec +
+                     "' is replayed by the continuous module (replay_continuous_plan)");
+  }
   const auto actions = static_cast<std::size_t>(environment.num_actions());
   if (actions != plan.action_names.size()) {
     throw InputError("the plan file lists " + std::to_string(plan.action_names.size()) + " actions but environment '" +

@@ -199,14 +199,14 @@ const json& require(const json& object, const std::string& field, const std::str
   return *it;
 }
 
-void expect_known_fields(const json& object, std::initializer_list<const char*> known, const std::string& source,
+void expect_known_fields(const json& object, const std::vector<std::string>& known, const std::string& source,
                          const std::string& where) {
   for (const auto& member : object.items()) {
     bool is_known = false;
-    for (const char* name : known) is_known = is_known || member.key() == name;
+    for (const std::string& name : known) is_known = is_known || member.key() == name;
     if (is_known) continue;
     std::string names;
-    for (const char* name : known) names += (names.empty() ? "" : ", ") + std::string(name);
+    for (const std::string& name : known) names += (names.empty() ? "" : ", ") + name;
     const std::string field = where.empty() ? member.key() : where + "." + member.key();
     throw InputError(at(source, field) + " is not a known field here; known fields: " + names);
   }

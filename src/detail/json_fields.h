@@ -8,7 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <initializer_list>
+#include <vector>
 #include <string>
 #include <utility>
 
@@ -70,7 +70,7 @@ const nlohmann::json& require(const nlohmann::json& object, const std::string& f
 // member and listing the known ones: a misspelt optional field ("inventroy")
 // would otherwise be ignored without a word. `where` is the object's own
 // location ("" for the top level).
-void expect_known_fields(const nlohmann::json& object, std::initializer_list<const char*> known,
+void expect_known_fields(const nlohmann::json& object, const std::vector<std::string>& known,
                          const std::string& source, const std::string& where);
 
 // Type checks that throw InputError "FILE: field 'F' must be TYPE, found TYPE".

@@ -1,8 +1,11 @@
 // plots-run and plots-demos on a continuous environment, as a user runs them.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "plots/continuous/continuous.h"
 #include "support/test_support.h"
@@ -174,4 +177,75 @@ TEST_CASE("plots-run --plot: a path that cannot take the PNG is refused before l
     CHECK(result.exit_code == 2);
     CHECK_THAT(result.output, Contains("--plot") && !Contains("Traceback") && !Contains("episodes"));
   }
+}
+
+TEST_CASE("plots-run --env 'arm(...)' learns the expert's demo for those parameters and reports the spec") {
+  const auto result = run_command(kRun + " --env 'arm(speed_limit=1.5,bowl_radius=0.25)' --seed 1 --json");
+  REQUIRE(result.exit_code == 0);
+  const auto document = nlohmann::json::parse(result.output);
+  CHECK(document["environment"] == "arm");
+  CHECK(document["environment_spec"] == "arm(bowl_radius=0.25,speed_limit=1.5)");
+  CHECK(document["environment_parameters"]["speed_limit"] == 1.5);
+  CHECK(document["environment_parameters"]["forearm_length"] == 0.8);
+  CHECK(document["demo"]["source"] == "<recorded arm expert>");
+  for (const auto& action : document["plan"]) {
+    CHECK(std::abs(action[0].get<double>()) <= 1.5);
+    CHECK(std::abs(action[1].get<double>()) <= 1.5);
+  }
+  const auto refused = run_command(kRun + " --env 'arm(speed_limit=1)'");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("arm(speed_limit=1): speed_limit 1 rad/s is below the expert plan's fastest"));
+  const auto checked = run_command(kRun + " --check --env 'arm(forearm_length=0.85)'");
+  CHECK(checked.exit_code == 0);
+  CHECK_THAT(checked.output, Contains("conformance of arm(forearm_length=0.85)"));
+  const auto listed = run_command(kRun + " --list");
+  CHECK_THAT(listed.output, Contains("bowl_radius (real, default 0.3)"));
+}
+
+TEST_CASE("plots-run --env arm --save-plan writes a continuous plan file that --replay checks step by step") {
+  const std::string plan = plots::testing::scratch_path("arm.plan.json");
+  std::remove(plan.c_str());
+  const auto saved = run_command(kRun + " --env 'arm(bowl_radius=0.25)' --seed 3 --tolerance 0.03 --save-plan " + plan);
+  REQUIRE(saved.exit_code == 0);
+  CHECK_THAT(saved.output, Contains("plan file    " + plan));
+  nlohmann::json document = nlohmann::json::parse(plots::read_text_file(plan));
+  CHECK(document["kind"] == "continuous");
+  CHECK(document["environment"] == "arm(bowl_radius=0.25)");
+  CHECK(document["tolerance"] == 0.03);
+  CHECK(document["demo"]["origin"] == "recorded");
+  CHECK(document["plan"].size() == 34);
+
+  const auto replayed = run_command(kRun + " --replay " + plan);
+  CHECK(replayed.exit_code == 0);
+  CHECK_THAT(replayed.output, Contains("replay       reproduces the demonstration: 34 of 34 steps within tolerance 0.03"));
+
+  // The elbow 0.5 rad/s off at step 12 (towards zero, within the bounds):
+  // the spoon is about 0.07 m off there (0.5 x 1/6 s x 0.8 m), beyond 0.03;
+  // exit 1, naming the step.
+  const double elbow = document["plan"][12][1].get<double>();
+  document["plan"][12][1] = elbow > 0 ? elbow - 0.5 : elbow + 0.5;
+  const std::string tampered = write_scratch("arm-tampered.plan.json", document.dump(2));
+  const auto diverged = run_command(kRun + " --replay " + tampered);
+  CHECK(diverged.exit_code == 1);
+  CHECK_THAT(diverged.output, Contains("diverges at step 12 (action [") && Contains("after 12 matching steps"));
+
+  // A bad file names the field; a changed environment parameter too (exit 2).
+  document["plan"][12] = {0.1};
+  const std::string short_action = write_scratch("arm-short.plan.json", document.dump(2));
+  const auto malformed = run_command(kRun + " --replay " + short_action);
+  CHECK(malformed.exit_code == 2);
+  CHECK_THAT(malformed.output, Contains(short_action + ": field 'plan[12]' has 1 values"));
+  document = nlohmann::json::parse(plots::read_text_file(plan));
+  document["environment_parameters"]["bowl_radius"] = 0.3;
+  const std::string edited = write_scratch("arm-edited.plan.json", document.dump(2));
+  const auto changed = run_command(kRun + " --replay " + edited);
+  CHECK(changed.exit_code == 2);
+  CHECK_THAT(changed.output, Contains("field 'environment_parameters.bowl_radius' is '0.3'"));
+  // The kind is the environment's.
+  document = nlohmann::json::parse(plots::read_text_file(plan));
+  document["environment"] = "chain";
+  const std::string other_kind = write_scratch("arm-as-chain.plan.json", document.dump(2));
+  const auto mismatched = run_command(kRun + " --replay " + other_kind);
+  CHECK(mismatched.exit_code == 2);
+  CHECK_THAT(mismatched.output, Contains("field 'kind' is 'continuous' but environment 'chain' is discrete"));
 }

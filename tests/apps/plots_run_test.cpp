@@ -297,9 +297,9 @@ TEST_CASE("plots-run: an option the chosen mode does not read is a usage error")
   const auto replay = run_command(kRun + " --replay x.plan.json --seed 3");
   CHECK(replay.exit_code == 2);
   CHECK_THAT(replay.output, Contains("--seed does not apply to --replay"));
-  const auto save = run_command(kRun + " --env arm --save-plan x.plan.json");
-  CHECK(save.exit_code == 2);
-  CHECK_THAT(save.output, Contains("--save-plan does not apply to learning continuous environment 'arm'"));
+  const auto isolate = run_command(kRun + " --env arm --isolate on");
+  CHECK(isolate.exit_code == 2);
+  CHECK_THAT(isolate.output, Contains("--isolate does not apply to learning continuous environment 'arm'"));
   const auto empty_demo = run_command(kRun + " --env chain --demo ''");
   CHECK(empty_demo.exit_code == 2);
   CHECK_THAT(empty_demo.output, Contains("--demo: empty file name"));
@@ -322,10 +322,10 @@ TEST_CASE("plots-run: a refused option is told every option the mode reads") {
        "--isolate does not apply to learning discrete environment 'chain' (it reads --env, --agent, --seed, "
        "--max-episodes, --demo, --hypotheses, --json, --jsonl, --render, --quiet, --plugin, --max-memory, "
        "--save-plan)"},
-      {"--env arm --save-plan x.plan.json",
-       "--save-plan does not apply to learning continuous environment 'arm' (it reads --env, --agent, --seed, "
+      {"--env arm --isolate on",
+       "--isolate does not apply to learning continuous environment 'arm' (it reads --env, --agent, --seed, "
        "--max-episodes, --demo, --hypotheses, --json, --jsonl, --render, --quiet, --plugin, --max-memory, "
-       "--tolerance, --plot)"},
+       "--save-plan, --tolerance, --plot)"},
       {"--check --env chain --plot a.png", "--tolerance and --plot apply to continuous environments (arm); 'chain' is discrete"},
   };
   for (const auto& [flags, message] : cases) {
