@@ -27,9 +27,9 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
 nice -n 10 cmake --build "$build_dir" --target "${harnesses[@]}" --parallel "$(nproc)"
 fuzz_dir=$build_dir/fuzz
 
-# The seed corpus: every JSON file the project ships, and a plan file. The
-# learn harness reads one byte (agent and seed) before the demo, so its
-# seeds are the demos behind each agent's byte.
+# The seed corpus: every JSON file the project ships, and a plan file of
+# each kind. The learn harness reads one byte (agent and seed) before the
+# demo, so its seeds are the demos behind each agent's byte.
 seeds=$fuzz_dir/seeds
 learn_seeds=$fuzz_dir/learn_seeds
 rm -rf "$seeds" "$learn_seeds" && mkdir -p "$seeds" "$learn_seeds"
