@@ -9,6 +9,10 @@ target_link_libraries(plots-microbench PRIVATE plots::plots benchmark::benchmark
 # library does not export: the benchmark links their layer).
 target_sources(plots-microbench PRIVATE neural.cpp)
 target_link_libraries(plots-microbench PRIVATE plots_neural)
+# The Box2D arm: what a reset and a step cost, and a learning run
+# (continuous.cpp).
+target_sources(plots-microbench PRIVATE continuous.cpp)
+target_link_libraries(plots-microbench PRIVATE plots::continuous)
 
 # One learning run on a long sketched chain, for CPU time and peak RSS
 # (/usr/bin/time -v): the scale figures of docs/benchmarks.md.

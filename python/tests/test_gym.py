@@ -124,6 +124,11 @@ def test_parameters_and_bad_parameters():
         gymnasium.make("plots/Chain-v0", horizon="many")
     with pytest.raises(plots.InputError, match="takes no parameters|valid parameters"):
         gymnasium.make("plots/Island-v0", size=3)
+    arm = gymnasium.make("plots/Arm-v0", speed_limit=1.5, bowl_radius=0.25).unwrapped
+    assert arm.plots_spec == "arm(bowl_radius=0.25,speed_limit=1.5)"
+    assert arm.action_space.high.tolist() == [1.5, 1.5]
+    with pytest.raises(plots.InputError, match="speed_limit 1 rad/s is below"):
+        gymnasium.make("plots/Arm-v0", speed_limit=1)
 
 
 def test_the_arm_has_box_actions_and_matches_within_tolerance():

@@ -359,3 +359,21 @@ def test_continuous_learning_on_the_arm():
     assert isinstance(result, plots.ContinuousLearnResult)
     assert result.learned and len(result.plan) == result.horizon
     assert all(d <= result.tolerance for d in result.distances)
+
+
+def test_the_arm_takes_parameters_in_its_spec():
+    result = plots.learn("arm(speed_limit=1.5,bowl_radius=0.25)", agent="cobyla-sketch", seed=1)
+    assert result.learned and result.environment == "arm"
+    assert result.environment_parameters["speed_limit"] == 1.5
+    assert result.environment_parameters["bowl_radius"] == 0.25
+    assert all(abs(value) <= 1.5 for action in result.plan for value in action)
+    # The same spec through the registered environment, and its demonstration
+    # recorded from the expert plan on that arm.
+    arm = plots.ContinuousEnvironment("arm(forearm_length=0.85)")
+    assert arm.spec == "arm(forearm_length=0.85)"
+    assert arm.demonstration().observations != plots.ContinuousEnvironment("arm").demonstration().observations
+    assert plots.learn(arm, agent="cobyla-sketch", seed=1).environment_parameters["forearm_length"] == 0.85
+    with pytest.raises(plots.InputError, match="speed_limit 1 rad/s is below the expert plan's fastest"):
+        plots.learn("arm(speed_limit=1)")
+    with pytest.raises(plots.InputError, match="has no parameter 'elbow'"):
+        plots.ContinuousEnvironment("arm(elbow=1)")
