@@ -18,6 +18,7 @@
 //   sketch_chain/AGENT/H    one learning run of sketch, nosketch or oracle on
 //                           that chain (the runner's replay included)
 //   neural/...              the policy-gradient baselines (neural.cpp)
+//   arm/...                 the Box2D arm and the COBYLA agents (continuous.cpp)
 //
 // Counters: steps and episodes per run, and the rate of environment steps.
 #include <benchmark/benchmark.h>
