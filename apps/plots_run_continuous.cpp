@@ -59,8 +59,8 @@ void print_continuous_summary(const ContinuousLearnResult& result) {
 PathFigure path_figure(const ContinuousLearnResult& result, const ContinuousDemonstration& demo,
                        const ContinuousEnvironmentFactory& make) {
   PathFigure figure;
-  figure.title = result.environment_parameters.spec(result.environment) + ": demonstrated and learned end-effector paths (H = " +
-                 std::to_string(result.horizon) + ")";
+  figure.title = result.environment_parameters.spec(result.environment) +
+                 ": demonstrated and learned end-effector paths (H = " + std::to_string(result.horizon) + ")";
   figure.tolerance = result.tolerance;
   figure.structure = demo.structure;
   figure.demonstrated = demo.observations;
@@ -129,37 +129,15 @@ int check_continuous(const RunOptions& options, const Registry& registry) {
 
 int replay_continuous(const std::string& path, const PlanFile& plan, const RunOptions& options,
                       const Registry& registry) {
-  const ContinuousSection& section = continuous_section(registry);
-  const ContinuousEnvironmentChoice environment = section.choose_environment(plan.environment_spec);
-  auto fresh = environment.make();
-  // The checks of a discrete replay, in the same order: the environment's
-  // parameters and action components, the agent's parameters (when the
-  // agent is registered), then the demonstration.
-  std::vector<std::string> component_names;
-  for (std::size_t i = 0; i < fresh->action_dimension(); ++i) component_names.push_back(fresh->action_component_name(i));
-  check_plan_environment(plan, environment.parameters, component_names, path);
-  const std::string agent_name = parse_spec(plan.agent_spec, path + ": field 'agent'").name;
-  if (registry.agent_kind(agent_name) == std::optional<std::string>(ContinuousSection::kKind)) {
-    check_plan_agent(plan, section.choose_agent(plan.agent_spec).parameters, path);
-  }
-  std::string demo_file = options.demo_file;
-  if (demo_file.empty() && plan.demo_origin == DemoOrigin::file) demo_file = plan.demo_source;
-  ChosenContinuousDemo chosen = choose_continuous_demo(environment, demo_file);
-  // The run learned on the demo with the tolerance the file records (its
-  // own, or --tolerance's); a demo made in memory is hashed with it.
-  chosen.demo.tolerance = plan.tolerance;
-  const ContinuousDemonstration& demo = chosen.demo;
-  check_plan_demo(plan, chosen.origin, demo.source, demo.horizon(), continuous_demonstration_sha256(demo),
-                  environment.spec(), path);
-  const ContinuousReplayReport report = replay_continuous_plan(plan, *fresh, demo, path);
+  const ContinuousPlanReplay replay = replay_continuous_plan_file(plan, registry, options.demo_file, path);
   if (!options.quiet) {
     std::printf("plan         %s (%zu actions, agent %s, seed %llu)\n", path.c_str(), plan.length(),
                 plan.agent_spec.c_str(), static_cast<unsigned long long>(plan.seed));
-    std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", environment.spec().c_str(), demo.horizon(),
-                plan.tolerance, demo.source.c_str());
-    std::printf("replay       %s\n", report.text().c_str());
+    std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", replay.environment.spec().c_str(),
+                replay.demo.horizon(), plan.tolerance, replay.demo.source.c_str());
+    std::printf("replay       %s\n", replay.report.text().c_str());
   }
-  return report.reproduced ? kLearned : kNotLearned;
+  return replay.report.reproduced ? kLearned : kNotLearned;
 }
 
 }  // namespace plots::cli

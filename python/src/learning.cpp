@@ -167,37 +167,43 @@ LearnResult learn(const nb::handle& environment, const nb::handle& agent, const 
 
 // --- pickling: a result is its fields, as a tuple ---
 
-// Parameters as (name, type, value) triples: the type is the variant's
-// alternative, which a Python int alone does not tell (int64 or uint64).
+// Parameters as (name, type, value, given) tuples: the type is the variant's
+// alternative, which a Python int alone does not tell (int64 or uint64);
+// `given` keeps the spec the result reports (NAME(key=value) of the given
+// ones).
 nb::list parameters_state(const Parameters& parameters) {
   nb::list state;
   for (const auto& [name, value] : parameters.values()) {
-    state.append(nb::make_tuple(name, value.index(), std::visit([](const auto& held) { return nb::cast(held); }, value)));
+    state.append(nb::make_tuple(name, value.index(), std::visit([](const auto& held) { return nb::cast(held); }, value),
+                                parameters.given(name)));
   }
   return state;
 }
 
 // Parameters are built only from specs: each value becomes the default of
-// a spec of its own type.
+// a spec of its own type, and a given one is given again as its text
+// (format_value reads back to the same value).
 Parameters parameters_from_state(const nb::handle& state) {
   ParameterSpecs specs;
+  std::vector<std::pair<std::string, std::string>> given;
   for (nb::handle item : state) {
-    const auto triple = nb::cast<nb::tuple>(item);
+    const auto fields = nb::cast<nb::tuple>(item);
     ParameterSpec spec;
-    spec.name = nb::cast<std::string>(triple[0]);
-    const auto type = nb::cast<std::size_t>(triple[1]);
+    spec.name = nb::cast<std::string>(fields[0]);
+    const auto type = nb::cast<std::size_t>(fields[1]);
     spec.type = static_cast<ParameterType>(type);
     switch (type) {
-      case 0: spec.default_value = nb::cast<std::int64_t>(triple[2]); break;
-      case 1: spec.default_value = nb::cast<std::uint64_t>(triple[2]); break;
-      case 2: spec.default_value = nb::cast<double>(triple[2]); break;
-      case 3: spec.default_value = nb::cast<bool>(triple[2]); break;
-      case 4: spec.default_value = nb::cast<std::string>(triple[2]); break;
+      case 0: spec.default_value = nb::cast<std::int64_t>(fields[2]); break;
+      case 1: spec.default_value = nb::cast<std::uint64_t>(fields[2]); break;
+      case 2: spec.default_value = nb::cast<double>(fields[2]); break;
+      case 3: spec.default_value = nb::cast<bool>(fields[2]); break;
+      case 4: spec.default_value = nb::cast<std::string>(fields[2]); break;
       default: throw InputError("a pickled result has a parameter of unknown type " + std::to_string(type));
     }
+    if (fields.size() > 3 && nb::cast<bool>(fields[3])) given.emplace_back(spec.name, format_value(spec.default_value));
     specs.push_back(std::move(spec));
   }
-  return default_parameters(specs);
+  return resolve_parameters(specs, given, "a pickled result");
 }
 
 nb::tuple report_state(const RunReport& r) {

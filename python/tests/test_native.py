@@ -32,6 +32,11 @@ def test_results_demonstrations_and_reports_pickle_as_they_were():
     arm = plots.learn("arm", agent="cobyla-sketch", seed=1, max_episodes=20000)
     arm_again = pickle.loads(pickle.dumps(arm))
     assert arm_again.to_json() == arm.to_json() and arm_again.plan == arm.plan
+    # The spec the report carries survives: the given parameters stay given.
+    bowl = plots.learn("arm(bowl_radius=0.25)", agent="cobyla-sketch", seed=1)
+    bowl_again = pickle.loads(pickle.dumps(bowl))
+    assert json.loads(bowl_again.to_json())["environment_spec"] == "arm(bowl_radius=0.25)"
+    assert bowl_again.to_json() == bowl.to_json()
 
     demo = plots.demonstration("island")
     demo_again = pickle.loads(pickle.dumps(demo))

@@ -1,6 +1,7 @@
 #include "plots/continuous/plan_file.h"
 
 #include <cstdio>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +13,9 @@ PlanFile plan_file_of(const ContinuousLearnResult& result, DemoOrigin origin) {
   PlanFile plan = plan_file_fields(result, origin);
   plan.kind = kContinuousPlan;
   plan.action_names = result.action_names;
-  for (const ContinuousAction& action : result.plan) plan.continuous_plan.emplace_back(action.data(), action.data() + action.size());
+  for (const ContinuousAction& action : result.plan) {
+    plan.continuous_plan.emplace_back(action.data(), action.data() + action.size());
+  }
   plan.tolerance = result.tolerance;
   return plan;
 }
@@ -103,6 +106,43 @@ ContinuousReplayReport replay_continuous_plan(const PlanFile& plan, ContinuousEn
   }
   report.reproduced = report.matched == demo.horizon() && actions.size() == demo.horizon();
   return report;
+}
+
+ContinuousPlanReplay replay_continuous_plan_file(const PlanFile& plan, const Registry& registry,
+                                                 const std::string& demo_file, const std::string& source) {
+  const ContinuousSection& section = continuous_section(registry);
+  ContinuousPlanReplay replay;
+  replay.environment = section.choose_environment(plan.environment_spec);
+  auto fresh = replay.environment.make();
+  // The checks of a discrete replay, in the same order: the environment's
+  // parameters and action components, the agent's parameters (when the
+  // agent is registered), then the demonstration.
+  std::vector<std::string> component_names;
+  for (std::size_t i = 0; i < fresh->action_dimension(); ++i) component_names.push_back(fresh->action_component_name(i));
+  check_plan_environment(plan, replay.environment.parameters, component_names, source);
+  const std::string agent_name = parse_spec(plan.agent_spec, detail::at(source, "agent")).name;
+  if (registry.agent_kind(agent_name) == std::optional<std::string>(ContinuousSection::kKind)) {
+    check_plan_agent(plan, section.choose_agent(plan.agent_spec).parameters, source);
+  }
+  const std::string file = !demo_file.empty() ? demo_file : plan.demo_origin == DemoOrigin::file ? plan.demo_source : "";
+  DemoOrigin origin = replay.environment.demo_origin;
+  if (file.empty()) {
+    replay.demo = replay.environment.demo();
+  } else {
+    replay.demo = load_continuous_demonstration(file);
+    origin = DemoOrigin::file;
+  }
+  if (replay.demo.environment != replay.environment.name) {
+    throw InputError(replay.demo.source + ": field 'environment' is " + detail::quoted(replay.demo.environment) +
+                     " but " + source + " is a plan for " + detail::quoted(replay.environment.name));
+  }
+  // The run learned on the demo with the tolerance the file records (the
+  // demo's own, or --tolerance's); a demo made in memory is hashed with it.
+  replay.demo.tolerance = plan.tolerance;
+  check_plan_demo(plan, origin, replay.demo.source, replay.demo.horizon(), continuous_demonstration_sha256(replay.demo),
+                  replay.environment.spec(), source);
+  replay.report = replay_continuous_plan(plan, *fresh, replay.demo, source);
+  return replay;
 }
 
 }  // namespace plots

@@ -11,6 +11,7 @@
 
 #include "plots/continuous/demonstration.h"
 #include "plots/continuous/environment.h"
+#include "plots/continuous/registry.h"
 #include "plots/continuous/runner.h"
 #include "plots/export.h"
 #include "plots/plan_file.h"
@@ -48,5 +49,24 @@ struct PLOTS_API ContinuousReplayReport : ReplayCounts {
 PLOTS_API ContinuousReplayReport replay_continuous_plan(const PlanFile& plan, ContinuousEnvironment& environment,
                                                         const ContinuousDemonstration& demo,
                                                         const std::string& source = "the plan file");
+
+// What `plots-run --replay` does with a continuous plan file, as a library
+// call: chooses the environment by the file's spec in `registry`'s
+// continuous section; checks the file's environment parameters and action
+// components against it, and its agent parameters when that agent is
+// registered (check_plan_environment, check_plan_agent); takes the demo
+// (`demo_file` when given, else the file's own when it was learned on a
+// file, else the one the environment's spec chooses), with the plan's
+// tolerance, and checks its SHA-256 (check_plan_demo); then replays the plan
+// on a fresh environment. Throws InputError naming `source` and the field
+// for what does not match.
+struct PLOTS_API ContinuousPlanReplay {
+  ContinuousEnvironmentChoice environment;
+  ContinuousDemonstration demo;
+  ContinuousReplayReport report;
+};
+
+PLOTS_API ContinuousPlanReplay replay_continuous_plan_file(const PlanFile& plan, const Registry& registry,
+                                                           const std::string& demo_file, const std::string& source);
 
 }  // namespace plots
