@@ -513,10 +513,11 @@ std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record
 }
 
 void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
-  record.suggestion.reset();
-  record.kind = SuggestionKind::none;
-  record.support = 0;
-  record.covers = true;
+  evaluate_rank(record, n);
+  evaluate_suggestion(record, n);
+}
+
+void SketchEvidence::evaluate_rank(const HypothesisRecord& record, std::size_t n) const {
   record.score = 0;
   record.explained = 0;
   const std::uint32_t j = record.element;
@@ -530,14 +531,34 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
   if (j >= sketch_.length()) return;
   record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));
   const Span& current = span_of(record, j);
+  // Inside an assigned subtask: the rest of it counts too, since that is
+  // how many actions the hypothesis still predicts there.
+  if (current.assigned() && n - record.start < current.length) {
+    record.score += static_cast<long long>(current.length - (n - record.start));
+  }
+}
+
+SuggestionKind SketchEvidence::assignment_kind(const HypothesisRecord& record, std::size_t n) const {
+  const std::uint32_t j = record.element;
+  if (j >= sketch_.length()) return SuggestionKind::none;
+  const Span& current = span_of(record, j);
+  if (!current.assigned()) return SuggestionKind::optimistic;  // a guess, or none: evaluate_suggestion tells
+  // A frozen hypothesis is not updated, so its alignment can lag behind
+  // the plan; it then has nothing to say here.
+  return n - record.start < current.length ? SuggestionKind::from_assignment : SuggestionKind::none;
+}
+
+void SketchEvidence::evaluate_suggestion(const HypothesisRecord& record, std::size_t n) const {
+  record.suggestion.reset();
+  record.kind = SuggestionKind::none;
+  record.support = 0;
+  record.covers = true;
+  const std::uint32_t j = record.element;
+  if (j >= sketch_.length()) return;
+  const Span& current = span_of(record, j);
   if (current.assigned()) {
-    // Inside an assigned subtask: the rest of it counts too, since that is
-    // how many actions the hypothesis still predicts there.
+    if (assignment_kind(record, n) != SuggestionKind::from_assignment) return;
     const std::size_t done = n - record.start;
-    // A frozen hypothesis is not updated, so its alignment can lag behind
-    // the plan; it then has nothing to say here.
-    if (done >= current.length) return;
-    record.score += static_cast<long long>(current.length - done);
     record.suggestion = plan_[current.start + done];
     record.kind = SuggestionKind::from_assignment;
     record.support = done;

@@ -46,6 +46,18 @@ class SketchEvidence {
 
   // Fills the record's score C(M, t) and suggestion for plan length n.
   void evaluate(const HypothesisRecord& record, std::size_t n) const;
+  // The two halves of evaluate(): what the beam's rank reads first (the
+  // explained actions and C, cheap) and the suggestion (its kind, support
+  // and cover; the guesses behind it are most of a step's cost), which the
+  // rank reads only to break ties and the tracker only near the top of
+  // the beam.
+  void evaluate_rank(const HypothesisRecord& record, std::size_t n) const;
+  void evaluate_suggestion(const HypothesisRecord& record, std::size_t n) const;
+  // The suggestion's kind where it is known without the guesses: none past
+  // the sketch or once an assigned element is done, from_assignment inside
+  // one; optimistic for an unassigned element, which may have a guess
+  // (optimistic or inexact) or none.
+  SuggestionKind assignment_kind(const HypothesisRecord& record, std::size_t n) const;
 
   // When the record's optimistic suggestion already failed at this step:
   // its next most optimistic guess whose action is not marked in `failed`

@@ -115,6 +115,7 @@ struct SketchHypothesisTracker::State {
       if (index < log.records_before) log.changes.push_back({index, record.status, record.element, record.start});
       record.element = j;
       record.start = static_cast<std::uint32_t>(s);
+      record.rank_epoch = std::numeric_limits<std::uint64_t>::max();
       record.cache_epoch = std::numeric_limits<std::uint64_t>::max();
     }
     const detail::HorizonWalk walk = record.walk;
@@ -216,13 +217,34 @@ struct SketchHypothesisTracker::State {
     return true;
   }
 
-  // Score C(M, t) and suggestion at the current plan length (cached).
-  const HypothesisRecord& evaluate(std::uint32_t index) const {
+  // Score C(M, t) and the explained actions at the current plan length
+  // (cached).
+  const HypothesisRecord& evaluate_rank(std::uint32_t index) const {
     const HypothesisRecord& record = records[index];
+    if (record.rank_epoch == epoch) return record;
+    record.rank_epoch = epoch;
+    evidence.evaluate_rank(record, plan.size());
+    return record;
+  }
+
+  // The same and the suggestion (cached).
+  const HypothesisRecord& evaluate(std::uint32_t index) const {
+    const HypothesisRecord& record = evaluate_rank(index);
     if (record.cache_epoch == epoch) return record;
     record.cache_epoch = epoch;
-    evidence.evaluate(record, plan.size());
+    evidence.evaluate_suggestion(record, plan.size());
     return record;
+  }
+
+  // kind_rank of a record's suggestion, without its guesses where the kind
+  // does not need them.
+  int suggestion_rank(std::uint32_t index) const {
+    const SuggestionKind known = evidence.assignment_kind(records[index], plan.size());
+    return known == SuggestionKind::optimistic ? kind_rank(evaluate(index).kind) : kind_rank(known);
+  }
+
+  bool inside_assigned_element(const HypothesisRecord& record) const {
+    return record.element < labels.length() && span_of(record, record.element).assigned();
   }
 
   // Rank order: more of the plan explained as repeats; then the higher
@@ -234,11 +256,13 @@ struct SketchHypothesisTracker::State {
   // much, and on long procedures such hypotheses filled the beam and froze
   // the true one (docs/agents.md, "Beam").
   bool ranks_before(std::uint32_t a, std::uint32_t b) const {
-    const HypothesisRecord& x = evaluate(a);
-    const HypothesisRecord& y = evaluate(b);
+    const HypothesisRecord& x = evaluate_rank(a);
+    const HypothesisRecord& y = evaluate_rank(b);
     if (x.explained != y.explained) return x.explained > y.explained;
     if (x.score != y.score) return x.score > y.score;
-    if (kind_rank(x.kind) != kind_rank(y.kind)) return kind_rank(x.kind) < kind_rank(y.kind);
+    const int x_kind = suggestion_rank(a);
+    const int y_kind = suggestion_rank(b);
+    if (x_kind != y_kind) return x_kind < y_kind;
     if (x.start != y.start) return x.start > y.start;
     return a < b;
   }
@@ -274,7 +298,7 @@ struct SketchHypothesisTracker::State {
         keep[k] = 1;
         continue;
       }
-      const long long evidence = evaluate(index).explained;
+      const long long evidence = evaluate_rank(index).explained;
       const bool tied = last_evidence > 0 && evidence == last_evidence && counted < kMaxWidening * active_limit;
       if (counted < width || tied) {
         keep[k] = 1;
@@ -462,20 +486,31 @@ std::optional<SketchSuggestion> SketchHypothesisTracker::best_suggestion(const s
   // hypotheses' suggestions in rank order, then the optimistic ones' next
   // guesses in the same order, before guessing uniformly.
   for (const bool exact : {true, false}) {
-    // The suggestion that continues the most plan actions, the best ranked
-    // of those: a guess whose element the plan already ends m actions of
-    // holds by chance with probability k^-m, so a hypothesis that ranks
-    // higher on weaker evidence does not override it.
+    auto qualifies = [&](const HypothesisRecord& record) {
+      const bool rests_on_sketch = record.kind != SuggestionKind::inexact && record.covers;
+      return record.suggestion && rests_on_sketch == exact && open(*record.suggestion);
+    };
+    // A suggestion from an assignment comes first: the best ranked one.
+    // Only hypotheses inside an assigned element can make one, so the
+    // guesses of the others are not needed when one does.
+    for (std::uint32_t index : st.active) {  // already in rank order
+      if (!st.inside_assigned_element(st.records[index])) continue;
+      const HypothesisRecord& record = st.evaluate(index);
+      if (record.kind == SuggestionKind::from_assignment && qualifies(record)) {
+        return SketchSuggestion{*record.suggestion, record.kind, index};
+      }
+    }
+    // Otherwise the guess that continues the most plan actions, the best
+    // ranked of those: a guess whose element the plan already ends m
+    // actions of holds by chance with probability k^-m, so a hypothesis
+    // that ranks higher on weaker evidence does not override it.
     const HypothesisRecord* chosen = nullptr;
     std::uint32_t chosen_index = 0;
-    for (std::uint32_t index : st.active) {  // already in rank order
+    for (std::uint32_t index : st.active) {
+      if (st.inside_assigned_element(st.records[index])) continue;
       const HypothesisRecord& record = st.evaluate(index);
-      const bool rests_on_sketch = record.kind != SuggestionKind::inexact && record.covers;
-      if (!record.suggestion || rests_on_sketch != exact || !open(*record.suggestion)) continue;
-      const bool assigned = record.kind == SuggestionKind::from_assignment;
-      const bool chosen_assigned = chosen && chosen->kind == SuggestionKind::from_assignment;
-      if (!chosen || (assigned && !chosen_assigned) ||
-          (assigned == chosen_assigned && !assigned && record.support > chosen->support)) {
+      if (!qualifies(record)) continue;
+      if (!chosen || record.support > chosen->support) {
         chosen = &record;
         chosen_index = index;
       }

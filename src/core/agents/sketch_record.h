@@ -28,7 +28,9 @@ struct HypothesisRecord {
   std::uint32_t created_at = 0;
   std::uint32_t parent = kNone;
   mutable HorizonWalk walk;  // the horizon check's cache
-  // Score and suggestion, valid while cache_epoch equals the tracker's epoch.
+  // The score and `explained`, valid while rank_epoch equals the tracker's
+  // epoch; the suggestion and what goes with it, while cache_epoch does.
+  mutable std::uint64_t rank_epoch = std::numeric_limits<std::uint64_t>::max();
   mutable std::uint64_t cache_epoch = std::numeric_limits<std::uint64_t>::max();
   mutable long long score = 0;
   // The plan actions before `start` that the hypothesis explains as repeats:
