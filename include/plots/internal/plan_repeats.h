@@ -17,7 +17,12 @@
 //  * the occurrences of the plan's last kGramLength actions together with
 //    how far back each one agrees with the plan's end (the common-suffix
 //    lengths of the current end), updated from the previous end in time
-//    proportional to their number, for the longer suffixes.
+//    proportional to their number, for the longer suffixes;
+//  * for each start that next_suffix_starting_at is asked about, the
+//    borders of p[start..n) (the Knuth-Morris-Pratt failure function),
+//    extended as the plan grows: asked at the same start step after step
+//    (a hypothesis's anchor), it costs amortised O(1) a step, where the
+//    occurrences of the plan's end grow with the plan.
 //
 // A user that only compares stretches of the plan (PLOTS-NoSketch) builds it
 // with Lookups::comparisons_only: then push() keeps the hashes alone, and
@@ -102,6 +107,23 @@ class PlanRepeatIndex {
   const std::vector<std::uint32_t>* ends_of(std::size_t length, std::size_t start) const;
   // The current end's LongMatch list, brought up to date lazily.
   const std::vector<LongMatch>& long_matches() const;
+
+  // The failure function of p[start..): border[i] is the length of the
+  // longest proper border (a prefix that is also a suffix) of
+  // p[start..start+i], computed when p[start+i] had push stamp stamp[i].
+  // An entry whose stamp no longer matches was computed for a plan since
+  // backtracked, and is recomputed.
+  struct BorderTable {
+    std::vector<std::uint32_t> border;
+    std::vector<std::uint64_t> stamp;
+    // Every border of the whole p[start..n), ascending, for the plan end
+    // with push stamp chain_stamp.
+    std::vector<std::uint32_t> chain;
+    std::uint64_t chain_stamp = 0;
+    std::uint64_t used = 0;  // pushes_ when last asked about
+  };
+  // The table for `start`, brought up to the current plan.
+  const BorderTable& borders_from(std::size_t start) const;
   // Longest common suffix of p[0..x) and p[0..y), counted up to `limit`.
   std::size_t common_suffix_up_to(std::size_t x, std::size_t y, std::size_t limit) const;
 
@@ -121,6 +143,10 @@ class PlanRepeatIndex {
   mutable std::vector<LongMatch> long_matches_;
   mutable std::uint64_t long_matches_stamp_ = 0;  // push_stamp_ of the end it was computed for; 0: none
   mutable std::vector<LongMatch> scratch_;
+  // By start. Tables not asked about since the sweep before the last are
+  // dropped, so only the starts in use hold memory.
+  mutable std::unordered_map<std::size_t, BorderTable> borders_;
+  mutable std::uint64_t borders_swept_at_ = 0;  // pushes_ at the last sweep
 };
 
 // The repeated suffixes of a plan that grows and shrinks at its end, kept as

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <iterator>
 
 namespace plots {
 
@@ -79,6 +80,8 @@ void PlanRepeatIndex::clear() {
   push_stamp_.clear();
   long_matches_.clear();
   long_matches_stamp_ = 0;
+  borders_.clear();
+  borders_swept_at_ = pushes_;
 }
 
 const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of(std::size_t length, std::size_t start) const {
@@ -167,25 +170,56 @@ std::size_t PlanRepeatIndex::next_suffix_occurrence(std::size_t length, std::siz
   return npos;
 }
 
+const PlanRepeatIndex::BorderTable& PlanRepeatIndex::borders_from(std::size_t start) const {
+  // Tables are kept while asked about within about kSweepEvery pushes.
+  constexpr std::uint64_t kSweepEvery = 4096;
+  if (pushes_ >= borders_swept_at_ + kSweepEvery) {
+    for (auto it = borders_.begin(); it != borders_.end();) {
+      it = it->second.used < borders_swept_at_ ? borders_.erase(it) : std::next(it);
+    }
+    borders_swept_at_ = pushes_;
+  }
+  const std::size_t n = plan_.size();
+  BorderTable& table = borders_[start];
+  table.used = pushes_;
+  // Stamps grow with every push, so an entry whose position kept its stamp
+  // has every position before it unchanged too: only a stale tail goes.
+  while (!table.border.empty() &&
+         (start + table.border.size() > n || table.stamp.back() != push_stamp_[start + table.border.size() - 1])) {
+    table.border.pop_back();
+    table.stamp.pop_back();
+  }
+  const Action* text = plan_.data() + start;
+  for (std::size_t i = table.border.size(); start + i < n; ++i) {
+    std::uint32_t k = 0;
+    if (i > 0) {
+      k = table.border[i - 1];
+      while (k > 0 && text[k] != text[i]) k = table.border[k - 1];
+      if (text[k] == text[i]) ++k;
+    }
+    table.border.push_back(k);
+    table.stamp.push_back(push_stamp_[start + i]);
+  }
+  const std::uint64_t end_stamp = push_stamp_[n - 1];
+  if (table.chain_stamp != end_stamp) {
+    table.chain.clear();
+    for (std::uint32_t k = table.border.back(); k > 0; k = table.border[k - 1]) table.chain.push_back(k);
+    std::reverse(table.chain.begin(), table.chain.end());
+    table.chain_stamp = end_stamp;
+  }
+  return table;
+}
+
 std::size_t PlanRepeatIndex::next_suffix_starting_at(std::size_t start, std::size_t min_length,
                                                      std::size_t max_length) const {
   const std::size_t n = plan_.size();
   assert(start < n && min_length >= 1);
   max_length = std::min(max_length, n - start - 1);  // an occurrence ending before n, not the suffix itself
-  std::size_t length = min_length;
-  for (; length <= max_length && length <= kGramLength; ++length) {
-    if (same(start, n - length, length)) return length;
-  }
-  if (length > max_length) return npos;
-  // Longer: the occurrence must end at start + length and agree with the
-  // plan's end for at least `length` actions.
-  const std::vector<LongMatch>& matches = long_matches();
-  auto it = std::lower_bound(matches.begin(), matches.end(), start + length,
-                             [](const LongMatch& match, std::size_t end) { return match.end < end; });
-  for (; it != matches.end() && it->end <= start + max_length; ++it) {
-    if (it->length >= it->end - start) return it->end - start;
-  }
-  return npos;
+  if (min_length > max_length) return npos;
+  // p[start..start+l) == p[n-l..n) says that l is a border of p[start..n).
+  const std::vector<std::uint32_t>& chain = borders_from(start).chain;
+  auto it = std::lower_bound(chain.begin(), chain.end(), min_length);
+  return it != chain.end() && *it <= max_length ? *it : npos;
 }
 
 std::size_t PlanRepeatIndex::longest_suffix_ending_in(std::size_t from, std::size_t to) const {
