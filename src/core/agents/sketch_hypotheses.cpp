@@ -41,13 +41,18 @@ struct WalkChange {
   detail::HorizonWalk walk;
 };
 
+// What one step did, as ranges of the tracker's undo arrays (changes,
+// walks, beams in SketchHypothesisTracker::State): one flat array each
+// rather than vectors per step, so a step allocates nothing once they have
+// grown and a long plan's log stays compact.
 struct StepLog {
   std::size_t records_before = 0;
-  std::vector<Change> changes;
-  std::vector<WalkChange> walks;
-  std::vector<std::uint32_t> active;  // the beam after the step, in rank order
-  std::size_t width = 0;              // the beam's N1 after the step
-  std::size_t patience = 0;           // and its patience (see SketchHypothesisTracker::State::stale)
+  std::size_t changes_begin = 0;
+  std::size_t walks_begin = 0;
+  std::size_t beam_begin = 0;  // the beam after the step, in rank order: beams[beam_begin, beam_end)
+  std::size_t beam_end = 0;
+  std::size_t width = 0;       // the beam's N1 after the step
+  std::size_t patience = 0;    // and its patience (see SketchHypothesisTracker::State::stale)
 };
 
 int kind_rank(SuggestionKind kind) {
@@ -90,6 +95,9 @@ struct SketchHypothesisTracker::State {
 
   std::vector<HypothesisRecord> records;  // a record's index is its hypothesis id
   std::vector<StepLog> logs;              // logs[n]: what extending the plan to length n did
+  std::vector<Change> changes;            // the steps' undo entries, in order (see StepLog)
+  std::vector<WalkChange> walks;
+  std::vector<std::uint32_t> beams;
   std::vector<std::uint32_t> active;
   std::size_t live = 0;
   std::uint64_t epoch = 0;
@@ -112,7 +120,7 @@ struct SketchHypothesisTracker::State {
     std::size_t s = record.start;
     if (!fitter.walk_assigned(record.assignment, j, s, n)) return false;
     if (j != record.element || s != record.start) {
-      if (index < log.records_before) log.changes.push_back({index, record.status, record.element, record.start});
+      if (index < log.records_before) changes.push_back({index, record.status, record.element, record.start});
       record.element = j;
       record.start = static_cast<std::uint32_t>(s);
       record.rank_epoch = std::numeric_limits<std::uint64_t>::max();
@@ -120,7 +128,7 @@ struct SketchHypothesisTracker::State {
     }
     const detail::HorizonWalk walk = record.walk;
     const bool fits = fits_horizon(record, n);
-    if (index < log.records_before && record.walk != walk) log.walks.push_back({index, walk});
+    if (index < log.records_before && record.walk != walk) walks.push_back({index, walk});
     return fits;
   }
 
@@ -158,10 +166,21 @@ struct SketchHypothesisTracker::State {
   void set_status(std::uint32_t index, Status status, StepLog& log) {
     HypothesisRecord& record = records[index];
     if (record.status == status) return;
-    if (index < log.records_before) log.changes.push_back({index, record.status, record.element, record.start});
+    if (index < log.records_before) changes.push_back({index, record.status, record.element, record.start});
     if (record.status == Status::dropped) ++live;
     if (status == Status::dropped) --live;
     record.status = status;
+  }
+
+  // Records the beam, width and patience a step ends with and closes its log.
+  void finish_step(StepLog& log, const std::vector<std::uint32_t>& beam) {
+    log.beam_begin = beams.size();
+    beams.insert(beams.end(), beam.begin(), beam.end());
+    log.beam_end = beams.size();
+    log.width = width;
+    log.patience = patience;
+    active = beam;
+    logs.push_back(log);
   }
 
   std::uint64_t assignment_hash(const std::vector<Span>& assignment) const {
@@ -345,6 +364,7 @@ SketchHypothesisTracker::SketchHypothesisTracker(std::vector<std::string> sketch
   root.assignment.assign(st.labels.names.size(), Span{});
   root.content_hash = st.assignment_hash(root.assignment);
   StepLog log;
+  std::vector<std::uint32_t> beam;
   st.records.push_back(std::move(root));
   st.live = 1;
   st.stats.created = 1;
@@ -352,7 +372,7 @@ SketchHypothesisTracker::SketchHypothesisTracker(std::vector<std::string> sketch
   // instances of a label differ): exact cover would refuse every hypothesis.
   st.fitter.set_exact_cover(st.fitter.covers_exactly(st.records[0].assignment, {}, {}, 0, 0));
   if (st.fits_horizon(st.records[0], 0)) {
-    log.active.push_back(0);
+    beam.push_back(0);
   } else {
     // The sketch has more elements than the procedure has actions: no
     // instantiation exists, so the tracker never suggests anything.
@@ -360,10 +380,7 @@ SketchHypothesisTracker::SketchHypothesisTracker(std::vector<std::string> sketch
     st.live = 0;
     ++st.stats.dropped;
   }
-  st.active = log.active;
-  log.width = st.width;
-  log.patience = st.patience;
-  st.logs.push_back(std::move(log));
+  st.finish_step(log, beam);
   st.stats.peak_live = st.live;
 }
 
@@ -379,6 +396,8 @@ void SketchHypothesisTracker::extend(Action action) {
   const std::size_t n = st.plan.size();
   StepLog log;
   log.records_before = st.records.size();
+  log.changes_begin = st.changes.size();
+  log.walks_begin = st.walks.size();
 
   std::vector<std::uint32_t> beam;
   for (std::uint32_t index : st.active) {
@@ -439,20 +458,17 @@ void SketchHypothesisTracker::extend(Action action) {
     st.unfreeze_all(beam, n, log);
   }
 
-  log.active = beam;
-  log.width = st.width;
-  log.patience = st.patience;
-  st.active = beam;
-  st.logs.push_back(std::move(log));
+  st.finish_step(log, beam);
   st.stats.peak_live = std::max(st.stats.peak_live, st.live);
 }
 
 void SketchHypothesisTracker::backtrack() {
   State& st = *state_;
   if (st.plan.empty()) throw Error("sketch hypotheses: backtrack past the empty plan");
-  StepLog& log = st.logs.back();
-  for (auto it = log.walks.rbegin(); it != log.walks.rend(); ++it) st.records[it->record].walk = it->walk;
-  for (auto it = log.changes.rbegin(); it != log.changes.rend(); ++it) {
+  const StepLog& log = st.logs.back();
+  for (std::size_t k = st.walks.size(); k-- > log.walks_begin;) st.records[st.walks[k].record].walk = st.walks[k].walk;
+  for (std::size_t k = st.changes.size(); k-- > log.changes_begin;) {
+    const Change* it = &st.changes[k];
     HypothesisRecord& record = st.records[it->record];
     if (record.status == Status::dropped && it->status != Status::dropped) ++st.live;
     if (record.status != Status::dropped && it->status == Status::dropped) --st.live;
@@ -464,8 +480,13 @@ void SketchHypothesisTracker::backtrack() {
     if (st.records[index].status != Status::dropped) --st.live;
   }
   st.records.erase(st.records.begin() + static_cast<std::ptrdiff_t>(log.records_before), st.records.end());
+  st.walks.resize(log.walks_begin);
+  st.changes.resize(log.changes_begin);
+  st.beams.resize(log.beam_begin);
   st.logs.pop_back();
-  st.active = st.logs.back().active;
+  const StepLog& previous = st.logs.back();
+  st.active.assign(st.beams.begin() + static_cast<std::ptrdiff_t>(previous.beam_begin),
+                   st.beams.begin() + static_cast<std::ptrdiff_t>(previous.beam_end));
   st.width = st.logs.back().width;
   st.patience = st.logs.back().patience;
   st.plan.pop();
