@@ -236,12 +236,16 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         std::vector<char> found(max_length + 1, 0);
         std::size_t shortest_open = 1;  // no child yet for this length
         std::size_t x = q_low + 1;
+        // With every element between the instances assigned, [x, n - l)
+        // must be exactly min_gap long: only l = n - x - min_gap can hold
+        // (tile refuses every other), so the lengths below it are skipped.
+        const bool gap_pinned = !has_unassigned(base, f + 1, g);
         while (shortest_open <= max_length) {
           x = plan_.next_suffix_occurrence(shortest_open, std::max(x, q_low + shortest_open),
                                            std::min(n - min_gap - shortest_open, latest + shortest_open) + 1);
           if (x == PlanRepeatIndex::npos) break;
           const std::size_t repeat = plan_.suffix_match(x);
-          for (std::size_t l = shortest_open; l <= repeat && l <= max_length; ++l) {
+          for (std::size_t l = gap_pinned ? n - x - min_gap : shortest_open; l <= repeat && l <= max_length; ++l) {
             if (x < q_low + l || x + min_gap + l > n) break;
             if (!found[l] && try_instance(x - l, l)) found[l] = 1;
           }
