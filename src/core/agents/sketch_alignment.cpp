@@ -25,12 +25,14 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
     }
     last_seen[of_element[i]] = i;
   }
-  const std::size_t stride = static_cast<std::size_t>(length()) + 1;
-  if (names.size() * stride <= kMaxPrefixCounts) {
-    prefix_counts.assign(names.size() * stride, 0);
-    for (std::uint32_t label = 0; label < names.size(); ++label) {
-      std::uint32_t* row = prefix_counts.data() + label * stride;
-      for (std::uint32_t i = 0; i < length(); ++i) row[i + 1] = row[i] + (of_element[i] == label ? 1 : 0);
+  const std::size_t labels = names.size();
+  if (labels * (static_cast<std::size_t>(length()) + 1) <= kMaxPrefixCounts) {
+    prefix_counts.assign(labels * (static_cast<std::size_t>(length()) + 1), 0);
+    for (std::uint32_t i = 0; i < length(); ++i) {
+      const std::uint32_t* before = prefix_counts.data() + i * labels;
+      std::uint32_t* after = prefix_counts.data() + (i + 1) * labels;
+      for (std::size_t label = 0; label < labels; ++label) after[label] = before[label];
+      ++after[of_element[i]];
     }
   }
 }
@@ -38,8 +40,9 @@ SketchLabels::SketchLabels(const std::vector<std::string>& sketch) {
 std::size_t SketchLabels::count(std::uint32_t label, std::uint32_t from, std::uint32_t to) const {
   if (from >= to) return 0;
   if (!prefix_counts.empty()) {
-    const std::uint32_t* row = prefix_counts.data() + static_cast<std::size_t>(label) * (length() + 1);
-    return row[to] - row[from];
+    const std::size_t labels = names.size();
+    return prefix_counts[static_cast<std::size_t>(to) * labels + label] -
+           prefix_counts[static_cast<std::size_t>(from) * labels + label];
   }
   const std::vector<std::uint32_t>& elements = occurrences[label];
   return static_cast<std::size_t>(std::lower_bound(elements.begin(), elements.end(), to) -
@@ -50,7 +53,7 @@ std::uint32_t SketchLabels::next_of(std::uint32_t label, std::uint32_t from) con
   const std::vector<std::uint32_t>& elements = occurrences[label];
   if (!prefix_counts.empty()) {
     if (from >= length()) return length();
-    const std::uint32_t before = prefix_counts[static_cast<std::size_t>(label) * (length() + 1) + from];
+    const std::uint32_t before = prefix_counts[static_cast<std::size_t>(from) * names.size() + label];
     return before < elements.size() ? elements[before] : length();
   }
   auto it = std::lower_bound(elements.begin(), elements.end(), from);

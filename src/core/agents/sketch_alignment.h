@@ -76,10 +76,11 @@ struct SketchLabels {
   std::vector<std::uint32_t> next_occurrence;           // by element: next element with the same label, or length()
   std::vector<std::uint32_t> previous_occurrence;       // by element: previous element with the same label, or kNone
   std::vector<std::vector<std::uint32_t>> occurrences;  // by label: its elements, ascending
-  // prefix_counts[label * (L + 1) + i]: the elements before i that carry
+  // prefix_counts[i * labels + label]: the elements before i that carry
   // `label`, so that count and next_of take O(1); kept only while labels x
   // (L + 1) is at most kMaxPrefixCounts (16 MB), otherwise both search
-  // `occurrences` in O(log L).
+  // `occurrences` in O(log L). Position-major, so that the counts of every
+  // label over one stretch (min_length, assigned_length) share cache lines.
   static constexpr std::size_t kMaxPrefixCounts = std::size_t{1} << 22;
   std::vector<std::uint32_t> prefix_counts;
 };
