@@ -7,13 +7,74 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
-#include <unordered_map>
-#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "plots/environment.h"
 
 namespace plots {
+
+namespace detail {
+
+// An open-addressing hash table (linear probing) from 64-bit keys to small
+// values: the memory adds an entry for nearly every step it hears, and one
+// flat array costs no allocation per entry and is freed in one piece,
+// where node-based maps spent more time allocating and freeing than
+// looking up.
+template <typename Value>
+class FlatTable64 {
+ public:
+  // The entry of `key`, added with `fresh` if there was none, and whether
+  // it was added. The pointer is valid until the next insertion.
+  std::pair<Value*, bool> try_emplace(std::uint64_t key, const Value& fresh) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    std::size_t i = home(key);
+    while (slots_[i].used) {
+      if (slots_[i].key == key) return {&slots_[i].value, false};
+      i = (i + 1) & (slots_.size() - 1);
+    }
+    slots_[i] = Slot{key, fresh, true};
+    ++size_;
+    return {&slots_[i].value, true};
+  }
+  const Value* find(std::uint64_t key) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = home(key);; i = (i + 1) & (slots_.size() - 1)) {
+      if (!slots_[i].used) return nullptr;
+      if (slots_[i].key == key) return &slots_[i].value;
+    }
+  }
+  Value* find(std::uint64_t key) {
+    return const_cast<Value*>(static_cast<const FlatTable64&>(*this).find(key));
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  struct Slot {
+    std::uint64_t key = 0;
+    Value value{};
+    bool used = false;
+  };
+  std::size_t home(std::uint64_t key) const {
+    std::uint64_t z = key + 0x9e3779b97f4a7c15ull;  // splitmix64's finaliser spreads nearby keys
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return static_cast<std::size_t>(z ^ (z >> 31)) & (slots_.size() - 1);
+  }
+  void grow() {
+    std::vector<Slot> old(slots_.empty() ? 16 : 2 * slots_.size());
+    old.swap(slots_);
+    size_ = 0;
+    for (const Slot& slot : old) {
+      if (slot.used) try_emplace(slot.key, slot.value);
+    }
+  }
+
+  std::vector<Slot> slots_;  // a power of two long, at most half full
+  std::size_t size_ = 0;
+};
+
+}  // namespace detail
 
 // What the simulator answered in this run: from the observation seen at a
 // step, an action gave a next observation, and whether that was the
@@ -60,10 +121,20 @@ class TransitionMemory {
     std::uint32_t next = kUnknown;
     bool aliased = false;
   };
-  struct ObservationHash {
-    std::size_t operator()(const Observation& observation) const;
+  // The actions that matched from one observation, as a list through
+  // choices_ in the order they first did.
+  struct ChoiceList {
+    std::uint32_t first = kUnknown;
+    std::uint32_t last = kUnknown;
+  };
+  struct Choice {
+    Action action = 0;
+    std::uint32_t next = kUnknown;
   };
 
+  static std::uint64_t hash_of(const Observation& observation);
+  // The observation's id: its place in observation_start_, a new one if
+  // it was not seen before.
   std::uint32_t intern(const Observation& observation);
   static std::uint64_t pair_key(std::uint32_t observation, Action action);
   static std::uint64_t step_key(std::size_t step, std::uint32_t observation);
@@ -71,12 +142,20 @@ class TransitionMemory {
     return step < demonstrated_.size() ? demonstrated_[step] : kUnknown;
   }
 
-  std::unordered_map<Observation, std::uint32_t, ObservationHash> ids_;
+  // The distinct observations, by id: observation id's values are
+  // observation_values_[observation_start_[id], observation_start_[id + 1]).
+  std::vector<std::int32_t> observation_values_;
+  std::vector<std::uint32_t> observation_start_{0};
+  // By the hash of an observation's values, the newest id with that hash;
+  // same_hash_[id], the next older one (kUnknown after the oldest).
+  detail::FlatTable64<std::uint32_t> ids_;
+  std::vector<std::uint32_t> same_hash_;
   std::uint32_t current_ = kUnknown;                 // the observation last seen
   std::vector<std::uint32_t> demonstrated_;          // by step, kUnknown where not yet matched
-  std::unordered_set<std::uint64_t> rejected_;       // step_key(step, o): o is not the demo's at step
-  std::unordered_map<std::uint64_t, Outcome> transitions_;
-  std::unordered_map<std::uint32_t, std::vector<Action>> matched_from_;  // observation -> actions that matched
+  detail::FlatTable64<bool> rejected_;               // step_key(step, o) present: o is not the demo's at step
+  detail::FlatTable64<Outcome> transitions_;
+  detail::FlatTable64<ChoiceList> matched_from_;     // observation -> the actions that matched from it
+  std::vector<Choice> choices_;
   long long aliased_pairs_ = 0;
 };
 

@@ -17,10 +17,10 @@ namespace plots {
 
 // --- TransitionMemory ---
 
-std::size_t TransitionMemory::ObservationHash::operator()(const Observation& observation) const {
+std::uint64_t TransitionMemory::hash_of(const Observation& observation) {
   std::uint64_t hash = 0x6f62;
   for (std::int32_t value : observation) hash = detail::mix_hash(hash, static_cast<std::uint32_t>(value));
-  return static_cast<std::size_t>(hash);
+  return hash;
 }
 
 std::uint64_t TransitionMemory::pair_key(std::uint32_t observation, Action action) {
@@ -34,7 +34,20 @@ std::uint64_t TransitionMemory::step_key(std::size_t step, std::uint32_t observa
 void TransitionMemory::clear() { *this = TransitionMemory(); }
 
 std::uint32_t TransitionMemory::intern(const Observation& observation) {
-  return ids_.try_emplace(observation, static_cast<std::uint32_t>(ids_.size())).first->second;
+  const auto fresh = static_cast<std::uint32_t>(same_hash_.size());
+  auto [newest, added] = ids_.try_emplace(hash_of(observation), fresh);
+  if (!added) {
+    for (std::uint32_t id = *newest; id != kUnknown; id = same_hash_[id]) {
+      const std::int32_t* values = observation_values_.data() + observation_start_[id];
+      const std::size_t size = observation_start_[id + 1] - observation_start_[id];
+      if (size == observation.size() && std::equal(observation.begin(), observation.end(), values)) return id;
+    }
+  }
+  same_hash_.push_back(added ? kUnknown : *newest);
+  *newest = fresh;
+  observation_values_.insert(observation_values_.end(), observation.begin(), observation.end());
+  observation_start_.push_back(static_cast<std::uint32_t>(observation_values_.size()));
+  return fresh;
 }
 
 void TransitionMemory::see(std::size_t step, const Observation& observation) {
@@ -51,27 +64,38 @@ void TransitionMemory::record(std::size_t step, Action action, const Observation
   if (matched) {
     if (demonstrated_.size() <= step + 1) demonstrated_.resize(step + 2, kUnknown);
     demonstrated_[step + 1] = outcome;
-    std::vector<Action>& choices = matched_from_[current_];
-    if (std::find(choices.begin(), choices.end(), action) == choices.end()) choices.push_back(action);
+    ChoiceList& list = *matched_from_.try_emplace(current_, ChoiceList{}).first;
+    bool known = false;
+    for (std::uint32_t c = list.first; c != kUnknown && !known; c = choices_[c].next) known = choices_[c].action == action;
+    if (!known) {
+      const auto added = static_cast<std::uint32_t>(choices_.size());
+      choices_.push_back(Choice{action, kUnknown});
+      if (list.last == kUnknown) {
+        list.first = added;
+      } else {
+        choices_[list.last].next = added;
+      }
+      list.last = added;
+    }
   } else {
-    rejected_.insert(step_key(step + 1, outcome));
+    rejected_.try_emplace(step_key(step + 1, outcome), true);
   }
-  auto [it, fresh] = transitions_.try_emplace(pair_key(current_, action), Outcome{outcome, false});
-  if (!fresh && !it->second.aliased && it->second.next != outcome) {
+  auto [pair, fresh] = transitions_.try_emplace(pair_key(current_, action), Outcome{outcome, false});
+  if (!fresh && !pair->aliased && pair->next != outcome) {
     // The same observation and action gave two next observations: a hidden
     // state differs, and the pair's memory would mislead in either
     // direction.
-    it->second.aliased = true;
+    pair->aliased = true;
     ++aliased_pairs_;
   }
 }
 
 TransitionMemory::Prediction TransitionMemory::predict(std::size_t step, Action action) const {
-  auto it = transitions_.find(pair_key(current_, action));
-  if (it == transitions_.end() || it->second.aliased) return Prediction::unknown;
+  const Outcome* pair = transitions_.find(pair_key(current_, action));
+  if (pair == nullptr || pair->aliased) return Prediction::unknown;
   const std::uint32_t wanted = demonstrated(step + 1);
-  if (wanted != kUnknown) return it->second.next == wanted ? Prediction::matches : Prediction::fails;
-  return rejected_.count(step_key(step + 1, it->second.next)) != 0 ? Prediction::fails : Prediction::unknown;
+  if (wanted != kUnknown) return pair->next == wanted ? Prediction::matches : Prediction::fails;
+  return rejected_.find(step_key(step + 1, pair->next)) != nullptr ? Prediction::fails : Prediction::unknown;
 }
 
 std::optional<Action> TransitionMemory::known_to_match(std::size_t step, const std::vector<bool>& failed) const {
@@ -83,9 +107,10 @@ std::optional<Action> TransitionMemory::known_to_match(std::size_t step, const s
 }
 
 std::optional<Action> TransitionMemory::earlier_choice(std::size_t step, const std::vector<bool>& failed) const {
-  auto it = matched_from_.find(current_);
-  if (it == matched_from_.end()) return std::nullopt;
-  for (Action action : it->second) {
+  const ChoiceList* list = matched_from_.find(current_);
+  if (list == nullptr) return std::nullopt;
+  for (std::uint32_t c = list->first; c != kUnknown; c = choices_[c].next) {
+    const Action action = choices_[c].action;
     const auto a = static_cast<std::size_t>(action);
     if (a < failed.size() && failed[a]) continue;
     if (predict(step, action) == Prediction::fails) continue;
