@@ -506,13 +506,32 @@ std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record
   // without exact cover every guess counts as exact.
   if (record.kind == SuggestionKind::inexact ? exact : record.kind != SuggestionKind::optimistic) return std::nullopt;
   if (!exact && !fitter_.exact_cover()) return std::nullopt;
+  auto is_failed = [&](Action action) {
+    const auto a = static_cast<std::size_t>(action);
+    return a < failed.size() && failed[a];
+  };
+  // The search asks again after each failed action at a step: the guesses'
+  // actions found so far at this plan (see HypothesisRecord::Alternatives)
+  // answer without running the guesses again while one of them is open.
+  HypothesisRecord::Alternatives& known = record.alternatives[exact ? 1 : 0];
+  if (known.epoch != record.cache_epoch) {
+    known.epoch = record.cache_epoch;
+    known.actions.clear();
+    known.complete = false;
+  }
+  for (Action action : known.actions) {
+    if (!is_failed(action)) return action;
+  }
+  if (known.complete) return std::nullopt;
   std::optional<Action> found;
   guesses(record, n, [&](Action action) {
-    const auto a = static_cast<std::size_t>(action);
-    if (a < failed.size() && failed[a]) return false;
+    if (std::find(known.actions.begin(), known.actions.end(), action) != known.actions.end()) return false;
+    known.actions.push_back(action);
+    if (is_failed(action)) return false;
     found = action;
     return true;
   }, exact && fitter_.exact_cover());
+  if (!found) known.complete = true;
   return found;
 }
 

@@ -46,6 +46,17 @@ struct HypothesisRecord {
   // demonstration exactly (see AlignmentFitter::covers_exactly).
   mutable bool covers = true;
   mutable SuggestionKind kind = SuggestionKind::none;
+  // SketchEvidence::alternative's memory, by exact (1) or not (0): the
+  // distinct actions of the guesses in the order they first come, as far
+  // as the guesses have been run, and whether they have been run to the
+  // end; valid while epoch equals cache_epoch. The first of them not
+  // failed is the first guess not failed.
+  struct Alternatives {
+    std::uint64_t epoch = std::numeric_limits<std::uint64_t>::max();
+    std::vector<Action> actions;
+    bool complete = false;
+  };
+  mutable Alternatives alternatives[2];
 };
 
 }  // namespace plots::detail
