@@ -535,11 +535,6 @@ std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record
   return found;
 }
 
-void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
-  evaluate_rank(record, n);
-  evaluate_suggestion(record, n);
-}
-
 void SketchEvidence::evaluate_rank(const HypothesisRecord& record, std::size_t n) const {
   record.score = 0;
   record.explained = 0;

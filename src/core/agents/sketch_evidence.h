@@ -44,13 +44,11 @@ class SketchEvidence {
   void instantiate(std::uint32_t parent_index, const HypothesisRecord& parent, std::size_t n,
                    const std::function<bool(HypothesisRecord)>& offer) const;
 
-  // Fills the record's score C(M, t) and suggestion for plan length n.
-  void evaluate(const HypothesisRecord& record, std::size_t n) const;
-  // The two halves of evaluate(): what the beam's rank reads first (the
-  // explained actions and C, cheap) and the suggestion (its kind, support
-  // and cover; the guesses behind it are most of a step's cost), which the
-  // rank reads only to break ties and the tracker only near the top of
-  // the beam.
+  // Fill the record's fields for plan length n in two halves: what the
+  // beam's rank reads first (the explained actions and the score C(M, t),
+  // cheap) and the suggestion (its kind, support and cover; the guesses
+  // behind it are most of a step's cost), which the rank reads only to
+  // break ties and the tracker only where no assignment suggests.
   void evaluate_rank(const HypothesisRecord& record, std::size_t n) const;
   void evaluate_suggestion(const HypothesisRecord& record, std::size_t n) const;
   // The suggestion's kind where it is known without the guesses: none past
@@ -62,7 +60,7 @@ class SketchEvidence {
   // When the record's optimistic suggestion already failed at this step:
   // its next most optimistic guess whose action is not marked in `failed`
   // (the guesses come in the order the suggestion was chosen from), or
-  // nullopt. Requires evaluate() at plan length n.
+  // nullopt. Requires evaluate_suggestion() at plan length n.
   // With `exact`, only exact guesses (see SuggestionKind); otherwise any.
   std::optional<Action> alternative(const HypothesisRecord& record, std::size_t n, const std::vector<bool>& failed,
                                     bool exact) const;

@@ -125,6 +125,7 @@ struct SketchHypothesisTracker::State {
       record.start = static_cast<std::uint32_t>(s);
       record.rank_epoch = std::numeric_limits<std::uint64_t>::max();
       record.cache_epoch = std::numeric_limits<std::uint64_t>::max();
+      for (auto& alternatives : record.alternatives) alternatives.epoch = std::numeric_limits<std::uint64_t>::max();
     }
     const detail::HorizonWalk walk = record.walk;
     const bool fits = fits_horizon(record, n);
