@@ -236,12 +236,16 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         std::vector<char> found(max_length + 1, 0);
         std::size_t shortest_open = 1;  // no child yet for this length
         std::size_t x = q_low + 1;
+        // With every element between the instances assigned, [x, n - l)
+        // must be exactly min_gap long: only l = n - x - min_gap can hold
+        // (tile refuses every other), so the lengths below it are skipped.
+        const bool gap_pinned = !has_unassigned(base, f + 1, g);
         while (shortest_open <= max_length) {
           x = plan_.next_suffix_occurrence(shortest_open, std::max(x, q_low + shortest_open),
                                            std::min(n - min_gap - shortest_open, latest + shortest_open) + 1);
           if (x == PlanRepeatIndex::npos) break;
           const std::size_t repeat = plan_.suffix_match(x);
-          for (std::size_t l = shortest_open; l <= repeat && l <= max_length; ++l) {
+          for (std::size_t l = gap_pinned ? n - x - min_gap : shortest_open; l <= repeat && l <= max_length; ++l) {
             if (x < q_low + l || x + min_gap + l > n) break;
             if (!found[l] && try_instance(x - l, l)) found[l] = 1;
           }
@@ -502,21 +506,36 @@ std::optional<Action> SketchEvidence::alternative(const HypothesisRecord& record
   // without exact cover every guess counts as exact.
   if (record.kind == SuggestionKind::inexact ? exact : record.kind != SuggestionKind::optimistic) return std::nullopt;
   if (!exact && !fitter_.exact_cover()) return std::nullopt;
+  auto is_failed = [&](Action action) {
+    const auto a = static_cast<std::size_t>(action);
+    return a < failed.size() && failed[a];
+  };
+  // The search asks again after each failed action at a step: the guesses'
+  // actions found so far at this plan (see HypothesisRecord::Alternatives)
+  // answer without running the guesses again while one of them is open.
+  HypothesisRecord::Alternatives& known = record.alternatives[exact ? 1 : 0];
+  if (known.epoch != record.cache_epoch) {
+    known.epoch = record.cache_epoch;
+    known.actions.clear();
+    known.complete = false;
+  }
+  for (Action action : known.actions) {
+    if (!is_failed(action)) return action;
+  }
+  if (known.complete) return std::nullopt;
   std::optional<Action> found;
   guesses(record, n, [&](Action action) {
-    const auto a = static_cast<std::size_t>(action);
-    if (a < failed.size() && failed[a]) return false;
+    if (std::find(known.actions.begin(), known.actions.end(), action) != known.actions.end()) return false;
+    known.actions.push_back(action);
+    if (is_failed(action)) return false;
     found = action;
     return true;
   }, exact && fitter_.exact_cover());
+  if (!found) known.complete = true;
   return found;
 }
 
-void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) const {
-  record.suggestion.reset();
-  record.kind = SuggestionKind::none;
-  record.support = 0;
-  record.covers = true;
+void SketchEvidence::evaluate_rank(const HypothesisRecord& record, std::size_t n) const {
   record.score = 0;
   record.explained = 0;
   const std::uint32_t j = record.element;
@@ -530,14 +549,34 @@ void SketchEvidence::evaluate(const HypothesisRecord& record, std::size_t n) con
   if (j >= sketch_.length()) return;
   record.score = static_cast<long long>(fitter_.assigned_length(record.assignment, j + 1, sketch_.length()));
   const Span& current = span_of(record, j);
+  // Inside an assigned subtask: the rest of it counts too, since that is
+  // how many actions the hypothesis still predicts there.
+  if (current.assigned() && n - record.start < current.length) {
+    record.score += static_cast<long long>(current.length - (n - record.start));
+  }
+}
+
+SuggestionKind SketchEvidence::assignment_kind(const HypothesisRecord& record, std::size_t n) const {
+  const std::uint32_t j = record.element;
+  if (j >= sketch_.length()) return SuggestionKind::none;
+  const Span& current = span_of(record, j);
+  if (!current.assigned()) return SuggestionKind::optimistic;  // a guess, or none: evaluate_suggestion tells
+  // A frozen hypothesis is not updated, so its alignment can lag behind
+  // the plan; it then has nothing to say here.
+  return n - record.start < current.length ? SuggestionKind::from_assignment : SuggestionKind::none;
+}
+
+void SketchEvidence::evaluate_suggestion(const HypothesisRecord& record, std::size_t n) const {
+  record.suggestion.reset();
+  record.kind = SuggestionKind::none;
+  record.support = 0;
+  record.covers = true;
+  const std::uint32_t j = record.element;
+  if (j >= sketch_.length()) return;
+  const Span& current = span_of(record, j);
   if (current.assigned()) {
-    // Inside an assigned subtask: the rest of it counts too, since that is
-    // how many actions the hypothesis still predicts there.
+    if (assignment_kind(record, n) != SuggestionKind::from_assignment) return;
     const std::size_t done = n - record.start;
-    // A frozen hypothesis is not updated, so its alignment can lag behind
-    // the plan; it then has nothing to say here.
-    if (done >= current.length) return;
-    record.score += static_cast<long long>(current.length - done);
     record.suggestion = plan_[current.start + done];
     record.kind = SuggestionKind::from_assignment;
     record.support = done;

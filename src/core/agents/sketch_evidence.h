@@ -44,13 +44,23 @@ class SketchEvidence {
   void instantiate(std::uint32_t parent_index, const HypothesisRecord& parent, std::size_t n,
                    const std::function<bool(HypothesisRecord)>& offer) const;
 
-  // Fills the record's score C(M, t) and suggestion for plan length n.
-  void evaluate(const HypothesisRecord& record, std::size_t n) const;
+  // Fill the record's fields for plan length n in two halves: what the
+  // beam's rank reads first (the explained actions and the score C(M, t),
+  // cheap) and the suggestion (its kind, support and cover; the guesses
+  // behind it are most of a step's cost), which the rank reads only to
+  // break ties and the tracker only where no assignment suggests.
+  void evaluate_rank(const HypothesisRecord& record, std::size_t n) const;
+  void evaluate_suggestion(const HypothesisRecord& record, std::size_t n) const;
+  // The suggestion's kind where it is known without the guesses: none past
+  // the sketch or once an assigned element is done, from_assignment inside
+  // one; optimistic for an unassigned element, which may have a guess
+  // (optimistic or inexact) or none.
+  SuggestionKind assignment_kind(const HypothesisRecord& record, std::size_t n) const;
 
   // When the record's optimistic suggestion already failed at this step:
   // its next most optimistic guess whose action is not marked in `failed`
   // (the guesses come in the order the suggestion was chosen from), or
-  // nullopt. Requires evaluate() at plan length n.
+  // nullopt. Requires evaluate_suggestion() at plan length n.
   // With `exact`, only exact guesses (see SuggestionKind); otherwise any.
   std::optional<Action> alternative(const HypothesisRecord& record, std::size_t n, const std::vector<bool>& failed,
                                     bool exact) const;

@@ -28,7 +28,9 @@ struct HypothesisRecord {
   std::uint32_t created_at = 0;
   std::uint32_t parent = kNone;
   mutable HorizonWalk walk;  // the horizon check's cache
-  // Score and suggestion, valid while cache_epoch equals the tracker's epoch.
+  // The score and `explained`, valid while rank_epoch equals the tracker's
+  // epoch; the suggestion and what goes with it, while cache_epoch does.
+  mutable std::uint64_t rank_epoch = std::numeric_limits<std::uint64_t>::max();
   mutable std::uint64_t cache_epoch = std::numeric_limits<std::uint64_t>::max();
   mutable long long score = 0;
   // The plan actions before `start` that the hypothesis explains as repeats:
@@ -44,6 +46,17 @@ struct HypothesisRecord {
   // demonstration exactly (see AlignmentFitter::covers_exactly).
   mutable bool covers = true;
   mutable SuggestionKind kind = SuggestionKind::none;
+  // SketchEvidence::alternative's memory, by exact (1) or not (0): the
+  // distinct actions of the guesses in the order they first come, as far
+  // as the guesses have been run, and whether they have been run to the
+  // end; valid while epoch equals cache_epoch. The first of them not
+  // failed is the first guess not failed.
+  struct Alternatives {
+    std::uint64_t epoch = std::numeric_limits<std::uint64_t>::max();
+    std::vector<Action> actions;
+    bool complete = false;
+  };
+  mutable Alternatives alternatives[2];
 };
 
 }  // namespace plots::detail
