@@ -63,14 +63,14 @@ class PathDriver {
   // snapshot of the initial state is at hand: it is as cheap, and so every
   // such episode checks that reset() restores the initial state.
   void start_episode(std::size_t repeated, std::uint64_t episode) {
-    if (snapshots_ && repeated > 0 && snapshot_begin_.size() > repeated + 1) {
+    if (snapshots_ && repeated > 0 && snapshot_begin_.size() > repeated) {
       path_.resize(repeated);
       guarded({episode, repeated}, "restore_state()", [&] {
-        environment_.restore_state(snapshot_words_.data() + snapshot_begin_[repeated],
-                                   snapshot_begin_[repeated + 1] - snapshot_begin_[repeated]);
+        environment_.restore_state(snapshot_words_.data() + snapshot_begin_[repeated - 1],
+                                   snapshot_begin_[repeated] - snapshot_begin_[repeated - 1]);
       });
-      snapshot_words_.resize(snapshot_begin_[repeated + 1]);
-      snapshot_begin_.resize(repeated + 2);
+      snapshot_words_.resize(snapshot_begin_[repeated]);
+      snapshot_begin_.resize(repeated + 1);
       return;
     }
     replay_.assign(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(repeated));
@@ -92,7 +92,7 @@ class PathDriver {
   bool take(Action action, std::uint64_t episode) {
     const Position at{episode, path_.size()};
     step(at, action);
-    if (next_ != demo_.observations[at.step + 1]) return false;
+    if (!same_observation(next_, demo_.observations[at.step + 1])) return false;
     path_.push_back(action);
     save_snapshot(at);
     return true;
@@ -103,51 +103,60 @@ class PathDriver {
  private:
   // Tells the watch that a call begins, and that it ended however it ends.
   struct Watched {
-    Watched(EnvironmentWatch* watch, const char* what, const Position& at, std::optional<Action> action)
-        : watch_(watch) {
-      if (watch_) watch_->entering(what, at.episode, at.step, action);
+    Watched(EnvironmentWatch* watch, const char* what, const Position& at, const Action* action) : watch_(watch) {
+      watch_->entering(what, at.episode, at.step, action ? std::optional<Action>(*action) : std::nullopt);
     }
-    ~Watched() {
-      if (watch_) watch_->left();
-    }
+    ~Watched() { watch_->left(); }
     EnvironmentWatch* watch_;
   };
 
+  // Runs `call` into the environment (taking `*action`, if given), turning
+  // whatever it throws into an EnvironmentContractError naming the position.
+  // Several calls an episode come through here, so the message is built out
+  // of line and only on failure.
   template <class Call>
-  void guarded(const Position& at, const char* what, Call call, std::optional<Action> action = std::nullopt) {
-    auto failure = [&](const std::string& thrown) {
-      return EnvironmentContractError(
-          "episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) + ", after the actions " +
-          describe_actions(path_) + (action ? ", taking action " + std::to_string(*action) : std::string()) + ": " +
-          what + " " + thrown);
-    };
+  void guarded(const Position& at, const char* what, Call call, const Action* action = nullptr) {
     try {
-      const Watched watched(watch_, what, at, action);
-      call();
+      if (watch_) {
+        const Watched watched(watch_, what, at, action);
+        call();
+      } else {
+        call();
+      }
     } catch (const ActionOutOfRange&) {
       throw;  // the agent's mistake, not the environment's: step() refused the action before applying it
     } catch (const std::exception& e) {
-      throw failure(std::string("threw: ") + e.what());
+      throw_failure(at, what, action, std::string("threw: ") + e.what());
     } catch (...) {
-      throw failure("threw an exception that is not a std::exception");
+      throw_failure(at, what, action, "threw an exception that is not a std::exception");
     }
+  }
+
+  [[noreturn]] __attribute__((noinline, cold)) void throw_failure(const Position& at, const char* what,
+                                                                  const Action* action,
+                                                                  const std::string& thrown) const {
+    throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
+                                   ", after the actions " + describe_actions(path_) +
+                                   (action ? ", taking action " + std::to_string(*action) : std::string()) + ": " +
+                                   what + " " + thrown);
   }
 
   void reset(std::uint64_t episode) {
     guarded({episode, 0}, "reset()", [&] { next_ = environment_.reset(); });
-    if (next_ != demo_.observations[0]) {
+    if (!same_observation(next_, demo_.observations[0])) {
       throw EnvironmentContractError(
           "episode " + std::to_string(episode) + ": reset() did not restore the initial state: it returned " +
           describe_observation(next_) + ", the demonstration starts with " +
           describe_observation(demo_.observations[0]));
     }
+    // No snapshot of the initial state: an episode that repeats nothing
+    // starts with reset(), so it would never be restored.
     snapshot_words_.clear();
-    snapshot_begin_.clear();
-    save_snapshot({episode, 0});
+    snapshot_begin_.assign(1, 0);
   }
 
   void step(const Position& at, Action action) {
-    guarded(at, "step()", [&] { environment_.step_into(action, next_); }, action);
+    guarded(at, "step()", [&] { environment_.step_into(action, next_); }, &action);
     ++simulator_steps_;
     if (next_.size() != observation_size_) {
       throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
@@ -157,12 +166,23 @@ class PathDriver {
     }
   }
 
-  // The snapshot of the state after path_ (taken after reset() or a match).
+  // The snapshot of the state after path_ (taken after a match).
   void save_snapshot(const Position& at) {
     if (!snapshots_) return;
-    if (snapshot_begin_.empty()) snapshot_begin_.push_back(0);
     guarded(at, "save_state()", [&] { environment_.save_state(snapshot_words_); });
     snapshot_begin_.push_back(snapshot_words_.size());
+  }
+
+  // Observations are a few values in most domains, where a loop beats a
+  // call to memcmp (the runner compares one a step).
+  static bool same_observation(const Observation& a, const Observation& b) {
+    const std::size_t size = a.size();
+    if (size != b.size()) return false;
+    if (size > 8) return std::equal(a.begin(), a.end(), b.begin());
+    for (std::size_t i = 0; i < size; ++i) {
+      if (a[i] != b[i]) return false;
+    }
+    return true;
   }
 
   Environment& environment_;
@@ -175,8 +195,8 @@ class PathDriver {
   std::vector<Action> replay_;  // the prefix being replayed after a reset
   Observation next_;
   // Snapshot d (the state after path_[0..d)) is
-  // snapshot_words_[snapshot_begin_[d] .. snapshot_begin_[d + 1]), for every
-  // d <= path_.size(): memory O(H) times the size of a snapshot.
+  // snapshot_words_[snapshot_begin_[d - 1] .. snapshot_begin_[d]), for every
+  // 1 <= d <= path_.size(): memory O(H) times the size of a snapshot.
   std::vector<std::int64_t> snapshot_words_;
   std::vector<std::size_t> snapshot_begin_;
 };
