@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <limits>
 #include <utility>
 
 #include "detail/action_text.h"
@@ -245,15 +246,25 @@ void verify_on_fresh_instances(const EnvironmentFactory& make_environment, const
 struct EpisodeLog {
   static constexpr std::size_t kMostActions = std::size_t{1} << 25;  // 128 MB of actions
 
+  // One record an episode, of two 32-bit words (new_begin is below
+  // kMostActions), so a run of many short episodes adds 8 bytes and one
+  // push an episode.
+  struct Episode {
+    std::uint32_t repeated;
+    std::uint32_t new_begin;  // into new_actions
+  };
+
   bool kept = true;
-  std::vector<std::size_t> repeated;
-  std::vector<std::size_t> new_begin;  // into new_actions
+  std::vector<Episode> episodes;
   std::vector<Action> new_actions;
 
   void begin_episode(std::size_t repeated_steps) {
     if (!kept) return;
-    repeated.push_back(repeated_steps);
-    new_begin.push_back(new_actions.size());
+    if (repeated_steps > std::numeric_limits<std::uint32_t>::max()) {
+      drop();
+      return;
+    }
+    episodes.push_back(Episode{static_cast<std::uint32_t>(repeated_steps), static_cast<std::uint32_t>(new_actions.size())});
   }
   void add(Action action) {
     if (!kept) return;
@@ -263,10 +274,13 @@ struct EpisodeLog {
     }
     new_actions.push_back(action);
   }
+  // Where episode e's actions end in new_actions.
+  std::size_t new_end(std::size_t e) const {
+    return e + 1 < episodes.size() ? episodes[e + 1].new_begin : new_actions.size();
+  }
   void drop() {
     kept = false;
-    std::vector<std::size_t>().swap(repeated);
-    std::vector<std::size_t>().swap(new_begin);
+    std::vector<Episode>().swap(episodes);
     std::vector<Action>().swap(new_actions);
   }
 };
@@ -281,11 +295,11 @@ void confirm_no_plan(const EnvironmentFactory& make_environment, const Demonstra
                                           : "confirming the no-plan verdict on a second fresh instance");
     auto fresh = make_environment();
     PathDriver driver(*fresh, demo, use_snapshots, simulator_steps, watch);
-    for (std::size_t e = 0; e < log.repeated.size(); ++e) {
+    for (std::size_t e = 0; e < log.episodes.size(); ++e) {
       const std::uint64_t episode = e + 1;
-      driver.start_episode(log.repeated[e], episode);
-      const std::size_t begin = log.new_begin[e];
-      const std::size_t end = e + 1 < log.new_begin.size() ? log.new_begin[e + 1] : log.new_actions.size();
+      driver.start_episode(log.episodes[e].repeated, episode);
+      const std::size_t begin = log.episodes[e].new_begin;
+      const std::size_t end = log.new_end(e);
       auto refuted = [&](std::size_t step, const std::string& how) {
         return EnvironmentContractError(
             "the verdict \"" + describe(Outcome::no_plan_exists) + "\" does not hold up: replayed on " +

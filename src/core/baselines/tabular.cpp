@@ -176,7 +176,6 @@ struct TabularAgent::Model {
   std::uint64_t model_version = 0;
 
   std::vector<Action> candidates;  // scratch for choose()
-  std::vector<Action> matching;    // scratch for choose()
 
   // The last episode's matched path: the state at each depth (the root
   // first) and the actions between them. The first `forced_depth` states of
@@ -424,45 +423,50 @@ struct TabularAgent::Model {
     return matching == 1;
   }
 
+  // The `index`-th action (0-based, ascending) whose successor passes
+  // `keep`; one must exist.
+  template <class Keep>
+  Action nth_action(const StateRow& row, std::size_t index, Keep keep) const {
+    for (Action a = 0;; ++a) {
+      if (keep(row.successor[static_cast<std::size_t>(a)]) && index-- == 0) return a;
+    }
+  }
+
+  // Draws uniformly among the candidate actions, ascending, as
+  // candidates[uniform_index(rng, count)] would; the candidates are counted
+  // and the winner found by a scan, so the common choices build no list.
   Action choose(std::size_t step, CounterRng& rng) {
     const StateRow& row = states[static_cast<std::size_t>(current)];
-    candidates.clear();
+    auto untried = [](std::int32_t successor) { return successor == kUntried; };
+    auto matched = [](std::int32_t successor) { return successor >= 0; };
     if (row.untried > 0) {
       // RMax+: an untried action's value H - t is the most possible, and
       // ties go to it. UCB+: an unpulled arm's bound is infinite.
-      for (Action a = 0; a < num_actions; ++a) {
-        if (row.successor[static_cast<std::size_t>(a)] == kUntried) candidates.push_back(a);
-      }
-    } else if (rule == TabularRule::ucb) {
-      // Every interval has shrunk to its single observed reward: the best
-      // arms are those that matched.
-      for (Action a = 0; a < num_actions; ++a) {
-        if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
-      }
-    } else {
-      for (Action a = 0; a < num_actions; ++a) {
-        if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
-      }
-      // Only a choice between matching actions needs their values (and
-      // computing them for a lone one would cost a walk down the plan).
-      if (candidates.size() > 1) {
-        matching.assign(candidates.begin(), candidates.end());
-        candidates.clear();
-        long best = -1;
-        for (Action a : matching) {
-          const long q = 1 + value(row.successor[static_cast<std::size_t>(a)], step + 1);
-          if (q > best) {
-            best = q;
-            candidates.clear();
-          }
-          if (q == best) candidates.push_back(a);
-        }
-      }
+      return nth_action(row, uniform_index(rng, static_cast<std::size_t>(row.untried)), untried);
     }
+    std::size_t matching_count = 0;
+    for (std::int32_t successor : row.successor) matching_count += successor >= 0 ? 1 : 0;
     // A state where, as far as the table knows, every action leaves the
     // trajectory: any choice is as good (and the episode ends).
-    if (candidates.empty()) {
-      for (Action a = 0; a < num_actions; ++a) candidates.push_back(a);
+    if (matching_count == 0) return static_cast<Action>(uniform_index(rng, static_cast<std::size_t>(num_actions)));
+    // UCB+: every interval has shrunk to its single observed reward, so the
+    // best arms are those that matched; so are RMax+'s when there is one
+    // (computing its value would cost a walk down the plan).
+    if (rule == TabularRule::ucb || matching_count == 1) {
+      return nth_action(row, uniform_index(rng, matching_count), matched);
+    }
+    // RMax+ between several matching actions: the best values.
+    candidates.clear();
+    long best = -1;
+    for (Action a = 0; a < num_actions; ++a) {
+      const std::int32_t successor = row.successor[static_cast<std::size_t>(a)];
+      if (successor < 0) continue;
+      const long q = 1 + value(successor, step + 1);
+      if (q > best) {
+        best = q;
+        candidates.clear();
+      }
+      if (q == best) candidates.push_back(a);
     }
     return candidates[uniform_index(rng, candidates.size())];
   }
