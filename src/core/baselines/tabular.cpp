@@ -31,6 +31,7 @@ constexpr std::int32_t kTerminal = -1;
 struct StateRow {
   std::vector<std::int32_t> successor;  // per action
   int untried = 0;
+  int matched = 0;  // actions whose successor is a state (entries are written once)
 };
 
 // RMax+'s cached values V(state, t), by a 64-bit key of the pair: open
@@ -247,6 +248,7 @@ struct TabularAgent::Model {
       StateRow& row = states[static_cast<std::size_t>(state)];  // new_state() may have moved the rows
       row.successor[a] = successor;
       --row.untried;
+      if (successor >= 0) ++row.matched;
       ++known_state_actions;
       ++model_version;
       return {Fit::consistent, successor};
@@ -417,10 +419,7 @@ struct TabularAgent::Model {
   // uniform_index(draws, 1), which is one draws() call.
   bool forced(std::int32_t state) const {
     const StateRow& row = states[static_cast<std::size_t>(state)];
-    if (row.untried > 0) return false;
-    int matching = 0;
-    for (std::int32_t successor : row.successor) matching += successor >= 0 ? 1 : 0;
-    return matching == 1;
+    return row.untried == 0 && row.matched == 1;
   }
 
   // The `index`-th action (0-based, ascending) whose successor passes
@@ -444,8 +443,7 @@ struct TabularAgent::Model {
       // ties go to it. UCB+: an unpulled arm's bound is infinite.
       return nth_action(row, uniform_index(rng, static_cast<std::size_t>(row.untried)), untried);
     }
-    std::size_t matching_count = 0;
-    for (std::int32_t successor : row.successor) matching_count += successor >= 0 ? 1 : 0;
+    const auto matching_count = static_cast<std::size_t>(row.matched);
     // A state where, as far as the table knows, every action leaves the
     // trajectory: any choice is as good (and the episode ends).
     if (matching_count == 0) return static_cast<Action>(uniform_index(rng, static_cast<std::size_t>(num_actions)));
