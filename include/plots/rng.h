@@ -68,9 +68,15 @@ std::size_t uniform_index(Generator& rng, std::size_t n) {
   // remainder is a mask: the same draws and results as below without its
   // three 64-bit divisions, which dominate a choice among few actions.
   if ((range & (range - 1)) == 0) return static_cast<std::size_t>(rng() & (range - 1));
-  const std::uint64_t limit = Generator::max() - (Generator::max() % range + 1) % range;
+  // The largest accepted draw is at least max - (range - 1), so a draw up to
+  // that is accepted without the division that computes the limit exactly
+  // (all but about range / 2^64 of the draws): the same results, one
+  // division a draw instead of two.
   std::uint64_t draw = rng();
-  while (draw > limit) draw = rng();
+  if (draw > Generator::max() - (range - 1)) {
+    const std::uint64_t limit = Generator::max() - (Generator::max() % range + 1) % range;
+    while (draw > limit) draw = rng();
+  }
   return static_cast<std::size_t>(draw % range);
 }
 
