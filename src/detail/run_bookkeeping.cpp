@@ -38,12 +38,7 @@ std::uint64_t resident_memory_bytes() {
   return resident_pages * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
 }
 
-bool RunBookkeeping::memory_limit_reached() {
-  if (options_.max_memory_bytes == 0) return false;
-  if (report_.episodes - episodes_at_clock_read_ < kEpisodesPerClockRead &&
-      report_.steps - steps_at_clock_read_ < kStepsPerClockRead) {
-    return false;
-  }
+bool RunBookkeeping::memory_check_due() {
   episodes_at_clock_read_ = report_.episodes;
   steps_at_clock_read_ = report_.steps;
   const auto now = std::chrono::steady_clock::now();
@@ -66,7 +61,7 @@ void RunBookkeeping::report_progress(std::size_t longest) {
   options_.on_progress(progress);
 }
 
-void RunBookkeeping::episode_ended(std::size_t matched, std::size_t longest) {
+void RunBookkeeping::record_episode(std::size_t matched, std::size_t longest) {
   if (options_.record_curve) report_.matched_per_episode.push_back(static_cast<std::uint32_t>(matched));
   if (!options_.on_progress) return;
   const auto now = std::chrono::steady_clock::now();

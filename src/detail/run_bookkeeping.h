@@ -28,18 +28,30 @@ class RunBookkeeping {
   // the clock itself is read only after kEpisodesPerClockRead episodes or
   // kStepsPerClockRead counted steps since it last was, since on a domain
   // of short episodes reading it every time was about a tenth of the run).
-  bool memory_limit_reached();
+  // The throttle is inline: the runner asks before every episode.
+  bool memory_limit_reached() {
+    if (options_.max_memory_bytes == 0) return false;
+    if (report_.episodes - episodes_at_clock_read_ < kEpisodesPerClockRead &&
+        report_.steps - steps_at_clock_read_ < kStepsPerClockRead) {
+      return false;
+    }
+    return memory_check_due();
+  }
 
   // An episode (already counted in report.episodes and report.steps) ended
   // having matched `matched` steps; `longest` is the longest prefix matched
-  // so far.
-  void episode_ended(std::size_t matched, std::size_t longest);
+  // so far. Without a curve or a progress callback it does nothing, inline.
+  void episode_ended(std::size_t matched, std::size_t longest) {
+    if (options_.record_curve || options_.on_progress) record_episode(matched, longest);
+  }
 
   // Fills the closing figures from the agent's counters and reports progress
   // a last time.
   void finish(AgentStats agent_stats, std::size_t longest);
 
  private:
+  bool memory_check_due();  // reads the clock, and the memory at most every 50 ms
+  void record_episode(std::size_t matched, std::size_t longest);
   double elapsed() const;
   void report_progress(std::size_t longest);
 

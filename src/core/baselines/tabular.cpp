@@ -178,14 +178,14 @@ struct TabularAgent::Model {
 
   std::vector<Action> candidates;  // scratch for choose()
 
-  // The last episode's matched path: the state at each depth (the root
-  // first) and the actions between them. The first `forced_depth` states of
+  // The last episode's matched path: the state at each depth, the root
+  // first (its length less one is the path's; the actions themselves are
+  // the runner's to repeat). The first `forced_depth` states of
   // it leave no choice (forced()); a state once forced stays forced, since
   // table entries are never revised, so the depth only grows until the
   // tables are rebuilt. An episode repeats those steps (repeated_steps())
   // and owes the runner's generator the draws it skipped there.
   std::vector<std::int32_t> path_states;
-  std::vector<Action> path_actions;
   // path_contradictions[t]: contradictions counted in the path's first t
   // steps (a repeated step would count its contradiction again).
   std::vector<long long> path_contradictions;
@@ -524,9 +524,9 @@ std::size_t TabularAgent::repeated_steps() {
   // While the log is kept (for a rebuild under a finer key) every step is
   // logged as it is proposed, so nothing is repeated.
   if (m.logging || !m.path_known) return 0;
-  m.forced_depth = std::min(m.forced_depth, m.path_actions.size());
-  while (m.forced_depth < m.path_actions.size() && m.forced(m.path_states[m.forced_depth])) ++m.forced_depth;
-  m.path_actions.resize(m.forced_depth);
+  const std::size_t path_length = m.path_states.size() - 1;
+  m.forced_depth = std::min(m.forced_depth, path_length);
+  while (m.forced_depth < path_length && m.forced(m.path_states[m.forced_depth])) ++m.forced_depth;
   m.path_states.resize(m.forced_depth + 1);
   m.path_contradictions.resize(m.forced_depth + 1);
   m.contradictions += m.path_contradictions.back();
@@ -547,7 +547,6 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
     }
     if (m.root < 0) m.root = m.make_root(observation);
     m.current = m.root;
-    m.path_actions.clear();
     m.path_states.assign(1, m.root);
     m.path_contradictions.assign(1, 0);
     m.path_known = true;
@@ -587,7 +586,6 @@ void TabularAgent::observe(std::size_t step, Action action, const Observation& n
     m.current = successor;
   }
   if (matched && m.path_known) {
-    m.path_actions.push_back(action);
     m.path_states.push_back(m.current);
     m.path_contradictions.push_back(m.path_contradictions.back() + (m.contradictions - contradictions_before));
   }
