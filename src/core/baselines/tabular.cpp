@@ -34,14 +34,20 @@ struct StateRow {
   int matched = 0;  // actions whose successor is a state (entries are written once)
 };
 
-// RMax+'s cached values V(state, t), by a 64-bit key of the pair: open
-// addressing with linear probing in a power-of-two table (std::unordered_map
-// spent a division and a pointer chase a lookup, a tenth of a Piano run's
-// CPU, where an episode is three steps and every step asks).
+// RMax+'s cached values V(state, t), by a 64-bit key of the pair
+// (state * (H + 1) + t): keys below kDenseKeys, which are all the keys of a
+// small model such as Piano's, index an array directly; the others go to an
+// open-addressing table with linear probing in a power of two
+// (std::unordered_map spent a division and a pointer chase a lookup, a
+// tenth of a Piano run's CPU, where an episode is three steps and every
+// step asks).
 template <class Value>
 class ValueTable {
  public:
   const Value* find(std::uint64_t key) const {
+    if (key < kDenseKeys) {
+      return key < dense_.size() && dense_[key].present ? &dense_[key].value : nullptr;
+    }
     if (slots_.empty()) return nullptr;
     for (std::size_t i = home(key);; i = (i + 1) & mask()) {
       if (slots_[i].key == key) return &slots_[i].value;
@@ -49,6 +55,11 @@ class ValueTable {
     }
   }
   void store(std::uint64_t key, const Value& value) {
+    if (key < kDenseKeys) {
+      if (key >= dense_.size()) dense_.resize(std::max<std::size_t>(key + 1, 2 * dense_.size()));
+      dense_[key] = DenseSlot{value, true};
+      return;
+    }
     if (2 * (used_ + 1) > slots_.size()) grow();
     std::size_t i = home(key);
     while (slots_[i].key != key && slots_[i].key != kEmpty) i = (i + 1) & mask();
@@ -56,6 +67,7 @@ class ValueTable {
     slots_[i] = Slot{key, value};
   }
   void clear() {
+    dense_.clear();
     slots_.clear();
     used_ = 0;
     shift_ = 64;
@@ -63,6 +75,14 @@ class ValueTable {
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // no key reaches it
+  // At most 64 Ki slots of a few words, grown only as far as the largest key
+  // stored: a long plan's keys (its states number about H) are almost all
+  // above it.
+  static constexpr std::uint64_t kDenseKeys = std::uint64_t{1} << 16;
+  struct DenseSlot {
+    Value value{};
+    bool present = false;
+  };
   struct Slot {
     std::uint64_t key;
     Value value;
@@ -86,6 +106,7 @@ class ValueTable {
     }
   }
 
+  std::vector<DenseSlot> dense_;
   std::vector<Slot> slots_;
   std::size_t used_ = 0;
   unsigned shift_ = 64;
