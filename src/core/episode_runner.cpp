@@ -60,9 +60,9 @@ class PathDriver {
 
   // Stands the environment after the first `repeated` actions of the
   // current path (which all matched) and drops the rest of the path.
-  // An episode that repeats nothing starts with reset() even when a
-  // snapshot of the initial state is at hand: it is as cheap, and so every
-  // such episode checks that reset() restores the initial state.
+  // An episode that repeats nothing starts with reset(), never from a
+  // snapshot: it is as cheap, every such episode checks that reset()
+  // restores the initial state, and so the initial state needs no snapshot.
   void start_episode(std::size_t repeated, std::uint64_t episode) {
     if (snapshots_ && repeated > 0 && snapshot_begin_.size() > repeated) {
       path_.resize(repeated);
