@@ -143,7 +143,14 @@ class PathDriver {
   }
 
   void reset(std::uint64_t episode) {
-    guarded({episode, 0}, "reset()", [&] { next_ = environment_.reset(); });
+    // Copied into next_'s storage, not moved: a move (or swap) read the
+    // returned vector as one 16-byte load right after reset() had stored
+    // it in 8-byte parts, a store the processor cannot forward (half of
+    // this function's samples on Piano, an episode of three steps).
+    guarded({episode, 0}, "reset()", [&] {
+      const Observation initial = environment_.reset();
+      next_.assign(initial.begin(), initial.end());
+    });
     if (!same_observation(next_, demo_.observations[0])) {
       throw EnvironmentContractError(
           "episode " + std::to_string(episode) + ": reset() did not restore the initial state: it returned " +
