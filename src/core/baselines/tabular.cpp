@@ -28,11 +28,25 @@ namespace {
 constexpr std::int32_t kUntried = -2;
 constexpr std::int32_t kTerminal = -1;
 
+constexpr int kMaskedActions = 64;
+
 struct StateRow {
   std::vector<std::int32_t> successor;  // per action
   int untried = 0;
   int matched = 0;  // actions whose successor is a state (entries are written once)
+  // With at most kMaskedActions actions, bit a is set while action a is
+  // untried, and once it has matched: the n-th untried or matching action
+  // is then found without a scan whose every test branches on the table.
+  std::uint64_t untried_mask = 0;
+  std::uint64_t matched_mask = 0;
 };
+
+// The index of the n-th set bit of `mask` (0-based, from bit 0), which has
+// more than n.
+int nth_set_bit(std::uint64_t mask, std::size_t n) {
+  for (; n > 0; --n) mask &= mask - 1;
+  return __builtin_ctzll(mask);
+}
 
 // RMax+'s cached values V(state, t), by a 64-bit key of the pair
 // (state * (H + 1) + t): keys below kDenseKeys, which are all the keys of a
@@ -226,7 +240,9 @@ struct TabularAgent::Model {
   long long known_state_actions = 0;
 
   std::int32_t new_state() {
-    states.push_back(StateRow{std::vector<std::int32_t>(static_cast<std::size_t>(num_actions), kUntried), num_actions});
+    const std::uint64_t all = num_actions >= kMaskedActions ? ~std::uint64_t{0} : (std::uint64_t{1} << num_actions) - 1;
+    states.push_back(StateRow{std::vector<std::int32_t>(static_cast<std::size_t>(num_actions), kUntried), num_actions, 0,
+                              all, 0});
     return static_cast<std::int32_t>(states.size() - 1);
   }
 
@@ -270,6 +286,10 @@ struct TabularAgent::Model {
       row.successor[a] = successor;
       --row.untried;
       if (successor >= 0) ++row.matched;
+      if (num_actions <= kMaskedActions) {
+        row.untried_mask &= ~(std::uint64_t{1} << a);
+        if (successor >= 0) row.matched_mask |= std::uint64_t{1} << a;
+      }
       ++known_state_actions;
       ++model_version;
       return {Fit::consistent, successor};
@@ -444,9 +464,11 @@ struct TabularAgent::Model {
   }
 
   // The `index`-th action (0-based, ascending) whose successor passes
-  // `keep`; one must exist.
+  // `keep`, whose actions are the set bits of `mask` when the row keeps
+  // masks; one must exist.
   template <class Keep>
-  Action nth_action(const StateRow& row, std::size_t index, Keep keep) const {
+  Action nth_action(const StateRow& row, std::uint64_t mask, std::size_t index, Keep keep) const {
+    if (num_actions <= kMaskedActions) return static_cast<Action>(nth_set_bit(mask, index));
     for (Action a = 0;; ++a) {
       if (keep(row.successor[static_cast<std::size_t>(a)]) && index-- == 0) return a;
     }
@@ -462,7 +484,7 @@ struct TabularAgent::Model {
     if (row.untried > 0) {
       // RMax+: an untried action's value H - t is the most possible, and
       // ties go to it. UCB+: an unpulled arm's bound is infinite.
-      return nth_action(row, uniform_index(rng, static_cast<std::size_t>(row.untried)), untried);
+      return nth_action(row, row.untried_mask, uniform_index(rng, static_cast<std::size_t>(row.untried)), untried);
     }
     const auto matching_count = static_cast<std::size_t>(row.matched);
     // A state where, as far as the table knows, every action leaves the
@@ -472,7 +494,7 @@ struct TabularAgent::Model {
     // best arms are those that matched; so are RMax+'s when there is one
     // (computing its value would cost a walk down the plan).
     if (rule == TabularRule::ucb || matching_count == 1) {
-      return nth_action(row, uniform_index(rng, matching_count), matched);
+      return nth_action(row, row.matched_mask, uniform_index(rng, matching_count), matched);
     }
     // RMax+ between several matching actions: the best values.
     candidates.clear();
