@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <limits>
 #include <utility>
 
 #include "detail/action_text.h"
@@ -59,18 +60,18 @@ class PathDriver {
 
   // Stands the environment after the first `repeated` actions of the
   // current path (which all matched) and drops the rest of the path.
-  // An episode that repeats nothing starts with reset() even when a
-  // snapshot of the initial state is at hand: it is as cheap, and so every
-  // such episode checks that reset() restores the initial state.
+  // An episode that repeats nothing starts with reset(), never from a
+  // snapshot: it is as cheap, every such episode checks that reset()
+  // restores the initial state, and so the initial state needs no snapshot.
   void start_episode(std::size_t repeated, std::uint64_t episode) {
-    if (snapshots_ && repeated > 0 && snapshot_begin_.size() > repeated + 1) {
+    if (snapshots_ && repeated > 0 && snapshot_begin_.size() > repeated) {
       path_.resize(repeated);
       guarded({episode, repeated}, "restore_state()", [&] {
-        environment_.restore_state(snapshot_words_.data() + snapshot_begin_[repeated],
-                                   snapshot_begin_[repeated + 1] - snapshot_begin_[repeated]);
+        environment_.restore_state(snapshot_words_.data() + snapshot_begin_[repeated - 1],
+                                   snapshot_begin_[repeated] - snapshot_begin_[repeated - 1]);
       });
-      snapshot_words_.resize(snapshot_begin_[repeated + 1]);
-      snapshot_begin_.resize(repeated + 2);
+      snapshot_words_.resize(snapshot_begin_[repeated]);
+      snapshot_begin_.resize(repeated + 1);
       return;
     }
     replay_.assign(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(repeated));
@@ -92,7 +93,7 @@ class PathDriver {
   bool take(Action action, std::uint64_t episode) {
     const Position at{episode, path_.size()};
     step(at, action);
-    if (next_ != demo_.observations[at.step + 1]) return false;
+    if (!same_observation(next_, demo_.observations[at.step + 1])) return false;
     path_.push_back(action);
     save_snapshot(at);
     return true;
@@ -103,51 +104,67 @@ class PathDriver {
  private:
   // Tells the watch that a call begins, and that it ended however it ends.
   struct Watched {
-    Watched(EnvironmentWatch* watch, const char* what, const Position& at, std::optional<Action> action)
-        : watch_(watch) {
-      if (watch_) watch_->entering(what, at.episode, at.step, action);
+    Watched(EnvironmentWatch* watch, const char* what, const Position& at, const Action* action) : watch_(watch) {
+      watch_->entering(what, at.episode, at.step, action ? std::optional<Action>(*action) : std::nullopt);
     }
-    ~Watched() {
-      if (watch_) watch_->left();
-    }
+    ~Watched() { watch_->left(); }
     EnvironmentWatch* watch_;
   };
 
+  // Runs `call` into the environment (taking `*action`, if given), turning
+  // whatever it throws into an EnvironmentContractError naming the position.
+  // Several calls an episode come through here, so the message is built out
+  // of line and only on failure.
   template <class Call>
-  void guarded(const Position& at, const char* what, Call call, std::optional<Action> action = std::nullopt) {
-    auto failure = [&](const std::string& thrown) {
-      return EnvironmentContractError(
-          "episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) + ", after the actions " +
-          describe_actions(path_) + (action ? ", taking action " + std::to_string(*action) : std::string()) + ": " +
-          what + " " + thrown);
-    };
+  void guarded(const Position& at, const char* what, Call call, const Action* action = nullptr) {
     try {
-      const Watched watched(watch_, what, at, action);
-      call();
+      if (watch_) {
+        const Watched watched(watch_, what, at, action);
+        call();
+      } else {
+        call();
+      }
     } catch (const ActionOutOfRange&) {
       throw;  // the agent's mistake, not the environment's: step() refused the action before applying it
     } catch (const std::exception& e) {
-      throw failure(std::string("threw: ") + e.what());
+      throw_failure(at, what, action, std::string("threw: ") + e.what());
     } catch (...) {
-      throw failure("threw an exception that is not a std::exception");
+      throw_failure(at, what, action, "threw an exception that is not a std::exception");
     }
   }
 
+  [[noreturn]] __attribute__((noinline, cold)) void throw_failure(const Position& at, const char* what,
+                                                                  const Action* action,
+                                                                  const std::string& thrown) const {
+    throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
+                                   ", after the actions " + describe_actions(path_) +
+                                   (action ? ", taking action " + std::to_string(*action) : std::string()) + ": " +
+                                   what + " " + thrown);
+  }
+
   void reset(std::uint64_t episode) {
-    guarded({episode, 0}, "reset()", [&] { next_ = environment_.reset(); });
-    if (next_ != demo_.observations[0]) {
+    // Copied into next_'s storage, not moved: a move (or swap) read the
+    // returned vector as one 16-byte load right after reset() had stored
+    // it in 8-byte parts, a store the processor cannot forward (half of
+    // this function's samples on Piano, an episode of three steps).
+    guarded({episode, 0}, "reset()", [&] {
+      const Observation initial = environment_.reset();
+      next_.assign(initial.begin(), initial.end());
+    });
+    if (!same_observation(next_, demo_.observations[0])) {
       throw EnvironmentContractError(
           "episode " + std::to_string(episode) + ": reset() did not restore the initial state: it returned " +
           describe_observation(next_) + ", the demonstration starts with " +
           describe_observation(demo_.observations[0]));
     }
+    // No snapshot of the initial state: an episode that repeats nothing
+    // starts with reset(), so it would never be restored.
     snapshot_words_.clear();
-    snapshot_begin_.clear();
-    save_snapshot({episode, 0});
+    snapshot_begin_.assign(1, 0);
   }
 
   void step(const Position& at, Action action) {
-    guarded(at, "step()", [&] { environment_.step_into(action, next_); }, action);
+    guarded(at, "step()", [&] { environment_.step_into(action, next_); }, &action);
     ++simulator_steps_;
     if (next_.size() != observation_size_) {
       throw EnvironmentContractError("episode " + std::to_string(at.episode) + ", step " + std::to_string(at.step) +
@@ -157,12 +174,23 @@ class PathDriver {
     }
   }
 
-  // The snapshot of the state after path_ (taken after reset() or a match).
+  // The snapshot of the state after path_ (taken after a match).
   void save_snapshot(const Position& at) {
     if (!snapshots_) return;
-    if (snapshot_begin_.empty()) snapshot_begin_.push_back(0);
     guarded(at, "save_state()", [&] { environment_.save_state(snapshot_words_); });
     snapshot_begin_.push_back(snapshot_words_.size());
+  }
+
+  // Observations are a few values in most domains, where a loop beats a
+  // call to memcmp (the runner compares one a step).
+  static bool same_observation(const Observation& a, const Observation& b) {
+    const std::size_t size = a.size();
+    if (size != b.size()) return false;
+    if (size > 8) return std::equal(a.begin(), a.end(), b.begin());
+    for (std::size_t i = 0; i < size; ++i) {
+      if (a[i] != b[i]) return false;
+    }
+    return true;
   }
 
   Environment& environment_;
@@ -175,8 +203,8 @@ class PathDriver {
   std::vector<Action> replay_;  // the prefix being replayed after a reset
   Observation next_;
   // Snapshot d (the state after path_[0..d)) is
-  // snapshot_words_[snapshot_begin_[d] .. snapshot_begin_[d + 1]), for every
-  // d <= path_.size(): memory O(H) times the size of a snapshot.
+  // snapshot_words_[snapshot_begin_[d - 1] .. snapshot_begin_[d]), for every
+  // 1 <= d <= path_.size(): memory O(H) times the size of a snapshot.
   std::vector<std::int64_t> snapshot_words_;
   std::vector<std::size_t> snapshot_begin_;
 };
@@ -225,15 +253,25 @@ void verify_on_fresh_instances(const EnvironmentFactory& make_environment, const
 struct EpisodeLog {
   static constexpr std::size_t kMostActions = std::size_t{1} << 25;  // 128 MB of actions
 
+  // One record an episode, of two 32-bit words (new_begin is below
+  // kMostActions), so a run of many short episodes adds 8 bytes and one
+  // push an episode.
+  struct Episode {
+    std::uint32_t repeated;
+    std::uint32_t new_begin;  // into new_actions
+  };
+
   bool kept = true;
-  std::vector<std::size_t> repeated;
-  std::vector<std::size_t> new_begin;  // into new_actions
+  std::vector<Episode> episodes;
   std::vector<Action> new_actions;
 
   void begin_episode(std::size_t repeated_steps) {
     if (!kept) return;
-    repeated.push_back(repeated_steps);
-    new_begin.push_back(new_actions.size());
+    if (repeated_steps > std::numeric_limits<std::uint32_t>::max()) {
+      drop();
+      return;
+    }
+    episodes.push_back(Episode{static_cast<std::uint32_t>(repeated_steps), static_cast<std::uint32_t>(new_actions.size())});
   }
   void add(Action action) {
     if (!kept) return;
@@ -243,10 +281,13 @@ struct EpisodeLog {
     }
     new_actions.push_back(action);
   }
+  // Where episode e's actions end in new_actions.
+  std::size_t new_end(std::size_t e) const {
+    return e + 1 < episodes.size() ? episodes[e + 1].new_begin : new_actions.size();
+  }
   void drop() {
     kept = false;
-    std::vector<std::size_t>().swap(repeated);
-    std::vector<std::size_t>().swap(new_begin);
+    std::vector<Episode>().swap(episodes);
     std::vector<Action>().swap(new_actions);
   }
 };
@@ -261,11 +302,11 @@ void confirm_no_plan(const EnvironmentFactory& make_environment, const Demonstra
                                           : "confirming the no-plan verdict on a second fresh instance");
     auto fresh = make_environment();
     PathDriver driver(*fresh, demo, use_snapshots, simulator_steps, watch);
-    for (std::size_t e = 0; e < log.repeated.size(); ++e) {
+    for (std::size_t e = 0; e < log.episodes.size(); ++e) {
       const std::uint64_t episode = e + 1;
-      driver.start_episode(log.repeated[e], episode);
-      const std::size_t begin = log.new_begin[e];
-      const std::size_t end = e + 1 < log.new_begin.size() ? log.new_begin[e + 1] : log.new_actions.size();
+      driver.start_episode(log.episodes[e].repeated, episode);
+      const std::size_t begin = log.episodes[e].new_begin;
+      const std::size_t end = log.new_end(e);
       auto refuted = [&](std::size_t step, const std::string& how) {
         return EnvironmentContractError(
             "the verdict \"" + describe(Outcome::no_plan_exists) + "\" does not hold up: replayed on " +

@@ -28,19 +28,40 @@ namespace {
 constexpr std::int32_t kUntried = -2;
 constexpr std::int32_t kTerminal = -1;
 
+constexpr int kMaskedActions = 64;
+
 struct StateRow {
   std::vector<std::int32_t> successor;  // per action
   int untried = 0;
+  int matched = 0;  // actions whose successor is a state (entries are written once)
+  // With at most kMaskedActions actions, bit a is set while action a is
+  // untried, and once it has matched: the n-th untried or matching action
+  // is then found without a scan whose every test branches on the table.
+  std::uint64_t untried_mask = 0;
+  std::uint64_t matched_mask = 0;
 };
 
-// RMax+'s cached values V(state, t), by a 64-bit key of the pair: open
-// addressing with linear probing in a power-of-two table (std::unordered_map
-// spent a division and a pointer chase a lookup, a tenth of a Piano run's
-// CPU, where an episode is three steps and every step asks).
+// The index of the n-th set bit of `mask` (0-based, from bit 0), which has
+// more than n.
+int nth_set_bit(std::uint64_t mask, std::size_t n) {
+  for (; n > 0; --n) mask &= mask - 1;
+  return __builtin_ctzll(mask);
+}
+
+// RMax+'s cached values V(state, t), by a 64-bit key of the pair
+// (state * (H + 1) + t): keys below kDenseKeys, which are all the keys of a
+// small model such as Piano's, index an array directly; the others go to an
+// open-addressing table with linear probing in a power of two
+// (std::unordered_map spent a division and a pointer chase a lookup, a
+// tenth of a Piano run's CPU, where an episode is three steps and every
+// step asks).
 template <class Value>
 class ValueTable {
  public:
   const Value* find(std::uint64_t key) const {
+    if (key < kDenseKeys) {
+      return key < dense_.size() && dense_[key].present ? &dense_[key].value : nullptr;
+    }
     if (slots_.empty()) return nullptr;
     for (std::size_t i = home(key);; i = (i + 1) & mask()) {
       if (slots_[i].key == key) return &slots_[i].value;
@@ -48,6 +69,11 @@ class ValueTable {
     }
   }
   void store(std::uint64_t key, const Value& value) {
+    if (key < kDenseKeys) {
+      if (key >= dense_.size()) dense_.resize(std::max<std::size_t>(key + 1, 2 * dense_.size()));
+      dense_[key] = DenseSlot{value, true};
+      return;
+    }
     if (2 * (used_ + 1) > slots_.size()) grow();
     std::size_t i = home(key);
     while (slots_[i].key != key && slots_[i].key != kEmpty) i = (i + 1) & mask();
@@ -55,6 +81,7 @@ class ValueTable {
     slots_[i] = Slot{key, value};
   }
   void clear() {
+    dense_.clear();
     slots_.clear();
     used_ = 0;
     shift_ = 64;
@@ -62,6 +89,14 @@ class ValueTable {
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // no key reaches it
+  // At most 64 Ki slots of a few words, grown only as far as the largest key
+  // stored: a long plan's keys (its states number about H) are almost all
+  // above it.
+  static constexpr std::uint64_t kDenseKeys = std::uint64_t{1} << 16;
+  struct DenseSlot {
+    Value value{};
+    bool present = false;
+  };
   struct Slot {
     std::uint64_t key;
     Value value;
@@ -85,6 +120,7 @@ class ValueTable {
     }
   }
 
+  std::vector<DenseSlot> dense_;
   std::vector<Slot> slots_;
   std::size_t used_ = 0;
   unsigned shift_ = 64;
@@ -176,16 +212,15 @@ struct TabularAgent::Model {
   std::uint64_t model_version = 0;
 
   std::vector<Action> candidates;  // scratch for choose()
-  std::vector<Action> matching;    // scratch for choose()
 
-  // The last episode's matched path: the state at each depth (the root
-  // first) and the actions between them. The first `forced_depth` states of
+  // The last episode's matched path: the state at each depth, the root
+  // first (its length less one is the path's; the actions themselves are
+  // the runner's to repeat). The first `forced_depth` states of
   // it leave no choice (forced()); a state once forced stays forced, since
   // table entries are never revised, so the depth only grows until the
   // tables are rebuilt. An episode repeats those steps (repeated_steps())
   // and owes the runner's generator the draws it skipped there.
   std::vector<std::int32_t> path_states;
-  std::vector<Action> path_actions;
   // path_contradictions[t]: contradictions counted in the path's first t
   // steps (a repeated step would count its contradiction again).
   std::vector<long long> path_contradictions;
@@ -205,7 +240,9 @@ struct TabularAgent::Model {
   long long known_state_actions = 0;
 
   std::int32_t new_state() {
-    states.push_back(StateRow{std::vector<std::int32_t>(static_cast<std::size_t>(num_actions), kUntried), num_actions});
+    const std::uint64_t all = num_actions >= kMaskedActions ? ~std::uint64_t{0} : (std::uint64_t{1} << num_actions) - 1;
+    states.push_back(StateRow{std::vector<std::int32_t>(static_cast<std::size_t>(num_actions), kUntried), num_actions, 0,
+                              all, 0});
     return static_cast<std::int32_t>(states.size() - 1);
   }
 
@@ -248,6 +285,11 @@ struct TabularAgent::Model {
       StateRow& row = states[static_cast<std::size_t>(state)];  // new_state() may have moved the rows
       row.successor[a] = successor;
       --row.untried;
+      if (successor >= 0) ++row.matched;
+      if (num_actions <= kMaskedActions) {
+        row.untried_mask &= ~(std::uint64_t{1} << a);
+        if (successor >= 0) row.matched_mask |= std::uint64_t{1} << a;
+      }
       ++known_state_actions;
       ++model_version;
       return {Fit::consistent, successor};
@@ -418,51 +460,54 @@ struct TabularAgent::Model {
   // uniform_index(draws, 1), which is one draws() call.
   bool forced(std::int32_t state) const {
     const StateRow& row = states[static_cast<std::size_t>(state)];
-    if (row.untried > 0) return false;
-    int matching = 0;
-    for (std::int32_t successor : row.successor) matching += successor >= 0 ? 1 : 0;
-    return matching == 1;
+    return row.untried == 0 && row.matched == 1;
   }
 
+  // The `index`-th action (0-based, ascending) whose successor passes
+  // `keep`, whose actions are the set bits of `mask` when the row keeps
+  // masks; one must exist.
+  template <class Keep>
+  Action nth_action(const StateRow& row, std::uint64_t mask, std::size_t index, Keep keep) const {
+    if (num_actions <= kMaskedActions) return static_cast<Action>(nth_set_bit(mask, index));
+    for (Action a = 0;; ++a) {
+      if (keep(row.successor[static_cast<std::size_t>(a)]) && index-- == 0) return a;
+    }
+  }
+
+  // Draws uniformly among the candidate actions, ascending, as
+  // candidates[uniform_index(rng, count)] would; the candidates are counted
+  // and the winner found by a scan, so the common choices build no list.
   Action choose(std::size_t step, CounterRng& rng) {
     const StateRow& row = states[static_cast<std::size_t>(current)];
-    candidates.clear();
+    auto untried = [](std::int32_t successor) { return successor == kUntried; };
+    auto matched = [](std::int32_t successor) { return successor >= 0; };
     if (row.untried > 0) {
       // RMax+: an untried action's value H - t is the most possible, and
       // ties go to it. UCB+: an unpulled arm's bound is infinite.
-      for (Action a = 0; a < num_actions; ++a) {
-        if (row.successor[static_cast<std::size_t>(a)] == kUntried) candidates.push_back(a);
-      }
-    } else if (rule == TabularRule::ucb) {
-      // Every interval has shrunk to its single observed reward: the best
-      // arms are those that matched.
-      for (Action a = 0; a < num_actions; ++a) {
-        if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
-      }
-    } else {
-      for (Action a = 0; a < num_actions; ++a) {
-        if (row.successor[static_cast<std::size_t>(a)] >= 0) candidates.push_back(a);
-      }
-      // Only a choice between matching actions needs their values (and
-      // computing them for a lone one would cost a walk down the plan).
-      if (candidates.size() > 1) {
-        matching.assign(candidates.begin(), candidates.end());
-        candidates.clear();
-        long best = -1;
-        for (Action a : matching) {
-          const long q = 1 + value(row.successor[static_cast<std::size_t>(a)], step + 1);
-          if (q > best) {
-            best = q;
-            candidates.clear();
-          }
-          if (q == best) candidates.push_back(a);
-        }
-      }
+      return nth_action(row, row.untried_mask, uniform_index(rng, static_cast<std::size_t>(row.untried)), untried);
     }
+    const auto matching_count = static_cast<std::size_t>(row.matched);
     // A state where, as far as the table knows, every action leaves the
     // trajectory: any choice is as good (and the episode ends).
-    if (candidates.empty()) {
-      for (Action a = 0; a < num_actions; ++a) candidates.push_back(a);
+    if (matching_count == 0) return static_cast<Action>(uniform_index(rng, static_cast<std::size_t>(num_actions)));
+    // UCB+: every interval has shrunk to its single observed reward, so the
+    // best arms are those that matched; so are RMax+'s when there is one
+    // (computing its value would cost a walk down the plan).
+    if (rule == TabularRule::ucb || matching_count == 1) {
+      return nth_action(row, row.matched_mask, uniform_index(rng, matching_count), matched);
+    }
+    // RMax+ between several matching actions: the best values.
+    candidates.clear();
+    long best = -1;
+    for (Action a = 0; a < num_actions; ++a) {
+      const std::int32_t successor = row.successor[static_cast<std::size_t>(a)];
+      if (successor < 0) continue;
+      const long q = 1 + value(successor, step + 1);
+      if (q > best) {
+        best = q;
+        candidates.clear();
+      }
+      if (q == best) candidates.push_back(a);
     }
     return candidates[uniform_index(rng, candidates.size())];
   }
@@ -522,9 +567,9 @@ std::size_t TabularAgent::repeated_steps() {
   // While the log is kept (for a rebuild under a finer key) every step is
   // logged as it is proposed, so nothing is repeated.
   if (m.logging || !m.path_known) return 0;
-  m.forced_depth = std::min(m.forced_depth, m.path_actions.size());
-  while (m.forced_depth < m.path_actions.size() && m.forced(m.path_states[m.forced_depth])) ++m.forced_depth;
-  m.path_actions.resize(m.forced_depth);
+  const std::size_t path_length = m.path_states.size() - 1;
+  m.forced_depth = std::min(m.forced_depth, path_length);
+  while (m.forced_depth < path_length && m.forced(m.path_states[m.forced_depth])) ++m.forced_depth;
   m.path_states.resize(m.forced_depth + 1);
   m.path_contradictions.resize(m.forced_depth + 1);
   m.contradictions += m.path_contradictions.back();
@@ -545,7 +590,6 @@ Action TabularAgent::propose(std::size_t step, const Observation& observation, R
     }
     if (m.root < 0) m.root = m.make_root(observation);
     m.current = m.root;
-    m.path_actions.clear();
     m.path_states.assign(1, m.root);
     m.path_contradictions.assign(1, 0);
     m.path_known = true;
@@ -585,7 +629,6 @@ void TabularAgent::observe(std::size_t step, Action action, const Observation& n
     m.current = successor;
   }
   if (matched && m.path_known) {
-    m.path_actions.push_back(action);
     m.path_states.push_back(m.current);
     m.path_contradictions.push_back(m.path_contradictions.back() + (m.contradictions - contradictions_before));
   }
