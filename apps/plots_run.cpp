@@ -15,6 +15,7 @@
 #include "plots/conformance.h"
 #include "plots/continuous/registry.h"
 #include "plots/episode_runner.h"
+#include "plots/learn.h"
 #include "plots/plan_file.h"
 #include "plots/run_report.h"
 #include "plots_run.h"
@@ -61,27 +62,19 @@ void print_entry(const std::string& name, const std::string& description, const 
 }
 
 void print_list(const Registry& registry) {
-  std::printf("environments:\n");
-  for (const std::string& name : registry.environment_names()) {
-    const EnvironmentEntry& entry = registry.environment(name);
-    print_entry(name, entry.description, entry.parameters);
-  }
-  std::printf("agents:\n");
-  for (const std::string& name : registry.agent_names()) {
-    const AgentEntry& entry = registry.agent(name);
-    print_entry(name, entry.description, entry.parameters);
-    std::printf("  %-16s   reads: %s%s\n", "", demonstration_use_label(entry.reads).c_str(),
-                entry.reads_with ? " (with its default parameters; they can lower it)" : "");
-  }
-  const ContinuousSection& continuous = continuous_section(registry);
-  std::printf("continuous environments:\n");
-  for (const std::string& name : continuous.environment_names()) {
-    print_entry(name, continuous.environment(name).description, {});
-  }
-  std::printf("continuous agents:\n");
-  for (const std::string& name : continuous.agent_names()) {
-    const ContinuousAgentEntry& entry = continuous.agent(name);
-    print_entry(name, entry.description, entry.parameters);
+  // Each kind's entries under its own headings, the registry's own (discrete)
+  // ones first: "environments:", then "continuous environments:" and so on.
+  for (const EnvironmentKind* kind : learning_kinds(registry)) {
+    const std::string heading = kind->name() == Registry::kDiscrete ? "" : kind->name() + " ";
+    std::printf("%senvironments:\n", heading.c_str());
+    for (const ListedEntry& entry : kind->environments(registry)) print_entry(entry.name, entry.description, entry.parameters);
+    std::printf("%sagents:\n", heading.c_str());
+    for (const ListedEntry& entry : kind->agents(registry)) {
+      print_entry(entry.name, entry.description, entry.parameters);
+      if (!entry.reads || kind->name() != Registry::kDiscrete) continue;
+      std::printf("  %-16s   reads: %s%s\n", "", demonstration_use_label(*entry.reads).c_str(),
+                  entry.reads_depends_on_parameters ? " (with its default parameters; they can lower it)" : "");
+    }
   }
 }
 
@@ -107,63 +100,57 @@ ChosenDemo choose_demo(const EnvironmentChoice& environment, const std::string& 
   return chosen;
 }
 
-void print_summary(const LearnResult& result) {
-  std::printf("environment  %s (H = %zu, demo %s)\n", result.environment_parameters.spec(result.environment).c_str(),
-              result.horizon, result.demo_source.c_str());
-  print_report_lines(result);
-  const char* label = result.learned() ? "plan" : "longest matched prefix";
-  std::printf("%s (%zu actions):\n ", label, result.plan.size());
-  // A long procedure's plan (10^5 actions) would flood the terminal; the
-  // whole plan is in --json and --save-plan.
-  constexpr std::size_t kMostActionsPrinted = 500;
-  const std::size_t printed = std::min(result.plan_names.size(), kMostActionsPrinted);
-  for (std::size_t i = 0; i < printed; ++i) std::printf(" %s", result.plan_names[i].c_str());
-  if (printed < result.plan_names.size()) {
-    std::printf(" ... and %zu more (--save-plan FILE or --json prints them all)", result.plan_names.size() - printed);
-  }
-  std::printf("\n");
-}
-
-int run_discrete(const RunOptions& options, const Registry& registry) {
-  const EnvironmentChoice environment = registry.choose_environment(options.environment);
-  // A named agent is checked before the demo is read (a typo fails at
-  // once); the default agent depends on what the demo carries.
-  std::optional<AgentChoice> named_agent;
-  if (options.agent_given) named_agent = registry.choose_agent(options.agent, options.agent_arguments);
+// --save-plan: checked before the run, written after it.
+RunOutputs discrete_outputs(const RunOptions& options) {
   check_writable(options.save_plan, "--save-plan");
-  ChosenDemo chosen = choose_demo(environment, options.demo_file);
-  const AgentChoice agent =
-      named_agent ? *named_agent : registry.choose_agent(default_agent_for(chosen.demo), options.agent_arguments);
-
-  TerminalProgress progress;
-  StopToken stop;
-  StopOnSignal signals(stop, "plots-run");
-  EpisodeRunner runner(environment.make, std::move(chosen.demo), runner_options(options, progress, stop));
-  auto learner = agent.make();
-  LearnResult result = runner.learn(*learner, agent.name);
-  progress.clear();
-  result.environment_parameters = environment.parameters;
-  result.agent_parameters = agent.parameters;
-
-  print_result(options, result, environment.make, print_summary);
-  if (!options.save_plan.empty()) {
-    if (result.learned()) {
-      save_plan_file(plan_file_of(result, chosen.origin), options.save_plan);
+  return [&options](const LearnedRun& run) {
+    if (options.save_plan.empty()) return;
+    const auto& discrete = dynamic_cast<const DiscreteRun&>(run);
+    if (discrete.result.learned()) {
+      save_plan_file(plan_file_of(discrete.result, discrete.demo_origin), options.save_plan);
       if (!options.quiet && !options.json && !options.json_line) std::printf("plan file    %s\n", options.save_plan.c_str());
     } else {
       std::cerr << "plots-run: note: --save-plan: nothing saved, the procedure was not learned\n";
     }
-  }
-  return result.learned() ? kLearned : kNotLearned;
+  };
 }
 
-int check_discrete(const RunOptions& options, const Registry& registry) {
-  const EnvironmentChoice environment = registry.choose_environment(options.environment);
-  const Demonstration demo = choose_demo(environment, options.demo_file).demo;
-  const ConformanceReport report = options.isolation.isolates(registry, environment.name)
-                                       ? check_environment_isolated(environment.make, &demo, {}, options.isolation.options())
-                                       : check_environment(environment.make, &demo);
-  return print_conformance(options, environment.spec(), demo.source, report);
+// Learns --env's demo through plots::learn, whatever its kind; `outputs`
+// writes what the kind's own flags ask for.
+int learn_environment(const RunOptions& options, const Registry& registry, const RunOutputs& outputs) {
+  LearnRequest request;
+  request.environment = options.environment;
+  if (options.agent_given) request.agent = options.agent;
+  request.agent_arguments = options.agent_arguments;
+  request.demo_file = options.demo_file;
+  if (options.tolerance_given) {
+    check_tolerance(options.tolerance, "--tolerance");
+    request.tolerance = options.tolerance;
+  }
+  TerminalProgress progress;
+  StopToken stop;
+  StopOnSignal signals(stop, "plots-run");
+  request.runner = runner_options(options, progress, stop);
+  const std::unique_ptr<LearnedRun> run = learn(registry, request);
+  progress.clear();
+  if (!options.quiet) {
+    if (options.json || options.json_line) {
+      std::cout << run->to_json(json_options(options)) << "\n";
+    } else {
+      std::cout << run->summary();
+    }
+    if (options.render) std::cout << run->render();
+  }
+  outputs(*run);
+  return run->report().learned() ? kLearned : kNotLearned;
+}
+
+int check_environment_of(const RunOptions& options, const Registry& registry, const EnvironmentKind& kind) {
+  const std::unique_ptr<PreparedEnvironment> environment =
+      kind.prepare(registry, options.environment, options.demo_file, std::nullopt);
+  std::optional<IsolationOptions> isolation;
+  if (options.isolation.isolates(registry, environment->name)) isolation = options.isolation.options();
+  return print_conformance(options, environment->spec(), environment->demo_source, environment->check(isolation));
 }
 
 int replay(const std::string& path, const RunOptions& options, const Registry& registry) {
@@ -382,24 +369,11 @@ int run(int argc, char** argv) {
   } else {
     reads.refuse_inapplicable(app, continuous ? kLearningContinuous : kLearningDiscrete, "learning " + which);
   }
-  if (continuous) return check ? check_continuous(options, registry) : run_continuous(options, registry);
-  return check ? check_discrete(options, registry) : run_discrete(options, registry);
+  if (check) return check_environment_of(options, registry, kind_of_environment(registry, options.environment));
+  return learn_environment(options, registry, continuous ? continuous_outputs(options) : discrete_outputs(options));
 }
 
 }  // namespace
-
-void print_report_lines(const RunReport& report) {
-  std::printf("agent        %s (seed %llu)\n", report.agent_parameters.spec(report.agent).c_str(),
-              static_cast<unsigned long long>(report.seed));
-  std::printf("result       %s\n", describe(report.outcome).c_str());
-  std::printf("episodes     %llu\n", static_cast<unsigned long long>(report.episodes));
-  std::printf("steps        %llu\n", static_cast<unsigned long long>(report.steps));
-  // The simulator's work, beside the paper's count: prefixes restored from
-  // a snapshot are not simulated again, verification replays are.
-  std::printf("simulated    %llu steps\n", static_cast<unsigned long long>(report.simulator_steps));
-  std::printf("backtracks   %lld\n", report.backtracks);
-  std::printf("wall time    %.3f s\n", report.wall_seconds);
-}
 
 RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progress, const StopToken& stop) {
   RunnerOptions runner;

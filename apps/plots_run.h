@@ -3,12 +3,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "cli_common.h"
 #include "plots/conformance.h"
+#include "plots/learn.h"
 #include "plots/registry.h"
 #include "plots/run_report.h"
 
@@ -39,10 +41,6 @@ struct RunOptions {
   std::string plot_file;
 };
 
-// The report lines both kinds print: agent, result, episodes, steps,
-// backtracks, wall time.
-void print_report_lines(const RunReport& report);
-
 // Runner options from the command line, with progress on a terminal and
 // Ctrl-C as a stop request through `stop`.
 RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progress, const StopToken& stop);
@@ -55,30 +53,11 @@ int print_conformance(const RunOptions& options, const std::string& environment,
 // JSON of a result as --json or --jsonl asks.
 JsonOptions json_options(const RunOptions& options);
 
-// Learns a continuous environment's demo (--tolerance and --plot apply).
-int run_continuous(const RunOptions& options, const Registry& registry);
+// What a kind's own flags write after its run (--save-plan, --plot): made
+// before the run, so that a path that cannot be written fails first.
+using RunOutputs = std::function<void(const LearnedRun& run)>;
 
-// --check on a continuous environment.
-int check_continuous(const RunOptions& options, const Registry& registry);
-
-// Prints a result of either kind as the options ask: JSON, JSON Lines or
-// `print_summary`, then with --render the initial state and the state the
-// plan reaches, drawn on a fresh environment of its own (never the runner's).
-template <class Result, class Factory, class Summary>
-void print_result(const RunOptions& options, const Result& result, const Factory& make_environment,
-                  const Summary& print_summary) {
-  if (options.quiet) return;
-  if (options.json || options.json_line) {
-    std::cout << to_json(result, json_options(options)) << "\n";
-  } else {
-    print_summary(result);
-  }
-  if (!options.render) return;
-  auto view = make_environment();
-  view->reset();
-  std::cout << "\ninitial state:\n" << view->render();
-  for (const auto& action : result.plan) view->step(action);
-  std::cout << "\nafter the " << (result.learned() ? "plan" : "matched prefix") << ":\n" << view->render();
-}
+// --plot of a continuous environment's run.
+RunOutputs continuous_outputs(const RunOptions& options);
 
 }  // namespace plots::cli

@@ -1,43 +1,18 @@
-// plots-run on a continuous environment: the same flags where they apply,
-// plus --tolerance and --plot.
+// plots-run on a continuous environment: what its own flag --plot writes
+// (the run itself is plots::learn's, as for every kind).
 #include <cstdio>
 #include <iostream>
-#include <optional>
+#include <memory>
 
 #include "plot_scripts.h"
-#include "plots/continuous/conformance.h"
 #include "plots/continuous/figure.h"
 #include "plots/continuous/registry.h"
-#include "plots/continuous/runner.h"
+#include "plots/continuous/learn.h"
 #include "plots_run.h"
 
 namespace plots::cli {
 
 namespace {
-
-ContinuousDemonstration choose_continuous_demo(const ContinuousSection& section, const RunOptions& options) {
-  ContinuousDemonstration demo = options.demo_file.empty() ? section.default_demo(options.environment)
-                                                           : load_continuous_demonstration(options.demo_file);
-  if (demo.environment != options.environment) {
-    throw InputError(demo.source + ": field 'environment' is " + quote_input(demo.environment) + " but --env is " +
-                     quote_input(options.environment));
-  }
-  return demo;
-}
-
-void print_continuous_summary(const ContinuousLearnResult& result) {
-  std::printf("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(), result.horizon,
-              result.tolerance, result.demo_source.c_str());
-  print_report_lines(result);
-  const char* label = result.learned() ? "plan" : "longest matched prefix";
-  std::printf("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
-              join(result.action_names, ", ").c_str());
-  for (std::size_t t = 0; t < result.plan.size(); ++t) {
-    std::printf("  %3zu:", t);
-    for (Eigen::Index i = 0; i < result.plan[t].size(); ++i) std::printf(" %8.4f", result.plan[t][i]);
-    std::printf("   %.4f\n", result.distances[t]);
-  }
-}
 
 PathFigure path_figure(const ContinuousLearnResult& result, const ContinuousDemonstration& demo,
                        const ContinuousEnvironmentFactory& make) {
@@ -60,57 +35,20 @@ PathFigure path_figure(const ContinuousLearnResult& result, const ContinuousDemo
 
 }  // namespace
 
-int run_continuous(const RunOptions& options, const Registry& registry) {
-  if (!options.save_plan.empty()) {
-    throw InputError("--save-plan: plan files hold discrete plans; '" + options.environment + "' is continuous");
-  }
-  const ContinuousSection& section = continuous_section(registry);
-  if (parse_spec(options.environment, "--env").name != options.environment) {
-    throw InputError("environment '" + parse_spec(options.environment, "--env").name + "' takes no parameters");
-  }
-  const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
-  // As for a discrete environment: a named agent is checked before the demo
-  // is read, the default depends on what the demo carries.
-  std::optional<ContinuousAgentChoice> named_agent;
-  if (options.agent_given) named_agent = section.choose_agent(options.agent, options.agent_arguments);
-  ContinuousDemonstration demo = choose_continuous_demo(section, options);
-  const ContinuousAgentChoice agent =
-      named_agent ? *named_agent : section.choose_agent(default_agent_for(demo), options.agent_arguments);
-  if (options.tolerance_given) {
-    check_tolerance(options.tolerance, "--tolerance");
-    demo.tolerance = options.tolerance;
-  }
-  std::optional<PlotScript> plotter;
+RunOutputs continuous_outputs(const RunOptions& options) {
+  std::shared_ptr<PlotScript> plotter;
   if (!options.plot_file.empty()) {
     check_png_output(options.plot_file, "--plot");
-    plotter.emplace("plot_arm.py");
+    plotter = std::make_shared<PlotScript>("plot_arm.py");
   }
-  const ContinuousDemonstration demonstrated = demo;
-
-  TerminalProgress progress;
-  StopToken stop;
-  StopOnSignal signals(stop, "plots-run");
-  ContinuousEpisodeRunner runner(environment.make, std::move(demo), runner_options(options, progress, stop));
-  auto learner = agent.make();
-  ContinuousLearnResult result = runner.learn(*learner, agent.name);
-  progress.clear();
-  result.agent_parameters = agent.parameters;
-
-  print_result(options, result, environment.make, print_continuous_summary);
-  if (plotter) {
+  return [&options, plotter](const LearnedRun& run) {
+    if (!plotter) return;
+    const auto& continuous = dynamic_cast<const ContinuousRun&>(run);
     // The figure's data lives beside the picture only while it is drawn.
-    plotter->draw(path_figure_json(path_figure(result, demonstrated, environment.make)), "", options.plot_file);
+    plotter->draw(path_figure_json(path_figure(continuous.result, continuous.demo, continuous.make)), "",
+                  options.plot_file);
     if (!options.quiet && !options.json && !options.json_line) std::cout << "figure       " << options.plot_file << "\n";
-  }
-  return result.learned() ? kLearned : kNotLearned;
-}
-
-int check_continuous(const RunOptions& options, const Registry& registry) {
-  const ContinuousSection& section = continuous_section(registry);
-  const ContinuousEnvironmentEntry& environment = section.environment(options.environment);
-  const ContinuousDemonstration demo = choose_continuous_demo(section, options);
-  return print_conformance(options, environment.name, demo.source,
-                           check_continuous_environment(environment.make, &demo));
+  };
 }
 
 }  // namespace plots::cli

@@ -213,6 +213,7 @@ struct BasicAgentChoice {
 using AgentChoice = BasicAgentChoice<Agent>;
 
 class Registry;
+class EnvironmentKind;  // plots/learn.h
 
 // Entries of another kind than the registry's own (discrete) ones, owned by
 // the module that defines that kind. A section claims its names through the
@@ -226,6 +227,10 @@ class PLOTS_API RegistrySection {
 
   // A deep copy, so that copying a Registry copies its sections.
   virtual std::unique_ptr<RegistrySection> clone() const = 0;
+
+  // How its environments are listed, checked and learned (plots/learn.h),
+  // or null for a section whose entries nothing learns.
+  virtual const EnvironmentKind* learning_kind() const { return nullptr; }
 
  protected:
   // The registry the section belongs to (set when it is added).
@@ -311,6 +316,8 @@ class PLOTS_API Registry {
   const RegistrySection* section(const std::string& kind) const;
   // Adds a section; throws Error if one of its kind is already there.
   RegistrySection& add_section(std::unique_ptr<RegistrySection> section);
+  // The kinds of the sections, sorted.
+  std::vector<std::string> section_kinds() const;
 
  private:
   void adopt_sections();

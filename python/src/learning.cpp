@@ -19,6 +19,8 @@
 #include "python_continuous_environment.h"
 #include "plots/continuous/runner.h"
 #include "plots/episode_runner.h"
+#include "plots/learn.h"
+#include "plots/continuous/learn.h"
 #include "plots/run_report.h"
 
 namespace nb = nanobind;
@@ -101,10 +103,52 @@ RunnerOptions runner_options(std::uint64_t seed, std::uint64_t max_episodes, boo
 // `environment`: a registered continuous spec, or a continuous environment
 // written in Python (python_continuous_environment.h), which the same
 // ContinuousEpisodeRunner drives and counts.
+// A demo argument plots::learn takes as it is: none (the environment's own)
+// or a file's path.
+std::optional<std::string> demo_file_of(const nb::handle& demo) {
+  if (demo.is_none()) return std::string();
+  if (nb::isinstance<nb::str>(demo) || nb::hasattr(demo, "__fspath__")) return nb::cast<std::string>(nb::str(demo));
+  return std::nullopt;
+}
+
+// A registered environment spec with a registered agent (or none) and a
+// demo file (or none) is plots-run's case: plots::learn runs it, as for
+// plots-run and plots-bench. Returns nullopt for anything else (a Python
+// environment or agent, a demonstration object, a name given in place of
+// the environment's), which the callers run themselves.
+template <class Run>
+std::optional<Run> learn_registered(const std::optional<std::string>& spec, const nb::handle& agent,
+                                    const nb::handle& demo, std::optional<double> tolerance, std::uint64_t seed,
+                                    std::uint64_t max_episodes, bool record_curve, StopToken* stop,
+                                    const nb::object& progress, const std::optional<std::string>& environment_name) {
+  const std::optional<std::string> demo_file = demo_file_of(demo);
+  if (!spec || environment_name || !demo_file || !(agent.is_none() || nb::isinstance<nb::str>(agent))) return std::nullopt;
+  LearnRequest request;
+  request.environment = *spec;
+  if (!agent.is_none()) request.agent = nb::cast<std::string>(agent);
+  request.demo_file = *demo_file;
+  request.tolerance = tolerance;
+  request.environment_role = "the environment";
+  RunnerOptions options = runner_options(seed, max_episodes, record_curve);
+  std::unique_ptr<LearnedRun> run = run_without_gil(options, stop, progress, [&](RunnerOptions& with_progress) {
+    request.runner = with_progress;
+    return learn(module_registry(), request);
+  });
+  return std::move(dynamic_cast<Run&>(*run));
+}
+
 ContinuousLearnResult learn_continuous(const nb::handle& environment, const std::string& agent_spec,
                                        const nb::handle& demo, std::optional<double> tolerance, std::uint64_t seed,
                                        std::uint64_t max_episodes, bool record_curve, StopToken* stop,
                                        const nb::object& progress, const std::optional<std::string>& environment_name) {
+  if (tolerance) check_tolerance(*tolerance, "tolerance");
+  const std::optional<std::string> spec =
+      nb::isinstance<nb::str>(environment) ? std::optional<std::string>(nb::cast<std::string>(environment)) : std::nullopt;
+  if (auto run = learn_registered<ContinuousRun>(spec, agent_spec.empty() ? nb::none() : nb::str(agent_spec.c_str()),
+                                                 demo, tolerance, seed, max_episodes, record_curve, stop, progress,
+                                                 environment_name)) {
+    return std::move(run->result);
+  }
   const ContinuousSection& section = continuous_section(module_registry());
   const ResolvedContinuousEnvironment resolved = resolve_continuous_environment(environment, environment_name);
   // An empty spec is the default for what the demo carries
@@ -136,6 +180,10 @@ ContinuousLearnResult learn_continuous(const nb::handle& environment, const std:
 LearnResult learn(const nb::handle& environment, const nb::handle& agent, const nb::handle& demo,
                   std::uint64_t seed, std::uint64_t max_episodes, bool check, bool record_curve, StopToken* stop,
                   const nb::object& progress, const std::optional<std::string>& environment_name) {
+  if (auto run = learn_registered<DiscreteRun>(spec_of(environment), agent, demo, std::nullopt, seed, max_episodes,
+                                               record_curve, stop, progress, environment_name)) {
+    return std::move(run->result);
+  }
   const ResolvedEnvironment resolved = resolve_environment(environment, environment_name);
   std::optional<AgentChoice> registered;
   std::unique_ptr<Agent> learner;

@@ -23,6 +23,7 @@ target_sources(plots_continuous PRIVATE
   demonstration.cpp
   environment.cpp
   figure.cpp
+  kind.cpp
   registry.cpp
   runner.cpp)
 

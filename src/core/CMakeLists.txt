@@ -14,6 +14,7 @@ plots_add_layer(plots_runner
     plugin.cpp
     registry.cpp
     isolation.cpp
+    learn.cpp
     run_report.cpp
   DEPENDS plots_detail
   INTO plots)

@@ -116,6 +116,8 @@ const RegistrySection* Registry::section(const std::string& kind) const {
   return it == sections_.end() ? nullptr : it->second.get();
 }
 
+std::vector<std::string> Registry::section_kinds() const { return sorted_names(sections_); }
+
 RegistrySection& Registry::add_section(std::unique_ptr<RegistrySection> section) {
   if (!section) throw Error("registry: no section given");
   const std::string kind = section->kind();

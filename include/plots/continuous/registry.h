@@ -41,6 +41,7 @@ class PLOTS_API ContinuousSection final : public RegistrySection {
 
   std::string kind() const override { return kKind; }
   std::unique_ptr<RegistrySection> clone() const override { return std::make_unique<ContinuousSection>(*this); }
+  const EnvironmentKind* learning_kind() const override;  // plots/continuous/learn.h
 
   // Throw Error on a missing factory or a name taken by an entry of any kind.
   void add(ContinuousEnvironmentEntry entry);

@@ -281,12 +281,16 @@ void register_cobyla_agents(Registry& registry) {
       "cobyla", "COBYLA action search per step from random starts, with bounded back-ups",
       [](const Parameters& parameters) { return make_cobyla_agent(false, parameters); }, cobyla_parameters(false), {},
       std::nullopt});
-  section.add(ContinuousAgentEntry{
+  ContinuousAgentEntry seeded{
       "cobyla-sketch",
       "COBYLA seeded with the action learned at the same offset of an earlier instance of the subtask, else with "
       "the subtask's motion so far extrapolated (needs sketch + alignment)",
       [](const Parameters& parameters) { return make_cobyla_agent(true, parameters); }, cobyla_parameters(true),
-      AgentNeeds{/*sketch=*/true, /*alignment=*/true}, std::nullopt});
+      AgentNeeds{/*sketch=*/true, /*alignment=*/true}, std::nullopt};
+  // It reads the alignment it needs: listings and plots-bench's table say so,
+  // and never compare it with cobyla as if both read the same.
+  seeded.reads = DemonstrationUse::alignment;
+  section.add(std::move(seeded));
 }
 
 }  // namespace registrars

@@ -1,0 +1,174 @@
+// The continuous kind (plots/continuous/learn.h): how plots::learn, the
+// benchmark engine and the listings reach the continuous section's entries.
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+
+#include "detail/json_fields.h"
+#include "plots/continuous/conformance.h"
+#include "plots/continuous/learn.h"
+#include "plots/continuous/registry.h"
+
+namespace plots {
+
+namespace {
+
+std::string formatted(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string formatted(const char* format, ...) {
+  va_list arguments;
+  va_start(arguments, format);
+  va_list again;
+  va_copy(again, arguments);
+  const int size = std::vsnprintf(nullptr, 0, format, arguments);
+  va_end(arguments);
+  std::string text(static_cast<std::size_t>(std::max(size, 0)) + 1, '\0');
+  std::vsnprintf(text.data(), text.size(), format, again);
+  va_end(again);
+  text.resize(text.size() - 1);
+  return text;
+}
+
+std::string joined(const std::vector<std::string>& names, const std::string& separator) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
+  return text;
+}
+
+AgentProfile profile_of(const ContinuousSection& section, const ContinuousAgentChoice& choice) {
+  AgentProfile profile;
+  profile.kind = ContinuousSection::kKind;
+  profile.name = choice.name;
+  profile.parameters = choice.parameters;
+  profile.needs = choice.needs;
+  profile.reads = choice.reads;
+  profile.paper_column = choice.paper_column;
+  profile.family = section.agent(choice.name).family;
+  return profile;
+}
+
+class ContinuousPrepared final : public PreparedEnvironment {
+ public:
+  ContinuousPrepared(const ContinuousSection& section, ContinuousEnvironmentFactory make, ContinuousDemonstration demo)
+      : section_(section), make_(std::move(make)), demo_(std::move(demo)) {}
+
+  // Real-valued actions: no finite count, so no information bound.
+  std::optional<int> action_count() const override { return std::nullopt; }
+
+  std::unique_ptr<LearnedRun> learn(const std::string& agent_spec, const AgentArguments& agent_arguments,
+                                    const RunnerOptions& options, EnvironmentWatch* /*watch*/) const override {
+    const ContinuousAgentChoice agent =
+        section_.choose_agent(agent_spec.empty() ? default_agent_for(demo_) : agent_spec, agent_arguments);
+    ContinuousEpisodeRunner runner(make_, demo_, options);
+    auto learner = agent.make();
+    auto run = std::make_unique<ContinuousRun>();
+    run->result = runner.learn(*learner, agent.name);
+    run->result.agent_parameters = agent.parameters;
+    run->demo = demo_;
+    run->make = make_;
+    return run;
+  }
+
+  // The continuous conformance checks run in this process: isolation is
+  // for the discrete kind's plugin environments.
+  ConformanceReport check(const std::optional<IsolationOptions>& /*isolation*/) const override {
+    return check_continuous_environment(make_, &demo_);
+  }
+
+ private:
+  const ContinuousSection& section_;
+  ContinuousEnvironmentFactory make_;
+  ContinuousDemonstration demo_;
+};
+
+class Continuous final : public EnvironmentKind {
+ public:
+  std::string name() const override { return ContinuousSection::kKind; }
+
+  std::vector<ListedEntry> environments(const Registry& registry) const override {
+    const ContinuousSection& section = continuous_section(registry);
+    std::vector<ListedEntry> listed;
+    for (const std::string& name : section.environment_names()) {
+      listed.push_back({name, section.environment(name).description, {}, std::nullopt, false});
+    }
+    return listed;
+  }
+
+  std::vector<ListedEntry> agents(const Registry& registry) const override {
+    const ContinuousSection& section = continuous_section(registry);
+    std::vector<ListedEntry> listed;
+    for (const std::string& name : section.agent_names()) {
+      const ContinuousAgentEntry& entry = section.agent(name);
+      listed.push_back({name, entry.description, entry.parameters, entry.reads, static_cast<bool>(entry.reads_with)});
+    }
+    return listed;
+  }
+
+  AgentProfile agent(const Registry& registry, const std::string& spec, const AgentArguments& extra) const override {
+    const ContinuousSection& section = continuous_section(registry);
+    return profile_of(section, section.choose_agent(spec, extra));
+  }
+
+  std::unique_ptr<PreparedEnvironment> prepare(const Registry& registry, const std::string& spec,
+                                               const std::string& demo_file, std::optional<double> tolerance,
+                                               const std::string& environment_role) const override {
+    const ContinuousSection& section = continuous_section(registry);
+    const ParsedSpec parsed = parse_spec(spec, "environment");
+    if (!parsed.arguments.empty()) throw InputError("environment '" + parsed.name + "' takes no parameters");
+    const ContinuousEnvironmentEntry& entry = section.environment(parsed.name);
+    ContinuousDemonstration demo =
+        demo_file.empty() ? section.default_demo(entry.name) : load_continuous_demonstration(demo_file);
+    if (demo.environment != entry.name) {
+      throw InputError(demo.source + ": field 'environment' is " + detail::quoted(demo.environment) + " but " +
+                       environment_role + " is " + detail::quoted(entry.name));
+    }
+    if (tolerance) {
+      check_tolerance(*tolerance, "tolerance");
+      demo.tolerance = *tolerance;
+    }
+    auto prepared = std::make_unique<ContinuousPrepared>(section, entry.make, demo);
+    prepared->kind = ContinuousSection::kKind;
+    prepared->name = entry.name;
+    prepared->horizon = demo.horizon();
+    prepared->demo_source = demo.source;
+    prepared->demo_sha256 = continuous_demonstration_sha256(demo);
+    prepared->structure = demo.structure;
+    prepared->demo_origin = demo_file.empty() ? DemoOrigin::committed : DemoOrigin::file;
+    return prepared;
+  }
+};
+
+}  // namespace
+
+const EnvironmentKind& continuous_kind() {
+  static const Continuous kind;
+  return kind;
+}
+
+const EnvironmentKind* ContinuousSection::learning_kind() const { return &continuous_kind(); }
+
+std::string ContinuousRun::kind() const { return ContinuousSection::kKind; }
+
+std::string ContinuousRun::summary() const {
+  std::string text = formatted("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(),
+                               result.horizon, result.tolerance, result.demo_source.c_str());
+  text += report_lines(result);
+  const char* label = result.learned() ? "plan" : "longest matched prefix";
+  text += formatted("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
+                    joined(result.action_names, ", ").c_str());
+  for (std::size_t t = 0; t < result.plan.size(); ++t) {
+    text += formatted("  %3zu:", t);
+    for (Eigen::Index i = 0; i < result.plan[t].size(); ++i) text += formatted(" %8.4f", result.plan[t][i]);
+    text += formatted("   %.4f\n", result.distances[t]);
+  }
+  return text;
+}
+
+std::string ContinuousRun::render() const {
+  auto view = make();
+  view->reset();
+  std::string text = "\ninitial state:\n" + view->render();
+  for (const ContinuousAction& action : result.plan) view->step(action);
+  return text + "\nafter the " + (result.learned() ? "plan" : "matched prefix") + ":\n" + view->render();
+}
+
+}  // namespace plots
