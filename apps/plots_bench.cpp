@@ -15,7 +15,9 @@
 #include "cli_common.h"
 #include "plot_scripts.h"
 #include "plots/benchmark.h"
+#include "plots/continuous/demonstration.h"
 #include "plots/data_files.h"
+#include "plots/learn.h"
 #include "plots/parameters.h"
 
 namespace plots::cli {
@@ -34,7 +36,13 @@ constexpr const char* kDescription =
     "  plots-bench --envs island,gem --agents sketch,bps,rmax --seeds 20 --csv runs.csv\n"
     "  plots-bench --envs 'chain(horizon=200,actions=3)' --agents bps,'sketch(hypotheses=4)' --seeds 5\n"
     "  plots-bench --plugin ./libtea.so --envs tea --agents bps,sketch --seeds 10\n"
-    "  plots-bench --envs chain --agents bps,rmax --seeds 3 --json runs.json --plot curves.png\n\n"
+    "  plots-bench --envs chain --agents bps,rmax --seeds 3 --json runs.json --plot curves.png\n"
+    "  plots-bench --envs arm --agents cobyla,cobyla-sketch --seeds 20\n\n"
+    "A continuous environment (arm) is benchmarked as any other, with continuous agents (cobyla,\n"
+    "cobyla-sketch); an agent of another kind than the environment is 'not applicable'. A continuous run\n"
+    "has no plan-search backtracks: its backtracks column is the back-ups its agent reports (COBYLA's: a\n"
+    "step whose search failed, undone). --tolerance overrides a continuous demo's tolerance; continuous\n"
+    "runs in the JSON and JSON Lines carry episodes_per_step, the episodes each step's search took.\n\n"
     "Isolation: each run of a plugin's environment runs in a child process (--isolate auto, the default;\n"
     "'on' isolates every environment, 'off' none), so a simulator that crashes, aborts or throws something\n"
     "that is not a std::exception ends only its run; a single call into the environment running longer than\n"
@@ -62,6 +70,7 @@ struct Options {
   std::uint64_t first_seed = 1;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   std::uint64_t max_episodes = kPaperBudget;
+  std::optional<double> tolerance;  // continuous environments' demos
   std::string csv_file;
   std::string json_file;
   std::string jsonl_file;
@@ -71,11 +80,13 @@ struct Options {
   IsolationChoice isolation;
 };
 
-std::vector<std::string> choose_environments(const Registry& registry, const std::string& flag_value) {
+std::vector<std::string> choose_environments(const Registry& registry, const std::string& flag_value,
+                                             std::optional<double> tolerance) {
   if (flag_value == "all") return all_environments(registry);
   if (!flag_value.empty()) {
     std::vector<std::string> specs = split_specs(flag_value, "--envs");
-    for (const std::string& spec : specs) registry.choose_environment(spec);  // throws, naming what is wrong
+    // Throws, naming what is wrong, before the benchmark starts.
+    for (const std::string& spec : specs) kind_of_environment(registry, spec).prepare(registry, spec, "", tolerance);
     return specs;
   }
   std::vector<std::string> names = paper_environments(registry);
@@ -92,7 +103,7 @@ std::vector<std::string> choose_environments(const Registry& registry, const std
 std::vector<std::string> choose_agents(const Registry& registry, const std::string& flag_value) {
   if (flag_value.empty()) return benchmark_agents(registry);
   std::vector<std::string> specs = split_specs(flag_value, "--agents");
-  for (const std::string& spec : specs) registry.choose_agent(spec);
+  for (const std::string& spec : specs) agent_profile(registry, spec);  // of any kind
   return specs;
 }
 
@@ -175,6 +186,9 @@ int run(int argc, char** argv) {
   app.add_option("--max-episodes", options.max_episodes, "episode budget of each run (the paper's: 30000)")
       ->capture_default_str()
       ->check(whole_number(true));
+  double tolerance = 0.0;
+  app.add_option("--tolerance", tolerance,
+                 "continuous environments: l2 distance within which a step matches (default: each demo's)");
   app.add_option("--csv", options.csv_file, "write one row per run to FILE")->type_name("FILE");
   app.add_option("--json", options.json_file, "write the configuration, provenance, the summary and every run to FILE")
       ->type_name("FILE");
@@ -190,9 +204,13 @@ int run(int argc, char** argv) {
   add_memory_option(app, max_memory);
   if (auto stop = parse_command_line(app, argc, argv)) return *stop;
   apply_memory_limit(max_memory);
+  if (app.count("--tolerance")) {
+    check_tolerance(tolerance, "--tolerance");
+    options.tolerance = tolerance;
+  }
 
   const Registry registry = tool_registry(options.plugins);
-  const std::vector<std::string> environments = choose_environments(registry, options.environments);
+  const std::vector<std::string> environments = choose_environments(registry, options.environments, options.tolerance);
   const std::vector<std::string> agents = choose_agents(registry, options.agents);
   check_jobs_fit_in_memory(environments, agents, options.seeds);
   const std::vector<BenchmarkJob> jobs = benchmark_jobs(environments, agents, options.first_seed, options.seeds);
@@ -240,6 +258,7 @@ int run(int argc, char** argv) {
 
   BenchmarkOptions benchmark;
   benchmark.max_episodes = options.max_episodes;
+  benchmark.tolerance = options.tolerance;
   benchmark.record_curves = plotter.has_value();
   benchmark.max_memory_bytes = max_memory << 20;
   benchmark.isolated = options.isolation.isolated(registry);

@@ -1,25 +1,29 @@
 #!/usr/bin/env python3
 """Episodes to learn a continuous demo with cobyla and cobyla-sketch over many seeds.
 
-Usage: arm_study.py [--run PATH] [--env arm] [--seeds N] [--first-seed S] [--tolerance EPS]
-                    [--learners A,B] [--figure OUT.png]
+Usage: arm_study.py [--bench PATH] [--env arm] [--seeds N] [--first-seed S] [--tolerance EPS]
+                    [--learners A,B] [--jobs J] [--figure OUT.png]
 
-Runs `plots-run --env ENV --agent A --seed S --json` for every learner A
-(default cobyla and cobyla-sketch; any two agent specs, e.g.
-'cobyla(continue_motion=true)') and seed S = S0..S0+N-1, and prints, per
-learner, how many runs learned, the mean and sample standard deviation of
-the episodes to learn, and the episodes spent on steps whose subtask
-occurred earlier in the sketch ("repeated" steps, where cobyla-sketch has a
-hypothesis) and on the other steps; then the ratio of the means, the second
-learner's over the first's. With --figure it draws the mean episodes per
-step of both learners (matplotlib; on Debian, /usr/bin/python3 has
-python3-matplotlib).
+Runs one benchmark, `plots-bench --envs ENV --agents A,B --seeds N
+--first-seed S --jsonl FILE` (every learner A, default cobyla and
+cobyla-sketch; any two agent specs, e.g. 'cobyla(continue_motion=true)'),
+and prints, per learner, how many runs learned, the mean and sample
+standard deviation of the episodes to learn, and the episodes spent on
+steps whose subtask occurred earlier in the sketch ("repeated" steps, where
+cobyla-sketch has a hypothesis) and on the other steps (from each run's
+episodes_per_step); then the ratio of the means, the second learner's over
+the first's. The table, CSV and JSON of the same runs are plots-bench's
+own: `plots-bench --envs arm --agents cobyla,cobyla-sketch --seeds 20`. With
+--figure it draws the mean episodes per step of both learners (matplotlib;
+on Debian, /usr/bin/python3 has python3-matplotlib).
 """
 import argparse
 import json
 import statistics
+import os
 import subprocess
 import sys
+import tempfile
 
 DEFAULT_LEARNERS = "cobyla,cobyla-sketch"
 
@@ -51,13 +55,13 @@ def repeated_steps(sketch, alignment, horizon):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--run", default="build/apps/plots-run", help="the plots-run binary")
+    parser.add_argument("--bench", default="build/apps/plots-bench", help="the plots-bench binary")
     parser.add_argument("--env", default="arm")
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--first-seed", type=int, default=1)
     parser.add_argument("--learners", default=DEFAULT_LEARNERS, help="two agent specs, separated by a comma")
     parser.add_argument("--tolerance", type=float)
-    parser.add_argument("--demo", help="demonstration file (default: the committed one)")
+    parser.add_argument("--jobs", type=int, default=2, help="plots-bench's threads")
     parser.add_argument("--figure", help="draw mean episodes per step into this PNG")
     args = parser.parse_args()
     learners = tuple(split_specs(args.learners))
@@ -65,37 +69,38 @@ def main():
         parser.error(f"--learners: needs two agent specs separated by a comma, got {args.learners!r}")
     seeds = range(args.first_seed, args.first_seed + args.seeds)
 
-    demo_path = args.demo
-    if demo_path is None:
-        demo_path = "data/demos/%s.json" % args.env
-    with open(demo_path, encoding="utf-8") as handle:
+    with open("data/demos/%s.json" % args.env, encoding="utf-8") as handle:
         demo = json.load(handle)
     horizon = len(demo["observations"]) - 1
     repeated = repeated_steps(demo.get("sketch") or [], demo.get("alignment") or [0], horizon)
+    tolerance = args.tolerance if args.tolerance is not None else demo["tolerance"]
 
-    results = {}
-    for learner in learners:
-        runs = []
-        for seed in seeds:
-            command = [args.run, "--env", args.env, "--agent", learner, "--seed", str(seed), "--json"]
-            if args.tolerance is not None:
-                command += ["--tolerance", repr(args.tolerance)]
-            if args.demo:
-                command += ["--demo", args.demo]
-            completed = subprocess.run(command, capture_output=True, text=True)
-            if completed.returncode not in (0, 1):
-                sys.stderr.write(completed.stderr)
-                return 2
-            runs.append(json.loads(completed.stdout))
-        results[learner] = runs
+    with tempfile.TemporaryDirectory() as scratch:
+        runs_file = os.path.join(scratch, "runs.jsonl")
+        command = [args.bench, "--envs", args.env, "--agents", ",".join(learners), "--seeds", str(args.seeds),
+                   "--first-seed", str(args.first_seed), "--jobs", str(args.jobs), "--jsonl", runs_file]
+        if args.tolerance is not None:
+            command += ["--tolerance", repr(args.tolerance)]
+        completed = subprocess.run(command, capture_output=True, text=True)
+        if completed.returncode != 0:
+            sys.stderr.write(completed.stdout + completed.stderr)
+            return 2
+        with open(runs_file, encoding="utf-8") as handle:
+            records = [json.loads(line) for line in handle]
+    results = {learner: sorted((r for r in records if r["agent"] == learner), key=lambda r: r["seed"])
+               for learner in learners}
+    for learner, runs in results.items():
+        if len(runs) != len(seeds):
+            sys.stderr.write(f"arm_study.py: {learner}: {len(runs)} runs of {len(seeds)} (not applicable to {args.env}?)\n")
+            return 2
 
     print("command: " + " ".join(sys.argv))
     print(f"{args.env}: H = {horizon}, {sum(repeated)} repeated steps, tolerance "
-          f"{results[learners[0]][0]['tolerance']}, seeds {seeds[0]}..{seeds[-1]}")
+          f"{tolerance}, seeds {seeds[0]}..{seeds[-1]}")
     means = {}
     for learner, runs in results.items():
         episodes = [run["episodes"] for run in runs]
-        learned = sum(run["learned"] for run in runs)
+        learned = sum(run["outcome"] == "learned" for run in runs)
         on_repeated = [sum(n for n, r in zip(run["episodes_per_step"], repeated) if r) for run in runs]
         on_first = [sum(n for n, r in zip(run["episodes_per_step"], repeated) if not r) for run in runs]
         backtracks = sum(run["backtracks"] for run in runs)

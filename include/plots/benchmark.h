@@ -49,6 +49,10 @@ struct PLOTS_API BenchmarkOptions {
   std::uint64_t max_episodes = kPaperBudget;
   // Sample each run's learning curve at curve_grid(max_episodes).
   bool record_curves = false;
+  // Overrides every demo's tolerance, for environments of a kind that
+  // matches within one (continuous); given to another kind it is an
+  // InputError.
+  std::optional<double> tolerance;
   // Passed to every run's RunnerOptions::max_memory_bytes (0: no limit).
   std::uint64_t max_memory_bytes = RunnerOptions::kDefaultMaxMemoryBytes;
   // Called with each record as its run ends (from the thread that ran it;
@@ -89,6 +93,10 @@ struct PLOTS_API RunRecord {
   long long backtracks = 0;
   std::size_t plan_length = 0;
   double wall_seconds = 0.0;
+  // LearnedRun::episodes_per_step(): for a kind whose runner counts them
+  // (the continuous one), the episodes each step's search took; empty for
+  // the others. In the JSON and JSON Lines, not in the CSV.
+  std::vector<std::uint64_t> episodes_per_step;
   // The fraction of the procedure learned after each grid point's episodes
   // (only with record_curves).
   std::vector<float> curve;

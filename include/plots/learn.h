@@ -33,6 +33,7 @@
 #include "plots/conformance.h"
 #include "plots/demonstration.h"
 #include "plots/episode_runner.h"
+#include "plots/errors.h"
 #include "plots/export.h"
 #include "plots/isolation.h"
 #include "plots/parameters.h"

@@ -4,7 +4,6 @@
 #include <cstdarg>
 #include <cstdio>
 
-#include "detail/json_fields.h"
 #include "plots/continuous/conformance.h"
 #include "plots/continuous/learn.h"
 #include "plots/continuous/registry.h"
@@ -118,8 +117,8 @@ class Continuous final : public EnvironmentKind {
     ContinuousDemonstration demo =
         demo_file.empty() ? section.default_demo(entry.name) : load_continuous_demonstration(demo_file);
     if (demo.environment != entry.name) {
-      throw InputError(demo.source + ": field 'environment' is " + detail::quoted(demo.environment) + " but " +
-                       environment_role + " is " + detail::quoted(entry.name));
+      throw InputError(demo.source + ": field 'environment' is " + quoted(demo.environment) + " but " +
+                       environment_role + " is " + quoted(entry.name));
     }
     if (tolerance) {
       check_tolerance(*tolerance, "tolerance");

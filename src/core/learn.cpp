@@ -4,7 +4,6 @@
 #include <cstdarg>
 #include <cstdio>
 
-#include "detail/json_fields.h"
 
 namespace plots {
 
@@ -103,7 +102,7 @@ class Discrete final : public EnvironmentKind {
                                                const std::string& environment_role) const override {
     EnvironmentChoice choice = registry.choose_environment(spec);
     if (tolerance) {
-      throw InputError("tolerance: environment " + detail::quoted(choice.name) +
+      throw InputError("tolerance: environment " + quoted(choice.name) +
                        " is discrete; only continuous environments match within a tolerance");
     }
     Demonstration demo;
@@ -115,8 +114,8 @@ class Discrete final : public EnvironmentKind {
       demo = choice.demo();
     }
     if (demo.environment != choice.name) {
-      throw InputError(demo.source + ": field 'environment' is " + detail::quoted(demo.environment) + " but " +
-                       environment_role + " is " + detail::quoted(choice.name));
+      throw InputError(demo.source + ": field 'environment' is " + quoted(demo.environment) + " but " +
+                       environment_role + " is " + quoted(choice.name));
     }
     auto prepared = std::make_unique<DiscretePrepared>(registry, choice, demo);
     prepared->kind = Registry::kDiscrete;
@@ -153,7 +152,7 @@ const EnvironmentKind& kind_named(const Registry& registry, const std::string& k
   if (kind == Registry::kDiscrete) return discrete_kind();
   const RegistrySection* section = registry.section(kind);
   if (const EnvironmentKind* learned = section ? section->learning_kind() : nullptr) return *learned;
-  throw InputError(what + " is of kind " + detail::quoted(kind) + ", which nothing here can learn");
+  throw InputError(what + " is of kind " + quoted(kind) + ", which nothing here can learn");
 }
 
 }  // namespace
@@ -161,15 +160,15 @@ const EnvironmentKind& kind_named(const Registry& registry, const std::string& k
 const EnvironmentKind& kind_of_environment(const Registry& registry, const std::string& spec) {
   const std::string name = parse_spec(spec, "environment").name;
   const std::optional<std::string> kind = registry.environment_kind(name);
-  if (!kind) throw InputError("unknown environment " + detail::quoted(name) + "; " + registry.list_environments());
-  return kind_named(registry, *kind, "environment " + detail::quoted(name));
+  if (!kind) throw InputError("unknown environment " + quoted(name) + "; " + registry.list_environments());
+  return kind_named(registry, *kind, "environment " + quoted(name));
 }
 
 AgentProfile agent_profile(const Registry& registry, const std::string& spec) {
   const std::string name = parse_spec(spec, "agent").name;
   const std::optional<std::string> kind = registry.agent_kind(name);
   if (!kind) return discrete_kind().agent(registry, spec);  // the registry's message for an unknown agent
-  return kind_named(registry, *kind, "agent " + detail::quoted(name)).agent(registry, spec);
+  return kind_named(registry, *kind, "agent " + quoted(name)).agent(registry, spec);
 }
 
 std::unique_ptr<LearnedRun> learn(const Registry& registry, const LearnRequest& request) {

@@ -13,6 +13,7 @@
 #include "plots/benchmark.h"
 #include "plots/episode_runner.h"
 #include "plots/isolation.h"
+#include "plots/learn.h"
 
 namespace plots {
 
@@ -33,83 +34,78 @@ std::vector<BenchmarkJob> benchmark_jobs(const std::vector<std::string>& environ
 
 namespace {
 
-// An environment spec resolved once: its factory, its demo and its paper row.
-struct PreparedEnvironment {
-  EnvironmentChoice choice;
-  Demonstration demo;
-  std::string demo_sha256;
-  std::optional<PaperTableRow> table1;
+// An environment spec resolved once by its kind (plots/learn.h): its demo
+// read, and B_p where the kind defines it.
+struct JobEnvironment {
+  std::shared_ptr<const PreparedEnvironment> prepared;
   std::optional<double> information_bound;
 };
 
-PreparedEnvironment prepare_environment(const Registry& registry, const std::string& spec) {
-  PreparedEnvironment prepared;
-  prepared.choice = registry.choose_environment(spec);
-  prepared.demo = prepared.choice.demo();
-  prepared.demo_sha256 = demonstration_sha256(prepared.demo);
-  prepared.table1 = registry.environment(prepared.choice.name).table1;
-  if (prepared.demo.structure.alignment) {
-    prepared.information_bound =
-        information_bound(prepared.demo.structure, prepared.demo.horizon(), prepared.choice.make()->num_actions());
+JobEnvironment prepare_environment(const Registry& registry, const std::string& spec, std::optional<double> tolerance) {
+  JobEnvironment environment;
+  environment.prepared = kind_of_environment(registry, spec).prepare(registry, spec, "", tolerance);
+  const PreparedEnvironment& prepared = *environment.prepared;
+  if (prepared.structure.alignment) {
+    if (const std::optional<int> actions = prepared.action_count()) {
+      environment.information_bound = information_bound(prepared.structure, prepared.horizon, *actions);
+    }
   }
-  return prepared;
+  return environment;
 }
 
 // The record's provenance: everything known before the run.
-RunRecord record_of(const PreparedEnvironment& environment, const AgentChoice& agent, const BenchmarkJob& job) {
+RunRecord record_of(const JobEnvironment& environment, const AgentProfile& agent, const BenchmarkJob& job) {
+  const PreparedEnvironment& prepared = *environment.prepared;
   RunRecord record;
   record.job = job;
-  record.environment = environment.choice.name;
+  record.environment = prepared.name;
   record.agent = agent.name;
-  record.environment_parameters = environment.choice.parameters;
+  record.environment_parameters = prepared.parameters;
   record.agent_parameters = agent.parameters;
-  record.horizon = environment.demo.horizon();
-  record.demo_source = environment.demo.source;
-  record.demo_sha256 = environment.demo_sha256;
+  record.horizon = prepared.horizon;
+  record.demo_source = prepared.demo_source;
+  record.demo_sha256 = prepared.demo_sha256;
   record.information_bound = environment.information_bound;
-  if (environment.table1) {
-    auto it = environment.table1->episodes.find(agent.paper_column);
-    if (it != environment.table1->episodes.end()) record.paper = it->second;
+  if (prepared.table1) {
+    auto it = prepared.table1->episodes.find(agent.paper_column);
+    if (it != prepared.table1->episodes.end()) record.paper = it->second;
   }
   return record;
 }
 
-void take_result(RunRecord& record, const LearnResult& result, const BenchmarkOptions& options) {
+void take_result(RunRecord& record, const RunReport& result, std::size_t plan_length, const BenchmarkOptions& options) {
   record.ran = true;
   record.outcome = result.outcome;
   record.episodes = result.episodes;
   record.steps = result.steps;
   record.simulator_steps = result.simulator_steps;
   record.backtracks = result.backtracks;
-  record.plan_length = result.plan.size();
+  record.plan_length = plan_length;
   record.wall_seconds = result.wall_seconds;
   if (options.record_curves) {
     record.curve = sample_curve(result.matched_per_episode, result.horizon, curve_grid(options.max_episodes));
   }
 }
 
-// The run itself, in this process; `watch` (may be null) is told where it is.
-// A stop requested on `stop` (may be null) ends it between two steps; a run
-// so ended is not finished, so it is left out like one never started
-// rather than counted as not learned.
-void run_here(RunRecord& record, const PreparedEnvironment& environment, const AgentChoice& agent,
-              const BenchmarkJob& job, const BenchmarkOptions& options, EnvironmentWatch* watch,
-              const StopToken* stop) {
+// The run itself, in this process, through the environment's kind; `watch`
+// (may be null) is told where it is. A stop requested on `stop` (may be
+// null) ends it between two steps; a run so ended is not finished, so it is
+// left out like one never started rather than counted as not learned.
+void run_here(RunRecord& record, const JobEnvironment& environment, const BenchmarkJob& job,
+              const BenchmarkOptions& options, EnvironmentWatch* watch, const StopToken* stop) {
   RunnerOptions runner_options;
   runner_options.stop = stop;
   runner_options.seed = job.seed;
   runner_options.max_episodes = options.max_episodes;
   runner_options.max_memory_bytes = options.max_memory_bytes;
   runner_options.record_curve = options.record_curves;
-  EpisodeRunner runner(environment.choice.make, environment.demo, runner_options);
-  runner.set_watch(watch);
-  auto made = agent.make();
   try {
-    const LearnResult result = runner.learn(*made, agent.name);
-    if (result.outcome == Outcome::stopped) return;
-    take_result(record, result, options);
+    const std::unique_ptr<LearnedRun> run = environment.prepared->learn(job.agent, {}, runner_options, watch);
+    if (run->report().outcome == Outcome::stopped) return;
+    take_result(record, run->report(), run->plan_length(), options);
+    record.episodes_per_step = run->episodes_per_step();
   } catch (const EnvironmentFailure& failure) {
-    take_result(record, failure.partial(), options);
+    take_result(record, failure.partial(), failure.partial().plan.size(), options);
     record.error = failure.what();
   } catch (const EnvironmentContractError& error) {
     record.ran = true;
@@ -128,7 +124,8 @@ std::string run_fields_json(const RunRecord& record) {
                            {"backtracks", record.backtracks},
                            {"plan_length", record.plan_length},
                            {"wall_seconds", record.wall_seconds},
-                           {"curve", record.curve}};
+                           {"curve", record.curve},
+                           {"episodes_per_step", record.episodes_per_step}};
   if (record.error) fields["error"] = *record.error;
   return fields.dump();
 }
@@ -144,25 +141,32 @@ void read_run_fields(RunRecord& record, const std::string& text) {
   record.plan_length = fields.at("plan_length").get<std::size_t>();
   record.wall_seconds = fields.at("wall_seconds").get<double>();
   record.curve = fields.at("curve").get<std::vector<float>>();
+  record.episodes_per_step = fields.at("episodes_per_step").get<std::vector<std::uint64_t>>();
   if (fields.contains("error")) record.error = fields.at("error").get<std::string>();
 }
 
-RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice& agent, const BenchmarkJob& job,
+RunRecord run_prepared(const JobEnvironment& environment, const AgentProfile& agent, const BenchmarkJob& job,
                        const BenchmarkOptions& options, const StopToken* stop) {
   RunRecord record = record_of(environment, agent, job);
-  if (auto unmet = agent.needs.unmet(environment.demo.structure, environment.demo.source)) {
+  const PreparedEnvironment& prepared = *environment.prepared;
+  if (agent.kind != prepared.kind) {
+    record.not_applicable = "agent '" + agent.name + "' is a " + agent.kind + " agent; '" + prepared.name + "' is a " +
+                            prepared.kind + " environment";
+    return record;
+  }
+  if (auto unmet = agent.needs.unmet(prepared.structure, prepared.demo_source)) {
     record.not_applicable = "agent '" + agent.name + "' cannot learn this demo: " + *unmet;
     return record;
   }
-  if (!options.isolates(environment.choice.name)) {
-    run_here(record, environment, agent, job, options, nullptr, stop);
+  if (!options.isolates(prepared.name)) {
+    run_here(record, environment, job, options, nullptr, stop);
     return record;
   }
   const auto started = std::chrono::steady_clock::now();
   const IsolatedResult isolated = run_isolated(
       [&](IsolationContext& context) {
         RunRecord child = record;
-        run_here(child, environment, agent, job, options, &context.watch(), &context.stop());
+        run_here(child, environment, job, options, &context.watch(), &context.stop());
         return run_fields_json(child);
       },
       options.isolation, stop);
@@ -182,12 +186,12 @@ RunRecord run_prepared(const PreparedEnvironment& environment, const AgentChoice
 }  // namespace
 
 RunRecord job_record(const Registry& registry, const BenchmarkJob& job) {
-  return record_of(prepare_environment(registry, job.environment), registry.choose_agent(job.agent), job);
+  return record_of(prepare_environment(registry, job.environment, std::nullopt), agent_profile(registry, job.agent), job);
 }
 
 RunRecord run_benchmark_job(const Registry& registry, const BenchmarkJob& job, const BenchmarkOptions& options) {
-  const PreparedEnvironment environment = prepare_environment(registry, job.environment);
-  return run_prepared(environment, registry.choose_agent(job.agent), job, options, nullptr);
+  const JobEnvironment environment = prepare_environment(registry, job.environment, options.tolerance);
+  return run_prepared(environment, agent_profile(registry, job.agent), job, options, nullptr);
 }
 
 std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector<BenchmarkJob>& jobs,
@@ -195,11 +199,13 @@ std::vector<RunRecord> run_benchmark(const Registry& registry, const std::vector
                                      const BenchmarkProgress& progress, const StopToken* stop) {
   // Every spec is resolved and every demo loaded before the first run, so a
   // bad spec or demo is reported before any time is spent.
-  std::map<std::string, PreparedEnvironment> environments;
-  std::map<std::string, AgentChoice> agents;
+  std::map<std::string, JobEnvironment> environments;
+  std::map<std::string, AgentProfile> agents;
   for (const BenchmarkJob& job : jobs) {
-    if (!environments.count(job.environment)) environments.emplace(job.environment, prepare_environment(registry, job.environment));
-    if (!agents.count(job.agent)) agents.emplace(job.agent, registry.choose_agent(job.agent));
+    if (!environments.count(job.environment)) {
+      environments.emplace(job.environment, prepare_environment(registry, job.environment, options.tolerance));
+    }
+    if (!agents.count(job.agent)) agents.emplace(job.agent, agent_profile(registry, job.agent));
   }
 
   std::vector<RunRecord> records(jobs.size());

@@ -8,6 +8,7 @@
 
 #include "detail/run_bookkeeping.h"
 #include "plots/benchmark.h"
+#include "plots/learn.h"
 #include "plots/registry.h"
 #include "plots/version.h"
 
@@ -74,6 +75,9 @@ nlohmann::json run_json(const RunRecord& run) {
           {"plan_length", run.plan_length},
           {"horizon", run.horizon},
           {"wall_seconds", run.wall_seconds}};
+  // Only for a kind that counts them (the continuous runner), so a discrete
+  // benchmark's JSON is what it was.
+  if (!run.episodes_per_step.empty()) document["episodes_per_step"] = run.episodes_per_step;
   if (run.error) {  // only then, so the JSON of a benchmark without failures is what it was
     document["outcome"] = "error";
     document["error"] = *run.error;
@@ -86,7 +90,7 @@ nlohmann::json run_json(const RunRecord& run) {
 namespace {
 
 DemonstrationUse reads_of(const Registry& registry, const PairSummary& pair) {
-  return registry.choose_agent(pair.agent).reads;
+  return agent_profile(registry, pair.agent).reads;
 }
 
 // "observations only", "observations + sketch", ...: a level in a sentence.
@@ -194,10 +198,10 @@ std::string headline_lines(const Registry& registry, const std::vector<PairSumma
   std::map<std::pair<std::string, DemonstrationUse>, Best> best;
   for (const PairSummary& pair : summaries) {
     if (pair.not_applicable || pair.runs == 0) continue;
-    const AgentChoice agent = registry.choose_agent(pair.agent);
+    const AgentProfile agent = agent_profile(registry, pair.agent);
     Best& slot = best[{pair.environment, agent.reads}];
     slot.ran.push_back(&pair);
-    const AgentFamily family = registry.agent(agent.name).family;
+    const AgentFamily family = agent.family;
     if (family != AgentFamily::plan_search && family != AgentFamily::policy_gradient) continue;
     const PairSummary*& of_family = family == AgentFamily::plan_search ? slot.plan_search : slot.policy_gradient;
     if (!of_family || pair.episodes_mean < of_family->episodes_mean) of_family = &pair;
