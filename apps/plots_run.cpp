@@ -71,7 +71,7 @@ void print_list(const Registry& registry) {
     std::printf("%sagents:\n", heading.c_str());
     for (const ListedEntry& entry : kind->agents(registry)) {
       print_entry(entry.name, entry.description, entry.parameters);
-      if (!entry.reads || kind->name() != Registry::kDiscrete) continue;
+      if (!entry.reads) continue;
       std::printf("  %-16s   reads: %s%s\n", "", demonstration_use_label(*entry.reads).c_str(),
                   entry.reads_depends_on_parameters ? " (with its default parameters; they can lower it)" : "");
     }

@@ -1,5 +1,6 @@
-// plots-run's parts: the options every mode reads, and the modes that live
-// in their own files (continuous environments).
+// plots-run's parts: the options every mode reads, and what a kind's own
+// flags write after a run, which lives in the kind's own file
+// (plots_run_continuous.cpp for --plot).
 #pragma once
 
 #include <cstdint>

@@ -100,9 +100,6 @@ RunnerOptions runner_options(std::uint64_t seed, std::uint64_t max_episodes, boo
   return options;
 }
 
-// `environment`: a registered continuous spec, or a continuous environment
-// written in Python (python_continuous_environment.h), which the same
-// ContinuousEpisodeRunner drives and counts.
 // A demo argument plots::learn takes as it is: none (the environment's own)
 // or a file's path.
 std::optional<std::string> demo_file_of(const nb::handle& demo) {
@@ -137,6 +134,9 @@ std::optional<Run> learn_registered(const std::optional<std::string>& spec, cons
   return std::move(dynamic_cast<Run&>(*run));
 }
 
+// `environment`: a registered continuous spec, or a continuous environment
+// written in Python (python_continuous_environment.h), which the same
+// ContinuousEpisodeRunner drives and counts.
 ContinuousLearnResult learn_continuous(const nb::handle& environment, const std::string& agent_spec,
                                        const nb::handle& demo, std::optional<double> tolerance, std::uint64_t seed,
                                        std::uint64_t max_episodes, bool record_curve, StopToken* stop,
@@ -144,9 +144,9 @@ ContinuousLearnResult learn_continuous(const nb::handle& environment, const std:
   if (tolerance) check_tolerance(*tolerance, "tolerance");
   const std::optional<std::string> spec =
       nb::isinstance<nb::str>(environment) ? std::optional<std::string>(nb::cast<std::string>(environment)) : std::nullopt;
-  if (auto run = learn_registered<ContinuousRun>(spec, agent_spec.empty() ? nb::none() : nb::str(agent_spec.c_str()),
-                                                 demo, tolerance, seed, max_episodes, record_curve, stop, progress,
-                                                 environment_name)) {
+  const nb::object named = agent_spec.empty() ? nb::object(nb::none()) : nb::object(nb::str(agent_spec.c_str()));
+  if (auto run = learn_registered<ContinuousRun>(spec, named, demo, tolerance, seed, max_episodes, record_curve, stop,
+                                                 progress, environment_name)) {
     return std::move(run->result);
   }
   const ContinuousSection& section = continuous_section(module_registry());

@@ -1,9 +1,8 @@
 // The continuous kind (plots/continuous/learn.h): how plots::learn, the
 // benchmark engine and the listings reach the continuous section's entries.
 #include <algorithm>
-#include <cstdarg>
-#include <cstdio>
 
+#include "detail/printf_text.h"
 #include "plots/continuous/conformance.h"
 #include "plots/continuous/learn.h"
 #include "plots/continuous/registry.h"
@@ -12,20 +11,7 @@ namespace plots {
 
 namespace {
 
-std::string formatted(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string formatted(const char* format, ...) {
-  va_list arguments;
-  va_start(arguments, format);
-  va_list again;
-  va_copy(again, arguments);
-  const int size = std::vsnprintf(nullptr, 0, format, arguments);
-  va_end(arguments);
-  std::string text(static_cast<std::size_t>(std::max(size, 0)) + 1, '\0');
-  std::vsnprintf(text.data(), text.size(), format, again);
-  va_end(again);
-  text.resize(text.size() - 1);
-  return text;
-}
+using detail::printf_text;
 
 std::string joined(const std::vector<std::string>& names, const std::string& separator) {
   std::string text;
@@ -148,16 +134,16 @@ const EnvironmentKind* ContinuousSection::learning_kind() const { return &contin
 std::string ContinuousRun::kind() const { return ContinuousSection::kKind; }
 
 std::string ContinuousRun::summary() const {
-  std::string text = formatted("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(),
+  std::string text = printf_text("environment  %s (H = %zu, tolerance %g, demo %s)\n", result.environment.c_str(),
                                result.horizon, result.tolerance, result.demo_source.c_str());
   text += report_lines(result);
   const char* label = result.learned() ? "plan" : "longest matched prefix";
-  text += formatted("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
+  text += printf_text("%s (%zu actions: %s; distance to the demo):\n", label, result.plan.size(),
                     joined(result.action_names, ", ").c_str());
   for (std::size_t t = 0; t < result.plan.size(); ++t) {
-    text += formatted("  %3zu:", t);
-    for (Eigen::Index i = 0; i < result.plan[t].size(); ++i) text += formatted(" %8.4f", result.plan[t][i]);
-    text += formatted("   %.4f\n", result.distances[t]);
+    text += printf_text("  %3zu:", t);
+    for (Eigen::Index i = 0; i < result.plan[t].size(); ++i) text += printf_text(" %8.4f", result.plan[t][i]);
+    text += printf_text("   %.4f\n", result.distances[t]);
   }
   return text;
 }

@@ -1,29 +1,14 @@
 #include "plots/learn.h"
 
 #include <algorithm>
-#include <cstdarg>
-#include <cstdio>
 
+#include "detail/printf_text.h"
 
 namespace plots {
 
 namespace {
 
-// printf into a string: the summaries keep plots-run's printf formats.
-std::string formatted(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string formatted(const char* format, ...) {
-  va_list arguments;
-  va_start(arguments, format);
-  va_list again;
-  va_copy(again, arguments);
-  const int size = std::vsnprintf(nullptr, 0, format, arguments);
-  va_end(arguments);
-  std::string text(static_cast<std::size_t>(std::max(size, 0)) + 1, '\0');
-  std::vsnprintf(text.data(), text.size(), format, again);
-  va_end(again);
-  text.resize(text.size() - 1);
-  return text;
-}
+using detail::printf_text;
 
 AgentProfile profile_of(const Registry& registry, const AgentChoice& choice) {
   AgentProfile profile;
@@ -181,33 +166,33 @@ std::unique_ptr<LearnedRun> learn(const Registry& registry, const LearnRequest& 
 
 std::string report_lines(const RunReport& report) {
   std::string text;
-  text += formatted("agent        %s (seed %llu)\n", report.agent_parameters.spec(report.agent).c_str(),
+  text += printf_text("agent        %s (seed %llu)\n", report.agent_parameters.spec(report.agent).c_str(),
                     static_cast<unsigned long long>(report.seed));
-  text += formatted("result       %s\n", describe(report.outcome).c_str());
-  text += formatted("episodes     %llu\n", static_cast<unsigned long long>(report.episodes));
-  text += formatted("steps        %llu\n", static_cast<unsigned long long>(report.steps));
+  text += printf_text("result       %s\n", describe(report.outcome).c_str());
+  text += printf_text("episodes     %llu\n", static_cast<unsigned long long>(report.episodes));
+  text += printf_text("steps        %llu\n", static_cast<unsigned long long>(report.steps));
   // The simulator's work, beside the paper's count: prefixes restored from
   // a snapshot are not simulated again, verification replays are.
-  text += formatted("simulated    %llu steps\n", static_cast<unsigned long long>(report.simulator_steps));
-  text += formatted("backtracks   %lld\n", report.backtracks);
-  text += formatted("wall time    %.3f s\n", report.wall_seconds);
+  text += printf_text("simulated    %llu steps\n", static_cast<unsigned long long>(report.simulator_steps));
+  text += printf_text("backtracks   %lld\n", report.backtracks);
+  text += printf_text("wall time    %.3f s\n", report.wall_seconds);
   return text;
 }
 
 std::string DiscreteRun::summary() const {
-  std::string text = formatted("environment  %s (H = %zu, demo %s)\n",
+  std::string text = printf_text("environment  %s (H = %zu, demo %s)\n",
                                result.environment_parameters.spec(result.environment).c_str(), result.horizon,
                                result.demo_source.c_str());
   text += report_lines(result);
   const char* label = result.learned() ? "plan" : "longest matched prefix";
-  text += formatted("%s (%zu actions):\n ", label, result.plan.size());
+  text += printf_text("%s (%zu actions):\n ", label, result.plan.size());
   // A long procedure's plan (10^5 actions) would flood the terminal; the
   // whole plan is in --json and --save-plan.
   constexpr std::size_t kMostActionsPrinted = 500;
   const std::size_t printed = std::min(result.plan_names.size(), kMostActionsPrinted);
   for (std::size_t i = 0; i < printed; ++i) text += " " + result.plan_names[i];
   if (printed < result.plan_names.size()) {
-    text += formatted(" ... and %zu more (--save-plan FILE or --json prints them all)", result.plan_names.size() - printed);
+    text += printf_text(" ... and %zu more (--save-plan FILE or --json prints them all)", result.plan_names.size() - printed);
   }
   return text + "\n";
 }

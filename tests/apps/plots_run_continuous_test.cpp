@@ -97,6 +97,12 @@ TEST_CASE("plots-run --list shows continuous environments and agents") {
   CHECK_THAT(result.output, Contains("continuous environments:") && Contains("arm") &&
                                 Contains("continuous agents:") && Contains("cobyla-sketch") &&
                                 Contains("max_backups (uint, default 40)"));
+  // Listed as discrete agents are, through the same kind interface: with
+  // what each reads of the demo.
+  CHECK_THAT(result.output, Contains("cobyla-sketch    COBYLA seeded") &&
+                                Contains("reads: + sketch + alignment") && Contains("reads: observations"));
+  const std::string continuous = result.output.substr(result.output.find("continuous agents:"));
+  CHECK_THAT(continuous, Contains("reads: + sketch + alignment"));
 }
 
 TEST_CASE("plots-run --check --env arm runs the continuous conformance checks") {
