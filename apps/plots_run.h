@@ -1,14 +1,18 @@
-// plots-run's parts: the options every mode reads, and the modes that live
-// in their own files (continuous environments).
+// plots-run's parts: the options every mode reads, and what a kind's own
+// flags write after a run, which lives in the kind's own file
+// (plots_run_continuous.cpp for --plot and a continuous --save-plan and
+// --replay).
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "cli_common.h"
 #include "plots/conformance.h"
+#include "plots/learn.h"
 #include "plots/plan_file.h"
 #include "plots/registry.h"
 #include "plots/run_report.h"
@@ -40,10 +44,6 @@ struct RunOptions {
   std::string plot_file;
 };
 
-// The report lines both kinds print: agent, result, episodes, steps,
-// backtracks, wall time.
-void print_report_lines(const RunReport& report);
-
 // Runner options from the command line, with progress on a terminal and
 // Ctrl-C as a stop request through `stop`.
 RunnerOptions runner_options(const RunOptions& options, TerminalProgress& progress, const StopToken& stop);
@@ -61,34 +61,15 @@ void save_learned_plan(const RunOptions& options, const RunReport& result, const
 // JSON of a result as --json or --jsonl asks.
 JsonOptions json_options(const RunOptions& options);
 
-// Learns a continuous environment's demo (--tolerance and --plot apply).
-int run_continuous(const RunOptions& options, const Registry& registry);
+// What a kind's own flags write after its run (--save-plan, --plot): made
+// before the run, so that a path that cannot be written fails first.
+using RunOutputs = std::function<void(const LearnedRun& run)>;
 
-// --check on a continuous environment.
-int check_continuous(const RunOptions& options, const Registry& registry);
+// --plot and --save-plan of a continuous environment's run.
+RunOutputs continuous_outputs(const RunOptions& options);
 
 // --replay of a continuous plan file (`plan`, read from `path`).
 int replay_continuous(const std::string& path, const PlanFile& plan, const RunOptions& options,
                       const Registry& registry);
-
-// Prints a result of either kind as the options ask: JSON, JSON Lines or
-// `print_summary`, then with --render the initial state and the state the
-// plan reaches, drawn on a fresh environment of its own (never the runner's).
-template <class Result, class Factory, class Summary>
-void print_result(const RunOptions& options, const Result& result, const Factory& make_environment,
-                  const Summary& print_summary) {
-  if (options.quiet) return;
-  if (options.json || options.json_line) {
-    std::cout << to_json(result, json_options(options)) << "\n";
-  } else {
-    print_summary(result);
-  }
-  if (!options.render) return;
-  auto view = make_environment();
-  view->reset();
-  std::cout << "\ninitial state:\n" << view->render();
-  for (const auto& action : result.plan) view->step(action);
-  std::cout << "\nafter the " << (result.learned() ? "plan" : "matched prefix") << ":\n" << view->render();
-}
 
 }  // namespace plots::cli

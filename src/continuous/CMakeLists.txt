@@ -24,6 +24,7 @@ target_sources(plots_continuous PRIVATE
   environment.cpp
   figure.cpp
   plan_file.cpp
+  kind.cpp
   registry.cpp
   runner.cpp)
 
