@@ -324,7 +324,10 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
 
 // The current element j repeats a label seen in a gap: assume this instance
 // is the earlier one again, and as long as possible (it starts as early as
-// the gap allows if only its end is fixed; later starts come next).
+// the gap allows if only its end is fixed; later starts come next). With
+// neither end fixed, the earlier instance is anywhere in the gap's window,
+// so only once this instance has begun can its actions so far place it:
+// the earliest start in the window that agrees with them is taken.
 bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take,
                                         bool exact) const {
   const std::uint32_t j = record.element;
@@ -333,8 +336,8 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
   if (e == kNone) return false;
   GapInstance earlier;
   if (!locate_in_gap(record.assignment, record.gaps, e, earlier)) return false;
-  if (!(earlier.start_fixed || earlier.end_fixed)) return false;
   const std::size_t done = n - s;
+  if (!(earlier.start_fixed || earlier.end_fixed) && done == 0) return false;  // nothing places it yet
   if (s + done + 1 + fitter_.min_length(record.assignment, j + 1, sketch_.length()) > fitter_.horizon()) return false;
   if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, j, s, {sketch_.of_element[j], done + 1})) {
     return false;
