@@ -252,13 +252,17 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     }
   };
   if (f != kNone) repeats(f, g, n);
-  // A label repeating before the main subtask's next instance, with at most
-  // one element before its first instance (r c c r: c), is instantiated
-  // too: the guesses expect its second instance, and without this its
-  // assignment would wait for the main subtask to repeat. Its first
-  // instance starts within the bound exact cover puts on that element.
+  // A label repeating before the main subtask's next instance (r c c r: c)
+  // is instantiated too: the guesses expect its second instance, and
+  // without this its assignment would wait for the main subtask to repeat.
+  // Its first instance starts within the bound exact cover puts on where
+  // that element can start, however many elements precede it (on random
+  // sketches the main subtask's next instance is often a dozen elements
+  // away, and a periodic stretch between, such as s4 s4 s4, explained by
+  // no hypothesis that can still be true, filled the beam with chance ones
+  // that split it).
   const std::uint32_t nested = f == kNone ? kNone : earliest_repeat(base, j);
-  if (nested != kNone && nested <= j + 1 && sketch_.next_occurrence[nested] < g &&
+  if (nested != kNone && sketch_.next_occurrence[nested] < g &&
       (assigned == kNone || assigned > sketch_.next_occurrence[nested])) {
     repeats(nested, sketch_.next_occurrence[nested], fitter_.latest_start(base, j, s, nested));
   }
