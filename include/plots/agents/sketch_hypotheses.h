@@ -129,13 +129,14 @@ class PLOTS_API SketchHypothesisTracker {
   const SketchTrackerStats& stats() const;
 
   // An upper bound on live hypotheses for a procedure of `horizon` actions
-  // with `active_limit` N1: at plan length n each of the <= 8 N1 + 1 active
+  // with `active_limit` N1: at plan length n each of the <= 12 N1 + 1 active
   // hypotheses (the empty one, never frozen; the beam at its widest,
-  // kMaxWidening N1; a protected parent for each of those) instantiates at
+  // kMaxWidening N1; a protected parent for each of those; as many kept
+  // siblings, alternative splits of a kept one) instantiates at
   // most 3 floor(n/2) + 2 children (one per length of the main subtask, of
   // the nested repeat and of a subtask repeating its instance in a gap, each
   // at most n/2, plus one for a repeated assigned subtask and one entering
-  // it), so 1 + (8 N1 + 1) * sum_{n=1..H} (3 floor(n/2) + 2) = O(N1 H^2).
+  // it), so 1 + (12 N1 + 1) * sum_{n=1..H} (3 floor(n/2) + 2) = O(N1 H^2).
   static std::size_t hypothesis_bound(std::size_t horizon, std::size_t active_limit);
 
  private:

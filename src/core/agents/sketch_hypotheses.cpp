@@ -297,8 +297,42 @@ struct SketchHypothesisTracker::State {
       }
     }
     std::sort(parents.begin(), parents.end());
+    // So is a hypothesis that differs from a kept one (or a kept parent)
+    // only in where it split the plan: the same anchor and the same labels
+    // assigned, with at most one action less explained as repeats. Moving a
+    // boundary by one action gains a repeated action whenever the action
+    // beside both instances happens to agree (s1 s3 with s1 = 1 4 2,
+    // s3 = 2 4 also splits as 1 4 | 2 2 4 when the action before s3's second
+    // instance is 2), which on an unstructured plan is one time in k, so
+    // the truth is often such a sibling of the best-ranked split; frozen,
+    // an open hypothesis misses the repeats that would move it on and never
+    // catches up (docs/agents.md, "Beam").
+    auto split_key = [&](const HypothesisRecord& record) {
+      std::uint64_t key = detail::mix_hash(detail::mix_hash(0x51b1, record.element), record.start);
+      for (std::size_t label = 0; label < record.assignment.size(); ++label) {
+        if (record.assignment[label].assigned()) key = detail::mix_hash(key, label);
+      }
+      return key;
+    };
+    std::unordered_map<std::uint64_t, long long> best_split;
+    for (std::size_t k = 0; k < beam.size(); ++k) {
+      const std::uint32_t index = beam[k];
+      if (index == 0 || !(keep[k] || std::binary_search(parents.begin(), parents.end(), index))) continue;
+      long long& best = best_split.emplace(split_key(records[index]), -1).first->second;
+      best = std::max(best, evaluate(index).explained);
+    }
+    std::size_t siblings = 0;
+    for (std::size_t k = 0; k < beam.size() && siblings < kMaxWidening * active_limit; ++k) {
+      const std::uint32_t index = beam[k];
+      if (keep[k] || std::binary_search(parents.begin(), parents.end(), index)) continue;
+      const auto it = best_split.find(split_key(records[index]));
+      if (it != best_split.end() && evaluate(index).explained + 1 >= it->second) {
+        keep[k] = 1;
+        ++siblings;
+      }
+    }
     std::vector<std::uint32_t> kept;
-    kept.reserve(counted + parents.size() + 1);
+    kept.reserve(counted + parents.size() + siblings + 1);
     for (std::size_t k = 0; k < beam.size(); ++k) {
       const std::uint32_t index = beam[k];
       if (keep[k] || std::binary_search(parents.begin(), parents.end(), index)) {
@@ -537,9 +571,9 @@ std::size_t SketchHypothesisTracker::hypothesis_bound(std::size_t horizon, std::
   const std::size_t limit = active_limit == 0 ? kDefaultActiveHypotheses : active_limit;
   std::size_t per_length = 0;
   for (std::size_t n = 1; n <= horizon; ++n) per_length += 3 * (n / 2) + 2;
-  // Active at once: the empty hypothesis, the beam at its widest and a
-  // protected parent for each of those.
-  return 1 + (2 * kMaxWidening * limit + 1) * per_length;
+  // Active at once: the empty hypothesis, the beam at its widest, a
+  // protected parent for each of those and as many siblings.
+  return 1 + (3 * kMaxWidening * limit + 1) * per_length;
 }
 
 }  // namespace plots

@@ -256,9 +256,11 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   // three assignments fit: [b1 = f f, b2 = e] (its second b1 repeats two
   // actions; C = 1), [b1 = f, b2 = f e f] (one action repeated; C = 3) and
   // [b1 = f, b2 = f e] (one; C = 1). The beam ranks by the actions
-  // explained as repeats first, so only the first stays active besides the
-  // empty hypothesis, which is never frozen; ranked by C alone, the second
-  // would be.
+  // explained as repeats first, so the first is the one of N1; ranked by C
+  // alone, the second would be. The second is kept too: it has the first's
+  // anchor (element 3 at 5) and labels, and splits the plan differently with
+  // one action less explained (a sibling). The third, anchored inside its
+  // second b2, is frozen; the empty hypothesis never is.
   SketchHypothesisTracker tracker = tracker_after({"b1", "b2", "b1", "b2"}, 8, {f, f, e, f, f}, /*active=*/1);
   std::vector<SketchHypothesis> hypotheses = tracker.hypotheses();
   REQUIRE(hypotheses.size() == 4);
@@ -267,45 +269,36 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   CHECK(best->active);
   CHECK(best->score == 1);
   CHECK(find(hypotheses, {})->active);
-  CHECK(find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}})->score == 3);
-  CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}})->active);
+  const std::optional<SketchHypothesis> sibling = find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}});
+  REQUIRE(sibling.has_value());
+  CHECK(sibling->score == 3);
+  CHECK(sibling->active);
   CHECK_FALSE(find(hypotheses, {{"b1", {f}}, {"b2", {f, e}}})->active);
-  CHECK(tracker.stats().frozen == 2);
-  // The active one's second b2 = e; but an assignment that cannot cover
-  // the 8 actions (2 x (2 + 1) = 6) is not the demonstration's, so its
-  // suggestion comes after the exact guesses: first the empty hypothesis's
-  // guess that b1's second instance started at 4 (b1 + b2 = 4), which
-  // continues b1 with f.
+  CHECK(tracker.stats().frozen == 1);
+  // The best one's second b2 = e; but an assignment that cannot cover the
+  // 8 actions (2 x (2 + 1) = 6) is not the demonstration's, so its
+  // suggestion comes after those resting on the sketch: first the
+  // sibling's, from its assignment (2 x (1 + 3) = 8), b2 = f e f.
   const std::optional<SketchSuggestion> first = tracker.best_suggestion({});
   REQUIRE(first.has_value());
-  CHECK(first->hypothesis == 0);
+  CHECK(first->hypothesis == sibling->id);
+  CHECK(first->kind == SuggestionKind::from_assignment);
   CHECK(first->action == f);
   std::vector<bool> failed(5, false);
   failed[static_cast<std::size_t>(first->action)] = true;
   const std::optional<SketchSuggestion> next = tracker.best_suggestion(failed);
   CHECK(next->action == e);
 
-  // f contradicts the active one (and [b1 = f, b2 = f e], which also wants
-  // e); the frozen ones are brought up to date and [b1 = f, b2 = f e f]
-  // survives. The plan's new end, f f repeating b1 = f f, makes the child
-  // [b1 = f f, b2 = e f] (its second b2 at 6..7), whose repeat explains
-  // more than the survivor's one action (evidence 1 against 0: a repeated
-  // instance counts its length less one), so the survivor is frozen again.
-  tracker.extend(f);
+  // g contradicts both active ones; the frozen one is brought up to date
+  // and contradicted too (its b2 = f e wants e), so only the empty
+  // hypothesis is left, and g repeats nothing, so nothing new is made.
+  tracker.extend(g);
   hypotheses = tracker.hypotheses();
-  CHECK(tracker.stats().dropped == 2);
-  CHECK(tracker.stats().unfrozen == 2);
-  CHECK(tracker.stats().frozen == 3);
-  REQUIRE(hypotheses.size() == 3);
-  const std::optional<SketchHypothesis> survivor = find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}});
-  REQUIRE(survivor.has_value());
-  CHECK_FALSE(survivor->active);
-  const std::optional<SketchHypothesis> child = find(hypotheses, {{"b1", {f, f}}, {"b2", {e, f}}});
-  REQUIRE(child.has_value());
-  CHECK(child->active);
-  CHECK(child->complete_elements == 3);
-  CHECK(child->in_progress_start == 6);
-  CHECK(tracker.suggest({}) == e);
+  CHECK(tracker.stats().dropped == 3);
+  CHECK(tracker.stats().unfrozen == 1);
+  REQUIRE(hypotheses.size() == 1);
+  CHECK(hypotheses.front().id == 0);
+  CHECK(hypotheses.front().active);
 }
 
 TEST_CASE("Instances of one label between two repeats split the stretch equally, so that label is implied") {
