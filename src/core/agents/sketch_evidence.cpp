@@ -270,8 +270,9 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
   // Gap repeat: the label of an element e in a gap recurs at element
   // `later` after the anchor, and that instance ends the plan. Only an
   // earlier instance whose start or end the hypothesis fixes counts (see
-  // GapInstance and docs/agents.md, "The gap rule").
-  if (earlier && (earlier->start_fixed || earlier->end_fixed)) {
+  // GapInstance and docs/agents.md, "The gap rule"), unless the later
+  // instance is the current element, whose start the anchor fixes.
+  if (earlier && (earlier->start_fixed || earlier->end_fixed || later == j)) {
     const std::size_t min_before = fitter_.min_length(base, j, later);  // elements j..later-1 precede it
     const std::size_t longest = std::min(n - s >= min_before ? n - s - min_before : 0,
                                          earlier->latest_stop - earlier->earliest_start);
@@ -283,7 +284,16 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     auto from_start = [&](std::size_t l) { return earlier->start_fixed && plan_.same(earlier->earliest_start, n - l, l); };
     auto from_end = [&](std::size_t l) { return earlier->end_fixed && plan_.same(earlier->latest_stop - l, n - l, l); };
     if (later == j) {
-      if (n - s <= longest && (from_start(n - s) || from_end(n - s))) lengths.push_back(n - s);
+      // With neither end fixed, the earlier instance is anywhere in the
+      // gap's window: this instance so far, at least two actions (one
+      // recurs almost anywhere), occurring there is a candidate; settling
+      // the gap then checks the rest of it can be covered around it.
+      auto in_window = [&](std::size_t l) {
+        if (earlier->start_fixed || earlier->end_fixed || l < 2 || earlier->earliest_start + l > n) return false;
+        const std::size_t q = plan_.next_occurrence(s, l, earlier->earliest_start);
+        return q != PlanRepeatIndex::npos && q + l <= earlier->latest_stop;
+      };
+      if (n - s <= longest && (from_start(n - s) || from_end(n - s) || in_window(n - s))) lengths.push_back(n - s);
     } else if (longest >= 1) {
       const std::size_t up_to_end = earlier->end_fixed ? std::min(longest, plan_.suffix_match(earlier->latest_stop)) : 0;
       std::size_t next_from_start = earlier->start_fixed && earlier->earliest_start < n
