@@ -299,6 +299,26 @@ TEST_CASE("The beam keeps N1 active, freezes the rest and unfreezes when no acti
   REQUIRE(hypotheses.size() == 1);
   CHECK(hypotheses.front().id == 0);
   CHECK(hypotheses.front().active);
+
+  // f instead contradicts the best one (it wants e) but not the sibling.
+  // The plan's new end, f f repeating b1 = f f, makes the child
+  // [b1 = f f, b2 = e f] (its second b2 at 6..7), whose repeat explains
+  // more than the sibling's one action (evidence 1 against 0: a repeated
+  // instance counts its length less one) at another anchor, so the sibling
+  // is frozen.
+  tracker.backtrack();
+  tracker.extend(f);
+  hypotheses = tracker.hypotheses();
+  const std::optional<SketchHypothesis> survivor = find(hypotheses, {{"b1", {f}}, {"b2", {f, e, f}}});
+  REQUIRE(survivor.has_value());
+  CHECK_FALSE(survivor->active);
+  CHECK_FALSE(find(hypotheses, {{"b1", {f, f}}, {"b2", {e}}}).has_value());
+  const std::optional<SketchHypothesis> child = find(hypotheses, {{"b1", {f, f}}, {"b2", {e, f}}});
+  REQUIRE(child.has_value());
+  CHECK(child->active);
+  CHECK(child->complete_elements == 3);
+  CHECK(child->in_progress_start == 6);
+  CHECK(tracker.suggest({}) == e);
 }
 
 TEST_CASE("Instances of one label between two repeats split the stretch equally, so that label is implied") {
