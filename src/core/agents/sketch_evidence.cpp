@@ -256,13 +256,17 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     }
   };
   if (f != kNone) repeats(f, g, n);
-  // A label repeating before the main subtask's next instance, with at most
-  // one element before its first instance (r c c r: c), is instantiated
-  // too: the guesses expect its second instance, and without this its
-  // assignment would wait for the main subtask to repeat. Its first
-  // instance starts within the bound exact cover puts on that element.
+  // A label repeating before the main subtask's next instance (r c c r: c)
+  // is instantiated too: the guesses expect its second instance, and
+  // without this its assignment would wait for the main subtask to repeat.
+  // Its first instance starts within the bound exact cover puts on where
+  // that element can start, however many elements precede it (on random
+  // sketches the main subtask's next instance is often a dozen elements
+  // away, and a periodic stretch between, such as s4 s4 s4, explained by
+  // no hypothesis that can still be true, filled the beam with chance ones
+  // that split it).
   const std::uint32_t nested = f == kNone ? kNone : earliest_repeat(base, j);
-  if (nested != kNone && nested <= j + 1 && sketch_.next_occurrence[nested] < g &&
+  if (nested != kNone && sketch_.next_occurrence[nested] < g &&
       (assigned == kNone || assigned > sketch_.next_occurrence[nested])) {
     repeats(nested, sketch_.next_occurrence[nested], fitter_.latest_start(base, j, s, nested));
   }
@@ -270,8 +274,9 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
   // Gap repeat: the label of an element e in a gap recurs at element
   // `later` after the anchor, and that instance ends the plan. Only an
   // earlier instance whose start or end the hypothesis fixes counts (see
-  // GapInstance and docs/agents.md, "The gap rule").
-  if (earlier && (earlier->start_fixed || earlier->end_fixed)) {
+  // GapInstance and docs/agents.md, "The gap rule"), unless the later
+  // instance is the current element, whose start the anchor fixes.
+  if (earlier && (earlier->start_fixed || earlier->end_fixed || later == j)) {
     const std::size_t min_before = fitter_.min_length(base, j, later);  // elements j..later-1 precede it
     const std::size_t longest = std::min(n - s >= min_before ? n - s - min_before : 0,
                                          earlier->latest_stop - earlier->earliest_start);
@@ -283,7 +288,16 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
     auto from_start = [&](std::size_t l) { return earlier->start_fixed && plan_.same(earlier->earliest_start, n - l, l); };
     auto from_end = [&](std::size_t l) { return earlier->end_fixed && plan_.same(earlier->latest_stop - l, n - l, l); };
     if (later == j) {
-      if (n - s <= longest && (from_start(n - s) || from_end(n - s))) lengths.push_back(n - s);
+      // With neither end fixed, the earlier instance is anywhere in the
+      // gap's window: this instance so far, at least two actions (one
+      // recurs almost anywhere), occurring there is a candidate; settling
+      // the gap then checks the rest of it can be covered around it.
+      auto in_window = [&](std::size_t l) {
+        if (earlier->start_fixed || earlier->end_fixed || l < 2 || earlier->earliest_start + l > n) return false;
+        const std::size_t q = plan_.next_occurrence(s, l, earlier->earliest_start);
+        return q != PlanRepeatIndex::npos && q + l <= earlier->latest_stop;
+      };
+      if (n - s <= longest && (from_start(n - s) || from_end(n - s) || in_window(n - s))) lengths.push_back(n - s);
     } else if (longest >= 1) {
       const std::size_t up_to_end = earlier->end_fixed ? std::min(longest, plan_.suffix_match(earlier->latest_stop)) : 0;
       std::size_t next_from_start = earlier->start_fixed && earlier->earliest_start < n
@@ -328,7 +342,10 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
 
 // The current element j repeats a label seen in a gap: assume this instance
 // is the earlier one again, and as long as possible (it starts as early as
-// the gap allows if only its end is fixed; later starts come next).
+// the gap allows if only its end is fixed; later starts come next). With
+// neither end fixed, the earlier instance is anywhere in the gap's window,
+// so only once this instance has begun can its actions so far place it:
+// the earliest start in the window that agrees with them is taken.
 bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::size_t n, const Take& take,
                                         bool exact) const {
   const std::uint32_t j = record.element;
@@ -337,8 +354,8 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
   if (e == kNone) return false;
   GapInstance earlier;
   if (!locate_in_gap(record.assignment, record.gaps, e, earlier)) return false;
-  if (!(earlier.start_fixed || earlier.end_fixed)) return false;
   const std::size_t done = n - s;
+  if (!(earlier.start_fixed || earlier.end_fixed) && done == 0) return false;  // nothing places it yet
   if (s + done + 1 + fitter_.min_length(record.assignment, j + 1, sketch_.length()) > fitter_.horizon()) return false;
   if (exact && !fitter_.covers_exactly(record.assignment, record.gaps, {}, j, s, {sketch_.of_element[j], done + 1})) {
     return false;
