@@ -229,7 +229,7 @@ class OptionModes {
 
   // The options given that only the continuous modes read ("--tolerance and
   // --plot"), or "" when none was given.
-  std::string given_continuous_only(const CLI::App& app) const {
+  std::string given_continuous_only() const {
     std::vector<std::string> continuous_only;
     bool given = false;
     for (const auto& [option, modes] : declared_) {
@@ -340,7 +340,7 @@ int run(int argc, char** argv) {
   if (!continuous && *kind != Registry::kDiscrete) {
     throw InputError("environment '" + name + "' is of kind '" + *kind + "', which plots-run cannot run");
   }
-  if (const std::string given = reads.given_continuous_only(app); !continuous && !given.empty()) {
+  if (const std::string given = reads.given_continuous_only(); !continuous && !given.empty()) {
     throw InputError(given + " apply to continuous environments (" +
                      join(registry.environment_names_of_kind(ContinuousSection::kKind)) + "); '" + name + "' is discrete");
   }

@@ -73,8 +73,13 @@ void register_environment_steps(const plots::Registry& registry) {
 // CPU seconds of one raw environment step on the demonstrated trajectory:
 // reset and the matching plan, stepped into one buffer as the runner steps,
 // repeated for at least 20 ms of CPU time. The unit of the learning runs'
-// step_ratio, measured in the same process just before them.
+// step_ratio, measured in the same process just before them. The clock is
+// read once per batch of at least kStepsPerClockRead steps: reading the
+// thread CPU clock is a system call of about half a microsecond, which read
+// once per reset would be most of a short plan's time (Piano's three steps)
+// and would make every ratio over this unit look smaller than it is.
 double raw_step_cpu_seconds(const plots::EnvironmentEntry& entry, const plots::Demonstration& demo) {
+  constexpr std::uint64_t kStepsPerClockRead = 100000;
   const std::vector<plots::Action> plan = matching_plan(entry, demo);
   auto environment = entry.make();
   plots::Observation next;
@@ -82,12 +87,15 @@ double raw_step_cpu_seconds(const plots::EnvironmentEntry& entry, const plots::D
   const double begin = plots::bench::thread_cpu_seconds();
   double elapsed = 0;
   do {
-    benchmark::DoNotOptimize(environment->reset());
-    for (plots::Action action : plan) {
-      environment->step_into(action, next);
-      benchmark::DoNotOptimize(next.data());
+    const std::uint64_t batch_end = steps + kStepsPerClockRead;
+    while (steps < batch_end) {
+      benchmark::DoNotOptimize(environment->reset());
+      for (plots::Action action : plan) {
+        environment->step_into(action, next);
+        benchmark::DoNotOptimize(next.data());
+      }
+      steps += std::max<std::size_t>(plan.size(), 1);
     }
-    steps += plan.size();
     elapsed = plots::bench::thread_cpu_seconds() - begin;
   } while (elapsed < 0.02);
   return elapsed / static_cast<double>(steps);
