@@ -73,6 +73,21 @@ struct PLOTS_API AgentProfile {
   std::string spec() const { return parameters.spec(name); }
 };
 
+// The profile of an agent a kind's entries chose; `family` is its entry's.
+// One function for every kind's agent type.
+template <class AgentType>
+AgentProfile profile_of(const BasicAgentChoice<AgentType>& choice, const std::string& kind, AgentFamily family) {
+  AgentProfile profile;
+  profile.kind = kind;
+  profile.name = choice.name;
+  profile.parameters = choice.parameters;
+  profile.needs = choice.needs;
+  profile.reads = choice.reads;
+  profile.paper_column = choice.paper_column;
+  profile.family = family;
+  return profile;
+}
+
 // One learning run, whatever its kind. The kind's own type (DiscreteRun,
 // ContinuousRun) extends it with its typed result, for callers that know
 // the kind (plots-run's --save-plan, --plot; Python's result objects).

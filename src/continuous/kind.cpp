@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "detail/printf_text.h"
+#include "detail/registry_support.h"
 #include "plots/continuous/conformance.h"
 #include "plots/continuous/learn.h"
 #include "plots/continuous/registry.h"
@@ -17,18 +18,6 @@ std::string joined(const std::vector<std::string>& names, const std::string& sep
   std::string text;
   for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
   return text;
-}
-
-AgentProfile profile_of(const ContinuousSection& section, const ContinuousAgentChoice& choice) {
-  AgentProfile profile;
-  profile.kind = ContinuousSection::kKind;
-  profile.name = choice.name;
-  profile.parameters = choice.parameters;
-  profile.needs = choice.needs;
-  profile.reads = choice.reads;
-  profile.paper_column = choice.paper_column;
-  profile.family = section.agent(choice.name).family;
-  return profile;
 }
 
 class ContinuousPrepared final : public PreparedEnvironment {
@@ -93,7 +82,8 @@ class Continuous final : public EnvironmentKind {
 
   AgentProfile agent(const Registry& registry, const std::string& spec, const AgentArguments& extra) const override {
     const ContinuousSection& section = continuous_section(registry);
-    return profile_of(section, section.choose_agent(spec, extra));
+    const ContinuousAgentChoice choice = section.choose_agent(spec, extra);
+    return profile_of(choice, ContinuousSection::kKind, section.agent(choice.name).family);
   }
 
   std::unique_ptr<PreparedEnvironment> prepare(const Registry& registry, const std::string& spec,
@@ -101,18 +91,8 @@ class Continuous final : public EnvironmentKind {
                                                const std::string& environment_role) const override {
     const ContinuousSection& section = continuous_section(registry);
     ContinuousEnvironmentChoice choice = section.choose_environment(spec);
-    ContinuousDemonstration demo;
-    DemoOrigin origin = choice.demo_origin;
-    if (!demo_file.empty()) {
-      demo = load_continuous_demonstration(demo_file);
-      origin = DemoOrigin::file;
-    } else {
-      demo = choice.demo();
-    }
-    if (demo.environment != choice.name) {
-      throw InputError(demo.source + ": field 'environment' is " + quoted(demo.environment) + " but " +
-                       environment_role + " is " + quoted(choice.name));
-    }
+    auto [demo, origin] = detail::choose_demo(
+        choice, demo_file, [](const std::string& path) { return load_continuous_demonstration(path); }, environment_role);
     if (tolerance) {
       check_tolerance(*tolerance, "tolerance");
       demo.tolerance = *tolerance;

@@ -3,24 +3,13 @@
 #include <algorithm>
 
 #include "detail/printf_text.h"
+#include "detail/registry_support.h"
 
 namespace plots {
 
 namespace {
 
 using detail::printf_text;
-
-AgentProfile profile_of(const Registry& registry, const AgentChoice& choice) {
-  AgentProfile profile;
-  profile.kind = Registry::kDiscrete;
-  profile.name = choice.name;
-  profile.parameters = choice.parameters;
-  profile.needs = choice.needs;
-  profile.reads = choice.reads;
-  profile.paper_column = choice.paper_column;
-  profile.family = registry.agent(choice.name).family;
-  return profile;
-}
 
 class DiscretePrepared final : public PreparedEnvironment {
  public:
@@ -79,7 +68,8 @@ class Discrete final : public EnvironmentKind {
   }
 
   AgentProfile agent(const Registry& registry, const std::string& spec, const AgentArguments& extra) const override {
-    return profile_of(registry, registry.choose_agent(spec, extra));
+    const AgentChoice choice = registry.choose_agent(spec, extra);
+    return profile_of(choice, Registry::kDiscrete, registry.agent(choice.name).family);
   }
 
   std::unique_ptr<PreparedEnvironment> prepare(const Registry& registry, const std::string& spec,
@@ -87,21 +77,11 @@ class Discrete final : public EnvironmentKind {
                                                const std::string& environment_role) const override {
     EnvironmentChoice choice = registry.choose_environment(spec);
     if (tolerance) {
-      throw InputError("tolerance: environment " + quoted(choice.name) +
+      throw InputError("tolerance: environment " + plots::quoted(choice.name) +
                        " is discrete; only continuous environments match within a tolerance");
     }
-    Demonstration demo;
-    DemoOrigin origin = choice.demo_origin;
-    if (!demo_file.empty()) {
-      demo = load_demonstration(demo_file);
-      origin = DemoOrigin::file;
-    } else {
-      demo = choice.demo();
-    }
-    if (demo.environment != choice.name) {
-      throw InputError(demo.source + ": field 'environment' is " + quoted(demo.environment) + " but " +
-                       environment_role + " is " + quoted(choice.name));
-    }
+    auto [demo, origin] = detail::choose_demo(
+        choice, demo_file, [](const std::string& path) { return load_demonstration(path); }, environment_role);
     auto prepared = std::make_unique<DiscretePrepared>(registry, choice, demo);
     prepared->kind = Registry::kDiscrete;
     prepared->name = choice.name;
@@ -137,7 +117,7 @@ const EnvironmentKind& kind_named(const Registry& registry, const std::string& k
   if (kind == Registry::kDiscrete) return discrete_kind();
   const RegistrySection* section = registry.section(kind);
   if (const EnvironmentKind* learned = section ? section->learning_kind() : nullptr) return *learned;
-  throw InputError(what + " is of kind " + quoted(kind) + ", which nothing here can learn");
+  throw InputError(what + " is of kind " + plots::quoted(kind) + ", which nothing here can learn");
 }
 
 }  // namespace
@@ -145,15 +125,15 @@ const EnvironmentKind& kind_named(const Registry& registry, const std::string& k
 const EnvironmentKind& kind_of_environment(const Registry& registry, const std::string& spec) {
   const std::string name = parse_spec(spec, "environment").name;
   const std::optional<std::string> kind = registry.environment_kind(name);
-  if (!kind) throw InputError("unknown environment " + quoted(name) + "; " + registry.list_environments());
-  return kind_named(registry, *kind, "environment " + quoted(name));
+  if (!kind) throw InputError("unknown environment " + plots::quoted(name) + "; " + registry.list_environments());
+  return kind_named(registry, *kind, "environment " + plots::quoted(name));
 }
 
 AgentProfile agent_profile(const Registry& registry, const std::string& spec) {
   const std::string name = parse_spec(spec, "agent").name;
   const std::optional<std::string> kind = registry.agent_kind(name);
   if (!kind) return discrete_kind().agent(registry, spec);  // the registry's message for an unknown agent
-  return kind_named(registry, *kind, "agent " + quoted(name)).agent(registry, spec);
+  return kind_named(registry, *kind, "agent " + plots::quoted(name)).agent(registry, spec);
 }
 
 std::unique_ptr<LearnedRun> learn(const Registry& registry, const LearnRequest& request) {

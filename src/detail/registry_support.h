@@ -159,4 +159,31 @@ Choice choose_environment(const Entry& entry, const ParsedSpec& parsed, const st
   return choice;
 }
 
+// The demo a run of `choice` learns and where it came from: `demo_file`
+// read by `load` when one is given, else the demo the spec chooses. Refused
+// when it was recorded for another environment; `role` names where the
+// environment was given ("--env").
+template <class Demo>
+struct ChosenDemo {
+  Demo demo;
+  DemoOrigin origin = DemoOrigin::committed;
+};
+
+template <class Choice, class Load>
+auto choose_demo(const Choice& choice, const std::string& demo_file, const Load& load, const std::string& role) {
+  ChosenDemo<decltype(choice.demo())> chosen;
+  if (demo_file.empty()) {
+    chosen.demo = choice.demo();
+    chosen.origin = choice.demo_origin;
+  } else {
+    chosen.demo = load(demo_file);
+    chosen.origin = DemoOrigin::file;
+  }
+  if (chosen.demo.environment != choice.name) {
+    throw InputError(chosen.demo.source + ": field 'environment' is " + plots::quoted(chosen.demo.environment) + " but " +
+                     role + " is " + plots::quoted(choice.name));
+  }
+  return chosen;
+}
+
 }  // namespace plots::detail
