@@ -107,6 +107,8 @@ class PlanRepeatIndex {
   const std::vector<std::uint32_t>* ends_of(std::size_t length, std::size_t start) const;
   // The current end's LongMatch list, brought up to date lazily.
   const std::vector<LongMatch>& long_matches() const;
+  // Whether the LongMatch list is already the current end's.
+  bool long_matches_current() const;
 
   // The failure function of p[start..): border[i] is the length of the
   // longest proper border (a prefix that is also a suffix) of

@@ -135,12 +135,27 @@ const std::vector<PlanRepeatIndex::LongMatch>& PlanRepeatIndex::long_matches() c
   return long_matches_;
 }
 
+bool PlanRepeatIndex::long_matches_current() const {
+  const std::size_t n = plan_.size();
+  return n >= kGramLength && long_matches_stamp_ != 0 && long_matches_stamp_ == push_stamp_[n - 1];
+}
+
 std::size_t PlanRepeatIndex::suffix_match(std::size_t x) const {
   const std::size_t n = plan_.size();
   assert(x <= n);
   if (x == n) return n;
-  const std::size_t direct = common_suffix_up_to(x, n, kGramLength);
-  if (direct < kGramLength) return direct;
+  // Most agreements are short: counting them directly is cheaper than the
+  // LongMatch list, whose upkeep is the number of occurrences of the plan's
+  // end a step (which grows with the plan when a subtask repeats). Only a
+  // long agreement is looked up there.
+  constexpr std::size_t kCountedDirectly = 64;
+  if (!long_matches_current()) {
+    const std::size_t direct = common_suffix_up_to(x, n, kCountedDirectly);
+    if (direct < kCountedDirectly) return direct;
+  } else {
+    const std::size_t direct = common_suffix_up_to(x, n, kGramLength);
+    if (direct < kGramLength) return direct;
+  }
   const std::vector<LongMatch>& matches = long_matches();
   auto it = std::lower_bound(matches.begin(), matches.end(), x,
                              [](const LongMatch& match, std::size_t end) { return match.end < end; });
@@ -154,8 +169,11 @@ std::size_t PlanRepeatIndex::next_suffix_occurrence(std::size_t length, std::siz
   if (length > n) return npos;
   from = std::max(from, length);
   if (from >= to) return npos;
-  if (length <= kGramLength) {
-    const std::vector<std::uint32_t>* ends = ends_of(length, n - length);
+  if (length <= kGramLength || !long_matches_current()) {
+    // An occurrence of the l-suffix ends where its last min(l, kGramLength)
+    // actions do: those ends, in [from, to), each checked by hash.
+    const std::size_t gram = std::min(length, kGramLength);
+    const std::vector<std::uint32_t>* ends = ends_of(gram, n - gram);
     for (auto it = std::lower_bound(ends->begin(), ends->end(), from); it != ends->end() && *it < to; ++it) {
       if (same(*it - length, n - length, length)) return *it;
     }
@@ -223,10 +241,21 @@ std::size_t PlanRepeatIndex::next_suffix_starting_at(std::size_t start, std::siz
 }
 
 std::size_t PlanRepeatIndex::longest_suffix_ending_in(std::size_t from, std::size_t to) const {
-  assert(to <= plan_.size());
+  const std::size_t n = plan_.size();
+  assert(to <= n);
   std::size_t longest = 0;
-  for (const LongMatch& match : long_matches()) {
-    if (match.end >= from && match.end < to) longest = std::max<std::size_t>(longest, match.length);
+  if (n > kGramLength) {
+    // The occurrences of the last kGramLength actions ending in [from, to),
+    // not the whole LongMatch list: each is one hash comparison, whether it
+    // agrees further back than the longest so far, and only a longer one is
+    // counted out.
+    const std::vector<std::uint32_t>* ends = ends_of(kGramLength, n - kGramLength);
+    for (auto it = std::lower_bound(ends->begin(), ends->end(), from); it != ends->end() && *it < to; ++it) {
+      const std::size_t x = *it;
+      const std::size_t wanted = std::max(longest, kGramLength - 1) + 1;
+      if (x < wanted || !same(x - wanted, n - wanted, wanted)) continue;
+      longest = wanted + common_suffix_up_to(x - wanted, n - wanted, n);
+    }
   }
   if (longest > 0) return longest;
   for (std::size_t length = kGramLength; length > 0; --length) {

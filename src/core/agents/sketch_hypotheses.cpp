@@ -363,14 +363,14 @@ struct SketchHypothesisTracker::State {
       const std::uint32_t index = beam[k];
       if (index == 0 || !(keep[k] || std::binary_search(parents.begin(), parents.end(), index))) continue;
       long long& best = best_split.emplace(split_key(records[index]), -1).first->second;
-      best = std::max(best, evaluate(index).explained);
+      best = std::max(best, evaluate_rank(index).explained);
     }
     std::size_t siblings = 0;
     for (std::size_t k = 0; k < beam.size() && siblings < kMaxWidening * active_limit; ++k) {
       const std::uint32_t index = beam[k];
       if (keep[k] || std::binary_search(parents.begin(), parents.end(), index)) continue;
       const auto it = best_split.find(split_key(records[index]));
-      if (it != best_split.end() && evaluate(index).explained + 1 >= it->second) {
+      if (it != best_split.end() && evaluate_rank(index).explained + 1 >= it->second) {
         keep[k] = 1;
         ++siblings;
       }
