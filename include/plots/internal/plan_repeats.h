@@ -90,6 +90,12 @@ class PlanRepeatIndex {
   // x <= n - l, that is without overlapping itself; 0 if none.
   std::size_t longest_nonoverlapping_repeat() const;
 
+  // The positions where the actions sequence[0..length) end in the plan,
+  // ascending, or nullptr if nowhere; 1 <= length <= kGramLength. A list
+  // may also hold another sequence with the same hash: a use checks the
+  // actions.
+  const std::vector<std::uint32_t>* ends_of_sequence(const Action* sequence, std::size_t length) const;
+
   // The smallest y >= from with y + length <= n and
   // p[y..y+length) == p[start..start+length), or npos. Requires length >= 1
   // and start + length <= n.
@@ -105,6 +111,7 @@ class PlanRepeatIndex {
 
   std::uint64_t hash(std::size_t x, std::size_t length) const;  // of p[x..x+length)
   const std::vector<std::uint32_t>* ends_of(std::size_t length, std::size_t start) const;
+  const std::vector<std::uint32_t>* ends_of_hash(std::size_t length, std::uint64_t key) const;
   // The current end's LongMatch list, brought up to date lazily.
   const std::vector<LongMatch>& long_matches() const;
   // Whether the LongMatch list is already the current end's.
@@ -142,6 +149,18 @@ class PlanRepeatIndex {
   // computed for one plan is never taken for another of the same length.
   std::vector<std::uint64_t> push_stamp_;
   std::uint64_t pushes_ = 0;
+  // ends_of's recent answers, for the plan as it is now: an entry counts
+  // while its generation is plan_generation_, which push, pop and clear
+  // advance.
+  struct EndsLookup {
+    std::uint64_t generation = 0;
+    std::size_t length = 0;
+    std::uint64_t key = 0;
+    const std::vector<std::uint32_t>* ends = nullptr;
+  };
+  static constexpr std::size_t kRecentEnds = 8;
+  mutable EndsLookup recent_ends_[kRecentEnds];
+  std::uint64_t plan_generation_ = 1;
   mutable std::vector<LongMatch> long_matches_;
   mutable std::uint64_t long_matches_stamp_ = 0;  // push_stamp_ of the end it was computed for; 0: none
   mutable std::vector<LongMatch> scratch_;

@@ -51,6 +51,7 @@ bool PlanRepeatIndex::same(std::size_t x, std::size_t y, std::size_t length) con
 }
 
 void PlanRepeatIndex::push(Action action) {
+  ++plan_generation_;
   plan_.push_back(action);
   const std::size_t n = plan_.size();
   prefix_hash_.push_back(add(multiply(prefix_hash_.back(), kBase), symbol(action)));
@@ -62,6 +63,7 @@ void PlanRepeatIndex::push(Action action) {
 
 void PlanRepeatIndex::pop() {
   assert(!plan_.empty());
+  ++plan_generation_;
   const std::size_t n = plan_.size();
   for (std::size_t q = 1; lookups_ == Lookups::all && q <= kGramLength && q <= n; ++q) {
     auto it = gram_ends_[q - 1].find(hash(n - q, q));
@@ -74,6 +76,7 @@ void PlanRepeatIndex::pop() {
 }
 
 void PlanRepeatIndex::clear() {
+  ++plan_generation_;
   plan_.clear();
   prefix_hash_.assign(1, 0);
   for (auto& ends : gram_ends_) ends.clear();
@@ -85,10 +88,27 @@ void PlanRepeatIndex::clear() {
 }
 
 const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of(std::size_t length, std::size_t start) const {
+  return ends_of_hash(length, hash(start, length));
+}
+
+const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of_sequence(const Action* sequence, std::size_t length) const {
+  // The hash of p[x..x+length) is that of its actions by Horner's rule.
+  std::uint64_t key = 0;
+  for (std::size_t i = 0; i < length; ++i) key = add(multiply(key, kBase), symbol(sequence[i]));
+  return ends_of_hash(length, key);
+}
+
+const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of_hash(std::size_t length, std::uint64_t key) const {
   assert(length >= 1 && length <= kGramLength && lookups_ == Lookups::all);
+  // The search for a run's first occurrence asks for the same few lists
+  // again and again at one plan length: recent answers stand until the
+  // plan changes.
+  EndsLookup& recent = recent_ends_[(key ^ length) % kRecentEnds];
+  if (recent.generation == plan_generation_ && recent.length == length && recent.key == key) return recent.ends;
   const auto& lists = gram_ends_[length - 1];
-  auto it = lists.find(hash(start, length));
-  return it == lists.end() ? nullptr : &it->second;
+  auto it = lists.find(key);
+  recent = EndsLookup{plan_generation_, length, key, it == lists.end() ? nullptr : &it->second};
+  return recent.ends;
 }
 
 std::size_t PlanRepeatIndex::common_suffix_up_to(std::size_t x, std::size_t y, std::size_t limit) const {

@@ -304,6 +304,61 @@ std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assig
                                                   std::uint32_t to, std::size_t y, std::size_t limit) const {
   const std::size_t run_length = min_length(assignment, from, to);
   const Span& first = span_of(assignment, from);
+  if (to - from >= 2 && run_length >= PlanRepeatIndex::kGramLength && limit <= plan_.size()) {
+    // Each element's own actions recur wherever its label does, so the
+    // occurrences of the first one are mostly instances the next element
+    // does not follow, and over a long stretch there are many. A window
+    // across the boundary of two elements occurs only where the pair does:
+    // the candidates are the occurrences of the rarest of the windows at
+    // the run's start and across its first boundaries, each shifted back
+    // to where the run would start, in order (every occurrence of the run
+    // is among them, so the first that matches is the same y'). A limit
+    // past the plan's end is left to the scan below.
+    constexpr std::size_t gram = PlanRepeatIndex::kGramLength;
+    constexpr std::uint32_t kBoundariesTried = 4;
+    Action window[gram];
+    const std::vector<std::uint32_t>* best = nullptr;
+    std::size_t best_offset = 0;
+    std::size_t best_count = 0;
+    auto consider = [&](std::size_t offset) {
+      // The run's actions [offset, offset + gram), element by element.
+      std::uint32_t i = from;
+      std::size_t element_start = 0;
+      while (element_start + span_of(assignment, i).length <= offset) element_start += span_of(assignment, i++).length;
+      for (std::size_t k = 0; k < gram; ++k) {
+        while (offset + k >= element_start + span_of(assignment, i).length) element_start += span_of(assignment, i++).length;
+        window[k] = plan_[span_of(assignment, i).start + (offset + k - element_start)];
+      }
+      const std::vector<std::uint32_t>* ends = plan_.ends_of_sequence(window, gram);
+      std::size_t count = 0;
+      if (ends != nullptr) {
+        const auto low = std::lower_bound(ends->begin(), ends->end(), y + offset + gram);
+        const auto high = std::upper_bound(low, ends->end(), limit - run_length + offset + gram);
+        count = static_cast<std::size_t>(high - low);
+      }
+      if (best == nullptr || count < best_count) {
+        best = ends;
+        best_offset = offset;
+        best_count = count;
+      }
+    };
+    if (y + run_length > limit) return PlanRepeatIndex::npos;
+    consider(0);
+    std::size_t boundary = 0;
+    // A handful of candidates is cheaper to check than another window.
+    constexpr std::size_t kFewCandidates = 4;
+    for (std::uint32_t i = from; i + 1 < to && i < from + kBoundariesTried && best_count > kFewCandidates; ++i) {
+      boundary += span_of(assignment, i).length;
+      consider(std::min(boundary >= gram / 2 ? boundary - gram / 2 : 0, run_length - gram));
+    }
+    if (best == nullptr || best_count == 0) return PlanRepeatIndex::npos;
+    for (auto it = std::lower_bound(best->begin(), best->end(), y + best_offset + gram); it != best->end(); ++it) {
+      const std::size_t candidate = *it - gram - best_offset;
+      if (candidate + run_length > limit) break;
+      if (run_matches_at(assignment, from, to, candidate)) return candidate;
+    }
+    return PlanRepeatIndex::npos;
+  }
   while (y + run_length <= limit) {
     y = plan_.next_occurrence(first.start, first.length, y);
     if (y == PlanRepeatIndex::npos || y + run_length > limit) return PlanRepeatIndex::npos;

@@ -233,7 +233,10 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
         // order of where the earlier instance ends (x), then of length. Only
         // ends where the shortest length not yet instantiated repeats can
         // give a new child, so the scan jumps from one such end to the next.
-        std::vector<char> found(max_length + 1, 0);
+        // Which lengths have a child, grown as lengths are found: sized
+        // max_length + 1 at once, it cost O(n) a call for an early anchor.
+        std::vector<char> found;
+        auto is_found = [&](std::size_t l) { return l < found.size() && found[l] != 0; };
         std::size_t shortest_open = 1;  // no child yet for this length
         std::size_t x = q_low + 1;
         // With every element between the instances assigned, [x, n - l)
@@ -247,9 +250,12 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
           const std::size_t repeat = plan_.suffix_match(x);
           for (std::size_t l = gap_pinned ? n - x - min_gap : shortest_open; l <= repeat && l <= max_length; ++l) {
             if (x < q_low + l || x + min_gap + l > n) break;
-            if (!found[l] && try_instance(x - l, l)) found[l] = 1;
+            if (!is_found(l) && try_instance(x - l, l)) {
+              if (found.size() <= l) found.resize(l + 1, 0);
+              found[l] = 1;
+            }
           }
-          while (shortest_open <= max_length && found[shortest_open]) ++shortest_open;
+          while (shortest_open <= max_length && is_found(shortest_open)) ++shortest_open;
           ++x;
         }
       }
