@@ -80,6 +80,31 @@ void check_queries(const PlanRepeatIndex& index, const std::vector<Action>& p, R
       }
     }
     REQUIRE(index.next_occurrence(span_start, span, search_from) == expected);
+
+    // Every end of an arbitrary short sequence is in its list, and every
+    // entry that holds it is one.
+    const std::size_t gram = 1 + uniform_index(rng, std::min(n, PlanRepeatIndex::kGramLength));
+    std::vector<Action> sequence(gram);
+    for (Action& action : sequence) action = static_cast<Action>(uniform_index(rng, 3));
+    if (uniform_unit(rng) < 0.5) {
+      const std::size_t at = uniform_index(rng, n - gram + 1);
+      std::copy(p.begin() + static_cast<std::ptrdiff_t>(at), p.begin() + static_cast<std::ptrdiff_t>(at + gram),
+                sequence.begin());
+    }
+    std::vector<std::uint32_t> ends_direct;
+    for (std::size_t end = gram; end <= n; ++end) {
+      if (std::equal(sequence.begin(), sequence.end(), p.begin() + static_cast<std::ptrdiff_t>(end - gram))) {
+        ends_direct.push_back(static_cast<std::uint32_t>(end));
+      }
+    }
+    const std::vector<std::uint32_t>* ends = index.ends_of_sequence(sequence.data(), gram);
+    std::vector<std::uint32_t> ends_found;
+    for (std::uint32_t end : ends == nullptr ? std::vector<std::uint32_t>{} : *ends) {
+      if (std::equal(sequence.begin(), sequence.end(), p.begin() + static_cast<std::ptrdiff_t>(end - gram))) {
+        ends_found.push_back(end);
+      }
+    }
+    REQUIRE(ends_found == ends_direct);
   }
   std::size_t nonoverlapping = 0;
   for (std::size_t x = 1; x < n; ++x) nonoverlapping = std::max(nonoverlapping, std::min(suffix_match_direct(p, x), n - x));
@@ -114,6 +139,22 @@ TEST_CASE("PlanRepeatIndex answers every query as a direct scan does, through pu
       // catch up over several pushes at once.
       if (op % 3 != 1) check_queries(index, plan, rng);
     }
+  }
+}
+
+TEST_CASE("PlanRepeatIndex answers as a direct scan does on a periodic plan, where agreements run long") {
+  // suffix_match counts short agreements directly and looks long ones up;
+  // a plan of period 6 with one break makes agreements of every length up
+  // to the plan's.
+  Rng rng = make_rng(6, 0x7065);
+  PlanRepeatIndex index;
+  std::vector<Action> plan;
+  const std::vector<Action> period = {0, 1, 1, 0, 2, 1};
+  for (std::size_t i = 0; i < 220; ++i) {
+    const Action action = i == 40 ? 2 : period[i % period.size()];
+    plan.push_back(action);
+    index.push(action);
+    if (i % 7 == 0 || i > 200) check_queries(index, plan, rng);
   }
 }
 
