@@ -7,8 +7,9 @@
 #include "plots/agents/sketch_hypotheses.h"
 
 #include <algorithm>
+#include <iterator>
 #include <limits>
-#include <unordered_map>
+#include <utility>
 
 #include "hash_mix.h"
 #include "plots/internal/plan_repeats.h"
@@ -358,19 +359,28 @@ struct SketchHypothesisTracker::State {
       }
       return key;
     };
-    std::unordered_map<std::uint64_t, long long> best_split;
+    // (split key, explained) of the kept ones, sorted: the last entry of a
+    // key is the most explained of its splits. A sorted vector, not a hash
+    // map: this runs at every step, and the map's nodes were a heap block
+    // per kept hypothesis.
+    std::vector<std::pair<std::uint64_t, long long>> kept_splits;
     for (std::size_t k = 0; k < beam.size(); ++k) {
       const std::uint32_t index = beam[k];
       if (index == 0 || !(keep[k] || std::binary_search(parents.begin(), parents.end(), index))) continue;
-      long long& best = best_split.emplace(split_key(records[index]), -1).first->second;
-      best = std::max(best, evaluate_rank(index).explained);
+      kept_splits.emplace_back(split_key(records[index]), evaluate_rank(index).explained);
     }
+    std::sort(kept_splits.begin(), kept_splits.end());
+    auto most_explained = [&](std::uint64_t key) -> const long long* {
+      const auto it = std::upper_bound(kept_splits.begin(), kept_splits.end(),
+                                       std::make_pair(key, std::numeric_limits<long long>::max()));
+      return it == kept_splits.begin() || std::prev(it)->first != key ? nullptr : &std::prev(it)->second;
+    };
     std::size_t siblings = 0;
     for (std::size_t k = 0; k < beam.size() && siblings < kMaxWidening * active_limit; ++k) {
       const std::uint32_t index = beam[k];
       if (keep[k] || std::binary_search(parents.begin(), parents.end(), index)) continue;
-      const auto it = best_split.find(split_key(records[index]));
-      if (it != best_split.end() && evaluate_rank(index).explained + 1 >= it->second) {
+      const long long* best = most_explained(split_key(records[index]));
+      if (best != nullptr && evaluate_rank(index).explained + 1 >= *best) {
         keep[k] = 1;
         ++siblings;
       }
