@@ -17,7 +17,11 @@
 //  * the occurrences of the plan's last kGramLength actions together with
 //    how far back each one agrees with the plan's end (the common-suffix
 //    lengths of the current end), updated from the previous end in time
-//    proportional to their number, for the longer suffixes;
+//    proportional to their number. Their number grows with the plan when a
+//    subtask repeats, so they are built only for a long agreement (over 64
+//    actions, which suffix_match does not count directly); the other
+//    queries about longer suffixes check the position list of the last
+//    kGramLength actions over the range they ask about;
 //  * for each start that next_suffix_starting_at is asked about, the
 //    borders of p[start..n) (the Knuth-Morris-Pratt failure function),
 //    extended as the plan grows: asked at the same start step after step
