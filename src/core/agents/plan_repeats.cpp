@@ -51,6 +51,7 @@ bool PlanRepeatIndex::same(std::size_t x, std::size_t y, std::size_t length) con
 }
 
 void PlanRepeatIndex::push(Action action) {
+  ++plan_generation_;
   plan_.push_back(action);
   const std::size_t n = plan_.size();
   prefix_hash_.push_back(add(multiply(prefix_hash_.back(), kBase), symbol(action)));
@@ -62,6 +63,7 @@ void PlanRepeatIndex::push(Action action) {
 
 void PlanRepeatIndex::pop() {
   assert(!plan_.empty());
+  ++plan_generation_;
   const std::size_t n = plan_.size();
   for (std::size_t q = 1; lookups_ == Lookups::all && q <= kGramLength && q <= n; ++q) {
     auto it = gram_ends_[q - 1].find(hash(n - q, q));
@@ -74,6 +76,7 @@ void PlanRepeatIndex::pop() {
 }
 
 void PlanRepeatIndex::clear() {
+  ++plan_generation_;
   plan_.clear();
   prefix_hash_.assign(1, 0);
   for (auto& ends : gram_ends_) ends.clear();
@@ -85,10 +88,27 @@ void PlanRepeatIndex::clear() {
 }
 
 const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of(std::size_t length, std::size_t start) const {
+  return ends_of_hash(length, hash(start, length));
+}
+
+const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of_sequence(const Action* sequence, std::size_t length) const {
+  // The hash of p[x..x+length) is that of its actions by Horner's rule.
+  std::uint64_t key = 0;
+  for (std::size_t i = 0; i < length; ++i) key = add(multiply(key, kBase), symbol(sequence[i]));
+  return ends_of_hash(length, key);
+}
+
+const std::vector<std::uint32_t>* PlanRepeatIndex::ends_of_hash(std::size_t length, std::uint64_t key) const {
   assert(length >= 1 && length <= kGramLength && lookups_ == Lookups::all);
+  // The search for a run's first occurrence asks for the same few lists
+  // again and again at one plan length: recent answers stand until the
+  // plan changes.
+  EndsLookup& recent = recent_ends_[(key ^ length) % kRecentEnds];
+  if (recent.generation == plan_generation_ && recent.length == length && recent.key == key) return recent.ends;
   const auto& lists = gram_ends_[length - 1];
-  auto it = lists.find(hash(start, length));
-  return it == lists.end() ? nullptr : &it->second;
+  auto it = lists.find(key);
+  recent = EndsLookup{plan_generation_, length, key, it == lists.end() ? nullptr : &it->second};
+  return recent.ends;
 }
 
 std::size_t PlanRepeatIndex::common_suffix_up_to(std::size_t x, std::size_t y, std::size_t limit) const {
@@ -135,12 +155,27 @@ const std::vector<PlanRepeatIndex::LongMatch>& PlanRepeatIndex::long_matches() c
   return long_matches_;
 }
 
+bool PlanRepeatIndex::long_matches_current() const {
+  const std::size_t n = plan_.size();
+  return n >= kGramLength && long_matches_stamp_ != 0 && long_matches_stamp_ == push_stamp_[n - 1];
+}
+
 std::size_t PlanRepeatIndex::suffix_match(std::size_t x) const {
   const std::size_t n = plan_.size();
   assert(x <= n);
   if (x == n) return n;
-  const std::size_t direct = common_suffix_up_to(x, n, kGramLength);
-  if (direct < kGramLength) return direct;
+  // Most agreements are short: counting them directly is cheaper than the
+  // LongMatch list, whose upkeep is the number of occurrences of the plan's
+  // end a step (which grows with the plan when a subtask repeats). Only a
+  // long agreement is looked up there.
+  constexpr std::size_t kCountedDirectly = 64;
+  if (!long_matches_current()) {
+    const std::size_t direct = common_suffix_up_to(x, n, kCountedDirectly);
+    if (direct < kCountedDirectly) return direct;
+  } else {
+    const std::size_t direct = common_suffix_up_to(x, n, kGramLength);
+    if (direct < kGramLength) return direct;
+  }
   const std::vector<LongMatch>& matches = long_matches();
   auto it = std::lower_bound(matches.begin(), matches.end(), x,
                              [](const LongMatch& match, std::size_t end) { return match.end < end; });
@@ -154,8 +189,11 @@ std::size_t PlanRepeatIndex::next_suffix_occurrence(std::size_t length, std::siz
   if (length > n) return npos;
   from = std::max(from, length);
   if (from >= to) return npos;
-  if (length <= kGramLength) {
-    const std::vector<std::uint32_t>* ends = ends_of(length, n - length);
+  if (length <= kGramLength || !long_matches_current()) {
+    // An occurrence of the l-suffix ends where its last min(l, kGramLength)
+    // actions do: those ends, in [from, to), each checked by hash.
+    const std::size_t gram = std::min(length, kGramLength);
+    const std::vector<std::uint32_t>* ends = ends_of(gram, n - gram);
     for (auto it = std::lower_bound(ends->begin(), ends->end(), from); it != ends->end() && *it < to; ++it) {
       if (same(*it - length, n - length, length)) return *it;
     }
@@ -223,10 +261,21 @@ std::size_t PlanRepeatIndex::next_suffix_starting_at(std::size_t start, std::siz
 }
 
 std::size_t PlanRepeatIndex::longest_suffix_ending_in(std::size_t from, std::size_t to) const {
-  assert(to <= plan_.size());
+  const std::size_t n = plan_.size();
+  assert(to <= n);
   std::size_t longest = 0;
-  for (const LongMatch& match : long_matches()) {
-    if (match.end >= from && match.end < to) longest = std::max<std::size_t>(longest, match.length);
+  if (n > kGramLength) {
+    // The occurrences of the last kGramLength actions ending in [from, to),
+    // not the whole LongMatch list: each is one hash comparison, whether it
+    // agrees further back than the longest so far, and only a longer one is
+    // counted out.
+    const std::vector<std::uint32_t>* ends = ends_of(kGramLength, n - kGramLength);
+    for (auto it = std::lower_bound(ends->begin(), ends->end(), from); it != ends->end() && *it < to; ++it) {
+      const std::size_t x = *it;
+      const std::size_t wanted = std::max(longest, kGramLength - 1) + 1;
+      if (x < wanted || !same(x - wanted, n - wanted, wanted)) continue;
+      longest = wanted + common_suffix_up_to(x - wanted, n - wanted, n);
+    }
   }
   if (longest > 0) return longest;
   for (std::size_t length = kGramLength; length > 0; --length) {
