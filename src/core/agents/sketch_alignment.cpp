@@ -359,6 +359,10 @@ std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assig
     }
     return PlanRepeatIndex::npos;
   }
+  // An occurrence lies in the plan: a limit past its end (open_stretch_fits
+  // allows for actions still to come) is cut there, so that no comparison
+  // reads past the last action.
+  limit = std::min(limit, plan_.size());
   while (y + run_length <= limit) {
     y = plan_.next_occurrence(first.start, first.length, y);
     if (y == PlanRepeatIndex::npos || y + run_length > limit) return PlanRepeatIndex::npos;
