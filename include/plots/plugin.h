@@ -23,7 +23,10 @@
 
 // Bumped whenever a change to the registry, its entries or the interfaces
 // they hold would make a plugin built against older headers misbehave.
-#define PLOTS_PLUGIN_ABI_VERSION 2  // 2: Environment gained apply_into() and snapshots, Agent repeated_steps()
+// 2: Environment gained apply_into() and snapshots, Agent repeated_steps().
+// 3: continuous environment entries gained parameters and configure, and
+//    RegistrySection gained learning_kind().
+#define PLOTS_PLUGIN_ABI_VERSION 3
 
 namespace plots {
 
