@@ -60,55 +60,56 @@ struct Rank {
   }
 };
 
-// The entry of every sequence "entry + action": a row of slots per entry
-// (and one for the empty sequence), one slot per action, widened when a
-// larger action appears. Every prefix of an entry is an entry entered no
-// later (it repeated when the entry did), so the entries of the plan's
-// suffixes after an extension by `a` are the children under `a` of the
-// previous plan's: found by following links from entries the previous
-// extension touched, with no hashing and no comparison of plan stretches.
+// The entry of every sequence "entry + action": each entry (and the empty
+// sequence) lists its children, newest first, each under its last action.
+// Every prefix of an entry is an entry entered no later (it repeated when
+// the entry did), so the entries of the plan's suffixes after an extension
+// by `a` are the children under `a` of the previous plan's: found by
+// following links from entries the previous extension touched, with no
+// hashing and no comparison of plan stretches. An entry has few children
+// (on a periodic plan mostly one), so lists beat a row of a slot per
+// action, which on CPR's 23 actions was most of the memory a run touched.
 class ChildLinks {
  public:
   static constexpr std::uint32_t kRoot = kNoEntry;  // the empty sequence
 
   std::uint32_t child(std::uint32_t entry, Action action) const {
-    const auto a = static_cast<std::size_t>(action);
-    if (a >= width_) return kNoEntry;
-    const std::size_t slot = row(entry) + a;
-    return slot < slots_.size() ? slots_[slot] : kNoEntry;  // rows are allocated when first written
+    const std::size_t row = row_of(entry);
+    std::uint32_t c = row < first_child_.size() ? first_child_[row] : kNoEntry;
+    while (c != kNoEntry && nodes_[c].action != action) c = nodes_[c].next_sibling;
+    return c;
   }
-  void set(std::uint32_t entry, Action action, std::uint32_t child) {
-    const auto a = static_cast<std::size_t>(action);
-    if (a >= width_) widen(a + 1);
-    const std::size_t slot = row(entry) + a;
-    if (slot >= slots_.size()) slots_.resize(std::max(slot / width_ + 1, 2 * rows()) * width_, kNoEntry);
-    slots_[slot] = child;
+  // `child` is a new entry, numbered after every entry added before.
+  void add(std::uint32_t entry, Action action, std::uint32_t child) {
+    const std::size_t row = row_of(entry);
+    if (first_child_.size() <= row) first_child_.resize(row + 1, kNoEntry);
+    if (nodes_.size() <= child) nodes_.resize(static_cast<std::size_t>(child) + 1);
+    nodes_[child] = Node{action, first_child_[row]};
+    first_child_[row] = child;
   }
-  // Starts loading the row of `entry`, which the next extension reads.
+  // Removes `child`, the newest entry still listed: entries go in the
+  // reverse of the order they came, so it heads its parent's list.
+  void remove_newest(std::uint32_t entry, std::uint32_t child) {
+    const std::size_t row = row_of(entry);
+    assert(row < first_child_.size() && first_child_[row] == child);
+    first_child_[row] = nodes_[child].next_sibling;
+  }
+  // Starts loading the list head of `entry`, which the next extension reads.
   void prefetch(std::uint32_t entry) const {
-    const std::size_t slot = row(entry);
-    if (slot < slots_.size()) __builtin_prefetch(&slots_[slot]);
+    const std::size_t row = row_of(entry);
+    if (row < first_child_.size()) __builtin_prefetch(&first_child_[row]);
   }
  private:
-  std::size_t row(std::uint32_t entry) const {
-    return (entry == kRoot ? 0 : static_cast<std::size_t>(entry) + 1) * width_;
-  }
-  // Rows allocated; slots_ holds whole rows.
-  std::size_t rows() const { return width_ == 0 ? 0 : slots_.size() / width_; }
-  void widen(std::size_t width) {
-    width = std::max(width, 2 * width_);
-    std::vector<std::uint32_t> wider(std::max<std::size_t>(rows(), 1) * width, kNoEntry);
-    for (std::size_t r = 0; r < rows(); ++r) {
-      std::copy(slots_.begin() + static_cast<std::ptrdiff_t>(r * width_),
-                slots_.begin() + static_cast<std::ptrdiff_t>((r + 1) * width_),
-                wider.begin() + static_cast<std::ptrdiff_t>(r * width));
-    }
-    slots_.swap(wider);
-    width_ = width;
+  struct Node {
+    Action action;
+    std::uint32_t next_sibling;
+  };
+  static std::size_t row_of(std::uint32_t entry) {
+    return entry == kRoot ? 0 : static_cast<std::size_t>(entry) + 1;
   }
 
-  std::vector<std::uint32_t> slots_;
-  std::size_t width_ = 0;
+  std::vector<std::uint32_t> first_child_;  // by row: 0 the empty sequence, e + 1 entry e
+  std::vector<Node> nodes_;                 // by entry
 };
 
 // The entries in consultation order: a sorted sequence of Ranks cut into
@@ -500,11 +501,11 @@ void RepeatedSubsequences::extend(Action action) {
     st.entries.push_back(Entry{static_cast<std::uint32_t>(n - length), static_cast<std::uint32_t>(length), 2,
                                static_cast<std::uint32_t>(n), parent});
     assert(st.children.child(parent, action) == kNoEntry);
-    st.children.set(parent, action, index);
+    st.children.add(parent, action, index);
     st.place(index);
     found[length] = index;
   }
-  // The next extension reads these entries' rows of children.
+  // The next extension reads these entries' lists of children.
   for (std::size_t length = 1; length <= longest; ++length) st.children.prefetch(found[length]);
   st.suffix_entries.swap(found);
   st.logs.push_back(log);
@@ -524,10 +525,9 @@ void RepeatedSubsequences::backtrack() {
     st.set_repeats(index, st.entries[index].repeats - 1);
   }
   st.repeated_log.resize(log.repeated_before);
-  const Action last = st.plan[st.plan.size() - 1];
   for (std::size_t index = st.entries.size(); index-- > log.entries_before;) {
     st.unplace(static_cast<std::uint32_t>(index));
-    st.children.set(st.entries[index].parent, last, kNoEntry);  // every entry it added ends with `last`
+    st.children.remove_newest(st.entries[index].parent, static_cast<std::uint32_t>(index));
   }
   st.entries.resize(log.entries_before);
   st.logs.pop_back();
