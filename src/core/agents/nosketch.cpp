@@ -437,8 +437,14 @@ struct RepeatedSubsequences::State {
   // episodes instead of 80).
   std::optional<Action> prediction(const Entry& entry, std::size_t longest) const {
     const std::size_t n = plan.size();
+    const std::vector<Action>& actions = plan.plan();
+    const Action last = actions[n - 1];
+    const Action first = actions[entry.start];
+    // The end actions are compared here first, so that most lengths are
+    // ruled out without a call.
     for (std::size_t done = std::min<std::size_t>({entry.length - 1, n, longest}); done > 0; --done) {
-      if (plan.same(entry.start, n - done, done)) return plan[entry.start + done];
+      if (actions[entry.start + done - 1] != last || actions[n - done] != first) continue;
+      if (plan.same(entry.start, n - done, done)) return actions[entry.start + done];
     }
     return std::nullopt;
   }
