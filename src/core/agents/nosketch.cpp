@@ -42,9 +42,9 @@ struct CountBucket {
   std::size_t live = 0;
 };
 
-// How many extensions pass between two rises of the ordered part's floor,
-// and the fewest repeats read when no walk has read any.
-constexpr std::size_t kRaiseEvery = 256;
+// The most extensions that pass between two rises of the ordered part's
+// floor, and the fewest repeats read when no walk has read any.
+constexpr std::size_t kRaiseEveryMost = 256;
 constexpr std::uint32_t kNothingRead = std::numeric_limits<std::uint32_t>::max();
 
 // The consultation order: more repeats first, then longer, then found
@@ -304,14 +304,23 @@ struct RepeatedSubsequences::State {
   // `ordered_from` repeats are kept in order; the others wait in a bucket
   // per count, unordered, where a change of count is an append. A walk that
   // reaches the end of the ordered entries orders the next bucket down
-  // (lowering ordered_from); every kRaiseEvery extensions ordered_from
+  // (lowering ordered_from); every raise_every extensions ordered_from
   // rises to the fewest repeats a walk has read since, returning the
-  // entries below it to their buckets. The order read is the same.
+  // entries below it to their buckets. The order read is the same. A rise
+  // pays when walks then stay above it (CPR: most walks read the top two
+  // entries, one in about forty reads them all), and costs a sort of the
+  // buckets when a walk soon goes below it again, so raise_every shrinks
+  // by a quarter after a rise that held and doubles after one that did not
+  // (slower down than up: on the long sketched chains halving made it
+  // swing, and the runs slower).
   RankOrder order;
   std::uint32_t ordered_from = 2;  // every entry has at least 2 repeats
   std::vector<CountBucket> buckets;  // by repeat count, below ordered_from
   std::uint32_t fewest_read = kNothingRead;  // repeats, since ordered_from last rose
-  std::size_t extensions_to_raise = kRaiseEvery;
+  std::size_t raise_every = 1;
+  std::size_t extensions_to_raise = 1;
+  std::uint32_t raised_to = 2;  // ordered_from as the last rise left it
+  mutable std::vector<std::uint64_t> bucket_keys;  // scratch for bucket_in_order()
   std::vector<StepLog> logs;
   std::vector<std::uint32_t> repeated_log;
   // The entries of the plan's suffixes, by length (index 0 unused), as the
@@ -394,11 +403,26 @@ struct RepeatedSubsequences::State {
     assert(items.size() == buckets[repeats].live);
     return items;
   }
-  // Within a count the order is longer first, then a lower index.
+  // The live entries of a bucket in consultation order: within a count,
+  // longer first, then a lower index. One sort of integer keys in that
+  // order; an index there twice has the same key, so duplicates are
+  // adjacent.
   std::vector<Rank> bucket_in_order(std::uint32_t repeats) const {
+    std::vector<std::uint64_t>& keys = bucket_keys;
+    keys.clear();
+    for (std::uint32_t index : buckets[repeats].items) {
+      if (index < entries.size() && entries[index].repeats == repeats) {
+        keys.push_back((static_cast<std::uint64_t>(~entries[index].length) << 32) | index);
+      }
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    assert(keys.size() == buckets[repeats].live);
     std::vector<Rank> ranks;
-    for (std::uint32_t index : live_items(repeats)) ranks.push_back(rank_of(index));
-    std::sort(ranks.begin(), ranks.end());
+    ranks.reserve(keys.size());
+    for (std::uint64_t key : keys) {
+      ranks.push_back(Rank{repeats, ~static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)});
+    }
     return ranks;
   }
 
@@ -516,8 +540,13 @@ void RepeatedSubsequences::extend(Action action) {
   st.suffix_entries.swap(found);
   st.logs.push_back(log);
   if (--st.extensions_to_raise == 0) {
-    st.extensions_to_raise = kRaiseEvery;
-    if (st.fewest_read != kNothingRead) st.raise_ordered_from(st.fewest_read);
+    if (st.fewest_read != kNothingRead) {
+      st.raise_every = st.fewest_read < st.raised_to ? std::min(2 * st.raise_every, kRaiseEveryMost)
+                                                     : std::max<std::size_t>(st.raise_every * 3 / 4, 1);
+      st.raise_ordered_from(st.fewest_read);
+      st.raised_to = st.ordered_from;
+    }
+    st.extensions_to_raise = st.raise_every;
     st.fewest_read = kNothingRead;
   }
 }
