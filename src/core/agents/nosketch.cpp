@@ -320,7 +320,7 @@ struct RepeatedSubsequences::State {
   std::size_t raise_every = 1;
   std::size_t extensions_to_raise = 1;
   std::uint32_t raised_to = 2;  // ordered_from as the last rise left it
-  mutable std::vector<std::uint64_t> bucket_keys;  // scratch for bucket_in_order()
+  mutable std::vector<std::uint64_t> bucket_keys;  // scratch for for_each_in_bucket()
   std::vector<StepLog> logs;
   std::vector<std::uint32_t> repeated_log;
   // The entries of the plan's suffixes, by length (index 0 unused), as the
@@ -407,7 +407,8 @@ struct RepeatedSubsequences::State {
   // longer first, then a lower index. One sort of integer keys in that
   // order; an index there twice has the same key, so duplicates are
   // adjacent.
-  std::vector<Rank> bucket_in_order(std::uint32_t repeats) const {
+  template <class Visit>
+  void for_each_in_bucket(std::uint32_t repeats, Visit visit) const {
     std::vector<std::uint64_t>& keys = bucket_keys;
     keys.clear();
     for (std::uint32_t index : buckets[repeats].items) {
@@ -418,12 +419,9 @@ struct RepeatedSubsequences::State {
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     assert(keys.size() == buckets[repeats].live);
-    std::vector<Rank> ranks;
-    ranks.reserve(keys.size());
     for (std::uint64_t key : keys) {
-      ranks.push_back(Rank{repeats, ~static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)});
+      visit(Rank{repeats, ~static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)});
     }
-    return ranks;
   }
 
   // Orders the fullest-count bucket that has entries, moving ordered_from
@@ -433,7 +431,7 @@ struct RepeatedSubsequences::State {
     while (repeats > 2 && buckets[repeats - 1].live == 0) --repeats;
     if (repeats == 2) return false;
     --repeats;
-    for (const Rank& rank : bucket_in_order(repeats)) order.append(rank);
+    for_each_in_bucket(repeats, [this](const Rank& rank) { order.append(rank); });
     buckets.resize(repeats);  // the buckets above held only stale items
     ordered_from = repeats;
     return true;
@@ -592,7 +590,7 @@ std::vector<RepeatedSubsequences::Subtask> RepeatedSubsequences::subtasks() cons
   };
   st.order.for_each(add);
   for (std::uint32_t repeats = st.ordered_from; repeats-- > 2;) {
-    for (const Rank& rank : st.bucket_in_order(repeats)) add(rank);
+    st.for_each_in_bucket(repeats, add);
   }
   return result;
 }
