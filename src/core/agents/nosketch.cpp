@@ -311,8 +311,8 @@ struct RepeatedSubsequences::State {
   // entries, one in about forty reads them all), and costs a sort of the
   // buckets when a walk soon goes below it again, so raise_every shrinks
   // by a quarter after a rise that held and doubles after one that did not
-  // (slower down than up: on the long sketched chains halving made it
-  // swing, and the runs slower).
+  // (slower down than up: halving measured slower on the long sketched
+  // chains).
   RankOrder order;
   std::uint32_t ordered_from = 2;  // every entry has at least 2 repeats
   std::vector<CountBucket> buckets;  // by repeat count, below ordered_from
