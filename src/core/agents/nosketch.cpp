@@ -42,9 +42,9 @@ struct CountBucket {
   std::size_t live = 0;
 };
 
-// How many extensions pass between two rises of the ordered part's floor,
-// and the fewest repeats read when no walk has read any.
-constexpr std::size_t kRaiseEvery = 256;
+// The most extensions that pass between two rises of the ordered part's
+// floor, and the fewest repeats read when no walk has read any.
+constexpr std::size_t kRaiseEveryMost = 256;
 constexpr std::uint32_t kNothingRead = std::numeric_limits<std::uint32_t>::max();
 
 // The consultation order: more repeats first, then longer, then found
@@ -60,55 +60,56 @@ struct Rank {
   }
 };
 
-// The entry of every sequence "entry + action": a row of slots per entry
-// (and one for the empty sequence), one slot per action, widened when a
-// larger action appears. Every prefix of an entry is an entry entered no
-// later (it repeated when the entry did), so the entries of the plan's
-// suffixes after an extension by `a` are the children under `a` of the
-// previous plan's: found by following links from entries the previous
-// extension touched, with no hashing and no comparison of plan stretches.
+// The entry of every sequence "entry + action": each entry (and the empty
+// sequence) lists its children, newest first, each under its last action.
+// Every prefix of an entry is an entry entered no later (it repeated when
+// the entry did), so the entries of the plan's suffixes after an extension
+// by `a` are the children under `a` of the previous plan's: found by
+// following links from entries the previous extension touched, with no
+// hashing and no comparison of plan stretches. An entry has few children
+// (on a periodic plan mostly one), so lists beat a row of a slot per
+// action, which on CPR's 23 actions was most of the memory a run touched.
 class ChildLinks {
  public:
   static constexpr std::uint32_t kRoot = kNoEntry;  // the empty sequence
 
   std::uint32_t child(std::uint32_t entry, Action action) const {
-    const auto a = static_cast<std::size_t>(action);
-    if (a >= width_) return kNoEntry;
-    const std::size_t slot = row(entry) + a;
-    return slot < slots_.size() ? slots_[slot] : kNoEntry;  // rows are allocated when first written
+    const std::size_t row = row_of(entry);
+    std::uint32_t c = row < first_child_.size() ? first_child_[row] : kNoEntry;
+    while (c != kNoEntry && nodes_[c].action != action) c = nodes_[c].next_sibling;
+    return c;
   }
-  void set(std::uint32_t entry, Action action, std::uint32_t child) {
-    const auto a = static_cast<std::size_t>(action);
-    if (a >= width_) widen(a + 1);
-    const std::size_t slot = row(entry) + a;
-    if (slot >= slots_.size()) slots_.resize(std::max(slot / width_ + 1, 2 * rows()) * width_, kNoEntry);
-    slots_[slot] = child;
+  // `child` is a new entry, numbered after every entry added before.
+  void add(std::uint32_t entry, Action action, std::uint32_t child) {
+    const std::size_t row = row_of(entry);
+    if (first_child_.size() <= row) first_child_.resize(row + 1, kNoEntry);
+    if (nodes_.size() <= child) nodes_.resize(static_cast<std::size_t>(child) + 1);
+    nodes_[child] = Node{action, first_child_[row]};
+    first_child_[row] = child;
   }
-  // Starts loading the row of `entry`, which the next extension reads.
+  // Removes `child`, the newest entry still listed: entries go in the
+  // reverse of the order they came, so it heads its parent's list.
+  void remove_newest(std::uint32_t entry, std::uint32_t child) {
+    const std::size_t row = row_of(entry);
+    assert(row < first_child_.size() && first_child_[row] == child);
+    first_child_[row] = nodes_[child].next_sibling;
+  }
+  // Starts loading the list head of `entry`, which the next extension reads.
   void prefetch(std::uint32_t entry) const {
-    const std::size_t slot = row(entry);
-    if (slot < slots_.size()) __builtin_prefetch(&slots_[slot]);
+    const std::size_t row = row_of(entry);
+    if (row < first_child_.size()) __builtin_prefetch(&first_child_[row]);
   }
  private:
-  std::size_t row(std::uint32_t entry) const {
-    return (entry == kRoot ? 0 : static_cast<std::size_t>(entry) + 1) * width_;
-  }
-  // Rows allocated; slots_ holds whole rows.
-  std::size_t rows() const { return width_ == 0 ? 0 : slots_.size() / width_; }
-  void widen(std::size_t width) {
-    width = std::max(width, 2 * width_);
-    std::vector<std::uint32_t> wider(std::max<std::size_t>(rows(), 1) * width, kNoEntry);
-    for (std::size_t r = 0; r < rows(); ++r) {
-      std::copy(slots_.begin() + static_cast<std::ptrdiff_t>(r * width_),
-                slots_.begin() + static_cast<std::ptrdiff_t>((r + 1) * width_),
-                wider.begin() + static_cast<std::ptrdiff_t>(r * width));
-    }
-    slots_.swap(wider);
-    width_ = width;
+  struct Node {
+    Action action;
+    std::uint32_t next_sibling;
+  };
+  static std::size_t row_of(std::uint32_t entry) {
+    return entry == kRoot ? 0 : static_cast<std::size_t>(entry) + 1;
   }
 
-  std::vector<std::uint32_t> slots_;
-  std::size_t width_ = 0;
+  std::vector<std::uint32_t> first_child_;  // by row: 0 the empty sequence, e + 1 entry e
+  std::vector<Node> nodes_;                 // by entry
 };
 
 // The entries in consultation order: a sorted sequence of Ranks cut into
@@ -303,14 +304,23 @@ struct RepeatedSubsequences::State {
   // `ordered_from` repeats are kept in order; the others wait in a bucket
   // per count, unordered, where a change of count is an append. A walk that
   // reaches the end of the ordered entries orders the next bucket down
-  // (lowering ordered_from); every kRaiseEvery extensions ordered_from
+  // (lowering ordered_from); every raise_every extensions ordered_from
   // rises to the fewest repeats a walk has read since, returning the
-  // entries below it to their buckets. The order read is the same.
+  // entries below it to their buckets. The order read is the same. A rise
+  // pays when walks then stay above it (CPR: most walks read the top two
+  // entries, one in about forty reads them all), and costs a sort of the
+  // buckets when a walk soon goes below it again, so raise_every shrinks
+  // by a quarter after a rise that held and doubles after one that did not
+  // (slower down than up: halving measured slower on the long sketched
+  // chains).
   RankOrder order;
   std::uint32_t ordered_from = 2;  // every entry has at least 2 repeats
   std::vector<CountBucket> buckets;  // by repeat count, below ordered_from
   std::uint32_t fewest_read = kNothingRead;  // repeats, since ordered_from last rose
-  std::size_t extensions_to_raise = kRaiseEvery;
+  std::size_t raise_every = 1;
+  std::size_t extensions_to_raise = 1;
+  std::uint32_t raised_to = 2;  // ordered_from as the last rise left it
+  mutable std::vector<std::uint64_t> bucket_keys;  // scratch for for_each_in_bucket()
   std::vector<StepLog> logs;
   std::vector<std::uint32_t> repeated_log;
   // The entries of the plan's suffixes, by length (index 0 unused), as the
@@ -393,12 +403,25 @@ struct RepeatedSubsequences::State {
     assert(items.size() == buckets[repeats].live);
     return items;
   }
-  // Within a count the order is longer first, then a lower index.
-  std::vector<Rank> bucket_in_order(std::uint32_t repeats) const {
-    std::vector<Rank> ranks;
-    for (std::uint32_t index : live_items(repeats)) ranks.push_back(rank_of(index));
-    std::sort(ranks.begin(), ranks.end());
-    return ranks;
+  // The live entries of a bucket in consultation order: within a count,
+  // longer first, then a lower index. One sort of integer keys in that
+  // order; an index there twice has the same key, so duplicates are
+  // adjacent.
+  template <class Visit>
+  void for_each_in_bucket(std::uint32_t repeats, Visit visit) const {
+    std::vector<std::uint64_t>& keys = bucket_keys;
+    keys.clear();
+    for (std::uint32_t index : buckets[repeats].items) {
+      if (index < entries.size() && entries[index].repeats == repeats) {
+        keys.push_back((static_cast<std::uint64_t>(~entries[index].length) << 32) | index);
+      }
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    assert(keys.size() == buckets[repeats].live);
+    for (std::uint64_t key : keys) {
+      visit(Rank{repeats, ~static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)});
+    }
   }
 
   // Orders the fullest-count bucket that has entries, moving ordered_from
@@ -408,7 +431,7 @@ struct RepeatedSubsequences::State {
     while (repeats > 2 && buckets[repeats - 1].live == 0) --repeats;
     if (repeats == 2) return false;
     --repeats;
-    for (const Rank& rank : bucket_in_order(repeats)) order.append(rank);
+    for_each_in_bucket(repeats, [this](const Rank& rank) { order.append(rank); });
     buckets.resize(repeats);  // the buckets above held only stale items
     ordered_from = repeats;
     return true;
@@ -436,8 +459,14 @@ struct RepeatedSubsequences::State {
   // episodes instead of 80).
   std::optional<Action> prediction(const Entry& entry, std::size_t longest) const {
     const std::size_t n = plan.size();
+    const std::vector<Action>& actions = plan.plan();
+    const Action last = actions[n - 1];
+    const Action first = actions[entry.start];
+    // The end actions are compared here first, so that most lengths are
+    // ruled out without a call.
     for (std::size_t done = std::min<std::size_t>({entry.length - 1, n, longest}); done > 0; --done) {
-      if (plan.same(entry.start, n - done, done)) return plan[entry.start + done];
+      if (actions[entry.start + done - 1] != last || actions[n - done] != first) continue;
+      if (plan.same(entry.start, n - done, done)) return actions[entry.start + done];
     }
     return std::nullopt;
   }
@@ -500,17 +529,22 @@ void RepeatedSubsequences::extend(Action action) {
     st.entries.push_back(Entry{static_cast<std::uint32_t>(n - length), static_cast<std::uint32_t>(length), 2,
                                static_cast<std::uint32_t>(n), parent});
     assert(st.children.child(parent, action) == kNoEntry);
-    st.children.set(parent, action, index);
+    st.children.add(parent, action, index);
     st.place(index);
     found[length] = index;
   }
-  // The next extension reads these entries' rows of children.
+  // The next extension reads these entries' lists of children.
   for (std::size_t length = 1; length <= longest; ++length) st.children.prefetch(found[length]);
   st.suffix_entries.swap(found);
   st.logs.push_back(log);
   if (--st.extensions_to_raise == 0) {
-    st.extensions_to_raise = kRaiseEvery;
-    if (st.fewest_read != kNothingRead) st.raise_ordered_from(st.fewest_read);
+    if (st.fewest_read != kNothingRead) {
+      st.raise_every = st.fewest_read < st.raised_to ? std::min(2 * st.raise_every, kRaiseEveryMost)
+                                                     : std::max<std::size_t>(st.raise_every * 3 / 4, 1);
+      st.raise_ordered_from(st.fewest_read);
+      st.raised_to = st.ordered_from;
+    }
+    st.extensions_to_raise = st.raise_every;
     st.fewest_read = kNothingRead;
   }
 }
@@ -524,10 +558,9 @@ void RepeatedSubsequences::backtrack() {
     st.set_repeats(index, st.entries[index].repeats - 1);
   }
   st.repeated_log.resize(log.repeated_before);
-  const Action last = st.plan[st.plan.size() - 1];
   for (std::size_t index = st.entries.size(); index-- > log.entries_before;) {
     st.unplace(static_cast<std::uint32_t>(index));
-    st.children.set(st.entries[index].parent, last, kNoEntry);  // every entry it added ends with `last`
+    st.children.remove_newest(st.entries[index].parent, static_cast<std::uint32_t>(index));
   }
   st.entries.resize(log.entries_before);
   st.logs.pop_back();
@@ -557,7 +590,7 @@ std::vector<RepeatedSubsequences::Subtask> RepeatedSubsequences::subtasks() cons
   };
   st.order.for_each(add);
   for (std::uint32_t repeats = st.ordered_from; repeats-- > 2;) {
-    for (const Rank& rank : st.bucket_in_order(repeats)) add(rank);
+    st.for_each_in_bucket(repeats, add);
   }
   return result;
 }
