@@ -68,7 +68,8 @@ class PlanRepeatIndex {
   const std::vector<Action>& plan() const { return plan_; }
 
   // Whether p[x..x+length) == p[y..y+length); both ranges lie in the plan.
-  // O(1) when they differ, O(length) when they are equal.
+  // O(1) when they differ, O(length) when they are equal (O(1) plus the
+  // new part for a long pair confirmed before with a shorter length).
   bool same(std::size_t x, std::size_t y, std::size_t length) const;
 
   // In what follows n = size() and "the l-suffix" is p[n-l..n).
@@ -100,10 +101,13 @@ class PlanRepeatIndex {
   // actions.
   const std::vector<std::uint32_t>* ends_of_sequence(const Action* sequence, std::size_t length) const;
 
-  // The smallest y >= from with y + length <= n and
+  // The smallest y in [from, to) with y + length <= n and
   // p[y..y+length) == p[start..start+length), or npos. Requires length >= 1
-  // and start + length <= n.
-  std::size_t next_occurrence(std::size_t start, std::size_t length, std::size_t from) const;
+  // and start + length <= n. A caller that wants an occurrence inside a
+  // window passes its end as `to`: the scan stops there, where without it
+  // it would check every occurrence of the first actions up to the plan's
+  // end (which grows with the plan when a subtask repeats).
+  std::size_t next_occurrence(std::size_t start, std::size_t length, std::size_t from, std::size_t to = npos) const;
 
  private:
   // An occurrence of the plan's last kGramLength actions ending at `end`
@@ -163,6 +167,31 @@ class PlanRepeatIndex {
     const std::vector<std::uint32_t>* ends = nullptr;
   };
   static constexpr std::size_t kRecentEnds = 8;
+  // same()'s recent confirmations of long equal ranges: p[x..x+length) ==
+  // p[y..y+length) (x < y) held when p[y+length-1] had push stamp `stamp`.
+  struct VerifiedPair {
+    std::size_t x = 0;
+    std::size_t y = 0;
+    std::size_t length = 0;
+    std::uint64_t stamp = 0;
+  };
+  static constexpr std::size_t kVerifiedAtLeast = 32;  // shorter ones are compared directly
+  static constexpr std::size_t kVerifiedPairs = 64;
+  mutable VerifiedPair verified_[kVerifiedPairs];
+  // next_occurrence's recent answers: for p[start..start+length) at or
+  // after `from` and before `to`, on the plan of plan_size actions whose
+  // last one had push stamp `stamp`.
+  struct OccurrenceMemo {
+    std::size_t start = 0;
+    std::size_t from = 0;
+    std::size_t to = 0;
+    std::size_t length = 0;
+    std::size_t answer = 0;
+    std::size_t plan_size = 0;  // 0: empty
+    std::uint64_t stamp = 0;
+  };
+  static constexpr std::size_t kOccurrenceMemos = 256;
+  mutable OccurrenceMemo occurrences_[kOccurrenceMemos];
   mutable EndsLookup recent_ends_[kRecentEnds];
   std::uint64_t plan_generation_ = 1;
   mutable std::vector<LongMatch> long_matches_;

@@ -45,9 +45,27 @@ bool PlanRepeatIndex::same(std::size_t x, std::size_t y, std::size_t length) con
   // without hashing.
   if (plan_[x] != plan_[y] || plan_[x + length - 1] != plan_[y + length - 1]) return false;
   if (hash(x, length) != hash(y, length)) return false;
-  return std::equal(plan_.begin() + static_cast<std::ptrdiff_t>(x),
-                    plan_.begin() + static_cast<std::ptrdiff_t>(x + length),
-                    plan_.begin() + static_cast<std::ptrdiff_t>(y));
+  auto equal_from = [&](std::size_t offset) {
+    return std::equal(plan_.begin() + static_cast<std::ptrdiff_t>(x + offset),
+                      plan_.begin() + static_cast<std::ptrdiff_t>(x + length),
+                      plan_.begin() + static_cast<std::ptrdiff_t>(y + offset));
+  };
+  if (length < kVerifiedAtLeast) return equal_from(0);
+  // The same pair is often asked again step after step with a length one
+  // action longer (an instance that goes on repeating an earlier one): the
+  // part confirmed last time is not compared again while neither range has
+  // changed since. Every position after the earlier of the two starts the
+  // later range's last one, so its stamp vouches for both.
+  if (x > y) std::swap(x, y);
+  VerifiedPair& pair = verified_[(x * 0x9e3779b97f4a7c15ull ^ y) % kVerifiedPairs];
+  std::size_t confirmed = 0;
+  if (pair.x == x && pair.y == y && pair.length > 0 && y + pair.length <= plan_.size() &&
+      push_stamp_[y + pair.length - 1] == pair.stamp) {
+    confirmed = std::min(pair.length, length);
+  }
+  if (!equal_from(confirmed)) return false;
+  if (length > confirmed) pair = VerifiedPair{x, y, length, push_stamp_[y + length - 1]};
+  return true;
 }
 
 void PlanRepeatIndex::push(Action action) {
@@ -294,17 +312,39 @@ std::size_t PlanRepeatIndex::longest_nonoverlapping_repeat() const {
   return longest;
 }
 
-std::size_t PlanRepeatIndex::next_occurrence(std::size_t start, std::size_t length, std::size_t from) const {
+std::size_t PlanRepeatIndex::next_occurrence(std::size_t start, std::size_t length, std::size_t from,
+                                             std::size_t to) const {
   const std::size_t n = plan_.size();
   assert(length >= 1 && start + length <= n);
+  // The same window is often asked about again with the sequence grown by
+  // the actions pushed since (an instance so far, looked for in a gap's
+  // window step after step). An occurrence of the longer sequence is one of
+  // the shorter: none lies before the last answer, and if there was none,
+  // there is none now, as long as the plan then is unchanged and no start
+  // is open now that the last scan did not see.
+  OccurrenceMemo& memo = occurrences_[(start * 0x9e3779b97f4a7c15ull ^ from) % kOccurrenceMemos];
+  std::size_t scan_from = from;
+  if (memo.plan_size > 0 && memo.start == start && memo.from == from && memo.length <= length &&
+      memo.plan_size <= n && push_stamp_[memo.plan_size - 1] == memo.stamp) {
+    if (memo.answer != npos) {
+      scan_from = memo.answer;
+    } else if (to <= memo.to && n - length <= memo.plan_size - memo.length) {
+      return npos;
+    }
+  }
   const std::size_t gram = std::min(length, kGramLength);
   const std::vector<std::uint32_t>* ends = ends_of(gram, start);
-  for (auto it = std::lower_bound(ends->begin(), ends->end(), from + gram); it != ends->end(); ++it) {
+  std::size_t answer = npos;
+  for (auto it = std::lower_bound(ends->begin(), ends->end(), scan_from + gram); it != ends->end(); ++it) {
     const std::size_t y = *it - gram;
-    if (y + length > n) break;
-    if (same(start, y, length)) return y;
+    if (y + length > n || y >= to) break;
+    if (same(start, y, length)) {
+      answer = y;
+      break;
+    }
   }
-  return npos;
+  memo = OccurrenceMemo{start, from, to, length, answer, n, push_stamp_[n - 1]};
+  return answer;
 }
 
 RepeatedSuffixes::RepeatedSuffixes() { clear(); }

@@ -364,7 +364,7 @@ std::size_t AlignmentFitter::first_run_occurrence(const std::vector<Span>& assig
   // reads past the last action.
   limit = std::min(limit, plan_.size());
   while (y + run_length <= limit) {
-    y = plan_.next_occurrence(first.start, first.length, y);
+    y = plan_.next_occurrence(first.start, first.length, y, limit - run_length + 1);
     if (y == PlanRepeatIndex::npos || y + run_length > limit) return PlanRepeatIndex::npos;
     if (run_matches_at(assignment, from + 1, to, y + first.length)) return y;
     ++y;

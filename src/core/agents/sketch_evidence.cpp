@@ -300,8 +300,9 @@ void SketchEvidence::instantiate(std::uint32_t parent_index, const HypothesisRec
       // the gap then checks the rest of it can be covered around it.
       auto in_window = [&](std::size_t l) {
         if (earlier->start_fixed || earlier->end_fixed || l < 2 || earlier->earliest_start + l > n) return false;
-        const std::size_t q = plan_.next_occurrence(s, l, earlier->earliest_start);
-        return q != PlanRepeatIndex::npos && q + l <= earlier->latest_stop;
+        if (earlier->earliest_start + l > earlier->latest_stop) return false;
+        const std::size_t q = plan_.next_occurrence(s, l, earlier->earliest_start, earlier->latest_stop - l + 1);
+        return q != PlanRepeatIndex::npos;
       };
       if (n - s <= longest && (from_start(n - s) || from_end(n - s) || in_window(n - s))) lengths.push_back(n - s);
     } else if (longest >= 1) {
@@ -374,7 +375,8 @@ bool SketchEvidence::gap_repeat_guesses(const HypothesisRecord& record, std::siz
       if (take(plan_[q + done])) return true;
     }
     if (earlier.start_fixed) return false;
-    q = done == 0 ? q + 1 : plan_.next_occurrence(s, done, q + 1);
+    // Only starts that still leave the instance inside the window count.
+    q = done == 0 ? q + 1 : plan_.next_occurrence(s, done, q + 1, earlier.latest_stop - done);
     if (q == PlanRepeatIndex::npos) return false;
   }
   return false;

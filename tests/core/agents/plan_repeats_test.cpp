@@ -80,6 +80,10 @@ void check_queries(const PlanRepeatIndex& index, const std::vector<Action>& p, R
       }
     }
     REQUIRE(index.next_occurrence(span_start, span, search_from) == expected);
+    // Bounded: the same answer if it lies before the bound, npos otherwise.
+    const std::size_t search_to = uniform_index(rng, n + 2);
+    REQUIRE(index.next_occurrence(span_start, span, search_from, search_to) ==
+            (expected != npos && expected < search_to ? expected : npos));
 
     // Every end of an arbitrary short sequence is in its list, and every
     // entry that holds it is one.
