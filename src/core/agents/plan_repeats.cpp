@@ -54,8 +54,8 @@ bool PlanRepeatIndex::same(std::size_t x, std::size_t y, std::size_t length) con
   // The same pair is often asked again step after step with a length one
   // action longer (an instance that goes on repeating an earlier one): the
   // part confirmed last time is not compared again while neither range has
-  // changed since. Every position after the earlier of the two starts the
-  // later range's last one, so its stamp vouches for both.
+  // changed since. Every position of both ranges comes at or before the
+  // later range's last one, so that position's stamp vouches for both.
   if (x > y) std::swap(x, y);
   VerifiedPair& pair = verified_[(x * 0x9e3779b97f4a7c15ull ^ y) % kVerifiedPairs];
   std::size_t confirmed = 0;
