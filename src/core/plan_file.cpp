@@ -11,7 +11,6 @@
 
 namespace plots {
 
-
 std::vector<std::string> PlanFile::plan_names() const {
   std::vector<std::string> names;
   for (Action action : plan) {
@@ -277,19 +276,9 @@ void check_values(const std::map<std::string, ParameterValue>& stored, const Par
   }
 }
 
-}  // namespace
-
-void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
-                            const std::string& source) {
-  std::vector<std::string> names;
-  for (Action a = 0; a < environment.num_actions(); ++a) names.push_back(environment.action_name(a));
-  check_plan_environment(plan, parameters, names, source);
-}
-
-void check_plan_environment(const PlanFile& plan, const Parameters& parameters,
-                            const std::vector<std::string>& action_names, const std::string& source) {
+// The plan's action names against the environment's, index by index.
+void check_action_names(const PlanFile& plan, const std::vector<std::string>& action_names, const std::string& source) {
   const std::string owner = "environment " + detail::quoted(plan.environment_spec);
-  check_values(plan.environment_parameters, parameters, source, "environment_parameters", owner);
   const char* noun = plan.continuous() ? " action components" : " actions";
   const char* names_one = plan.continuous() ? " calls action component " : " calls action ";
   if (action_names.size() != plan.action_names.size()) {
@@ -304,6 +293,22 @@ void check_plan_environment(const PlanFile& plan, const Parameters& parameters,
                        detail::quoted(action_names[a]) + " now; the environment changed since the plan was saved");
     }
   }
+}
+
+}  // namespace
+
+void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
+                            const std::string& source) {
+  std::vector<std::string> names;
+  for (Action a = 0; a < environment.num_actions(); ++a) names.push_back(environment.action_name(a));
+  check_plan_environment(plan, parameters, names, source);
+}
+
+void check_plan_environment(const PlanFile& plan, const Parameters& parameters,
+                            const std::vector<std::string>& action_names, const std::string& source) {
+  const std::string owner = "environment " + detail::quoted(plan.environment_spec);
+  check_values(plan.environment_parameters, parameters, source, "environment_parameters", owner);
+  check_action_names(plan, action_names, source);
 }
 
 void check_plan_demo(const PlanFile& plan, DemoOrigin origin, const std::string& demo_source, std::size_t demo_horizon,
@@ -385,20 +390,9 @@ ReplayReport replay_plan(const PlanFile& plan, Environment& environment, const D
     throw InputError("the plan file holds a continuous plan; environment '" + plan.environment_spec +
                      "' is replayed by the continuous module (replay_continuous_plan)");
   }
-  const auto actions = static_cast<std::size_t>(environment.num_actions());
-  if (actions != plan.action_names.size()) {
-    throw InputError("the plan file lists " + std::to_string(plan.action_names.size()) + " actions but environment '" +
-                     plan.environment_spec + "' has " + std::to_string(actions) +
-                     "; it was saved for another version of the environment");
-  }
-  for (std::size_t a = 0; a < actions; ++a) {
-    const std::string name = environment.action_name(static_cast<Action>(a));
-    if (name != plan.action_names[a]) {
-      throw InputError("action " + std::to_string(a) + " is '" + plan.action_names[a] + "' in the plan file but '" +
-                       name + "' in environment '" + plan.environment_spec +
-                       "'; it was saved for another version of the environment");
-    }
-  }
+  std::vector<std::string> names;
+  for (Action a = 0; a < environment.num_actions(); ++a) names.push_back(environment.action_name(a));
+  check_action_names(plan, names, "the plan file");
   ReplayReport report;
   report.horizon = demo.horizon();
   report.plan_length = plan.plan.size();

@@ -92,7 +92,7 @@ TEST_CASE("Replaying a plan says whether it reproduces the demo, or where it div
   plan = plan_file_of(learned.result, DemoOrigin::recorded);
   plan.action_names[2] = "jump";
   SyntheticChain renamed(learned.spec);
-  CHECK_THROWS_WITH(replay_plan(plan, renamed, learned.demo), Contains("action 2 is 'jump' in the plan file but 'a2'"));
+  CHECK_THROWS_WITH(replay_plan(plan, renamed, learned.demo), Contains("field 'action_names[2]' is 'jump' but environment") && Contains("calls action 2 'a2'"));
   plan.action_names.pop_back();
   CHECK_THROWS_WITH(replay_plan(plan, renamed, learned.demo), Contains("lists 3 actions but environment"));
 }
