@@ -109,6 +109,12 @@ PLOTS_API void check_plan_environment(const PlanFile& plan, const Parameters& pa
 PLOTS_API void check_plan_environment(const PlanFile& plan, const Parameters& parameters,
                                       const std::vector<std::string>& action_names, const std::string& source);
 
+// The action names part alone, for a replay that has the environment but
+// not its parameters: `action_names` (the environment's, index = action or
+// component) against the plan's, naming `source` and the field.
+PLOTS_API void check_plan_action_names(const PlanFile& plan, const std::vector<std::string>& action_names,
+                                       const std::string& source);
+
 // Checks the demonstration a replay chose (by the environment's spec, or a
 // file) against the one the plan was learned on, by content hash. Throws
 // InputError naming `source`: for a demo the environment gives (`origin`

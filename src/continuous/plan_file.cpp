@@ -54,20 +54,9 @@ ContinuousReplayReport replay_continuous_plan(const PlanFile& plan, ContinuousEn
                      "' is replayed by replay_plan");
   }
   check_tolerance(plan.tolerance, detail::at(source, "tolerance"));
-  const std::size_t components = environment.action_dimension();
-  if (components != plan.action_names.size()) {
-    throw InputError(source + " lists " + std::to_string(plan.action_names.size()) +
-                     " action components but environment '" + plan.environment_spec + "' has " +
-                     std::to_string(components) + "; it was saved for another version of the environment");
-  }
-  for (std::size_t i = 0; i < components; ++i) {
-    const std::string name = environment.action_component_name(i);
-    if (name != plan.action_names[i]) {
-      throw InputError(source + ": action component " + std::to_string(i) + " is '" + plan.action_names[i] +
-                       "' in the plan file but '" + name + "' in environment '" + plan.environment_spec +
-                       "'; it was saved for another version of the environment");
-    }
-  }
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < environment.action_dimension(); ++i) names.push_back(environment.action_component_name(i));
+  check_plan_action_names(plan, names, source);
   // An action the environment would refuse is the file's error, found before
   // anything is replayed.
   const std::vector<ContinuousAction> actions = continuous_actions(plan);

@@ -276,8 +276,9 @@ void check_values(const std::map<std::string, ParameterValue>& stored, const Par
   }
 }
 
-// The plan's action names against the environment's, index by index.
-void check_action_names(const PlanFile& plan, const std::vector<std::string>& action_names, const std::string& source) {
+}  // namespace
+
+void check_plan_action_names(const PlanFile& plan, const std::vector<std::string>& action_names, const std::string& source) {
   const std::string owner = "environment " + detail::quoted(plan.environment_spec);
   const char* noun = plan.continuous() ? " action components" : " actions";
   const char* names_one = plan.continuous() ? " calls action component " : " calls action ";
@@ -295,8 +296,6 @@ void check_action_names(const PlanFile& plan, const std::vector<std::string>& ac
   }
 }
 
-}  // namespace
-
 void check_plan_environment(const PlanFile& plan, const Parameters& parameters, const Environment& environment,
                             const std::string& source) {
   std::vector<std::string> names;
@@ -308,7 +307,7 @@ void check_plan_environment(const PlanFile& plan, const Parameters& parameters,
                             const std::vector<std::string>& action_names, const std::string& source) {
   const std::string owner = "environment " + detail::quoted(plan.environment_spec);
   check_values(plan.environment_parameters, parameters, source, "environment_parameters", owner);
-  check_action_names(plan, action_names, source);
+  check_plan_action_names(plan, action_names, source);
 }
 
 void check_plan_demo(const PlanFile& plan, DemoOrigin origin, const std::string& demo_source, std::size_t demo_horizon,
@@ -392,7 +391,7 @@ ReplayReport replay_plan(const PlanFile& plan, Environment& environment, const D
   }
   std::vector<std::string> names;
   for (Action a = 0; a < environment.num_actions(); ++a) names.push_back(environment.action_name(a));
-  check_action_names(plan, names, "the plan file");
+  check_plan_action_names(plan, names, "the plan file");
   ReplayReport report;
   report.horizon = demo.horizon();
   report.plan_length = plan.plan.size();

@@ -113,11 +113,11 @@ TEST_CASE("Replaying a continuous plan reproduces the demo within the tolerance,
   auto bounded = arm.environment.make();
   CHECK_THROWS_WITH(replay_continuous_plan(plan, *bounded, arm.demo, "arm.plan.json"),
                     Contains("arm.plan.json: field 'plan[3]'") && Contains("component 0 = 5 is outside its bounds [-2, 2]"));
-  // A renamed component: saved for another version of the environment.
+  // A renamed component: the environment changed since the plan was saved.
   plan = plan_file_of(arm.result, DemoOrigin::committed);
   plan.action_names[1] = "wrist_speed";
   CHECK_THROWS_WITH(replay_continuous_plan(plan, *bounded, arm.demo, "arm.plan.json"),
-                    Contains("action component 1 is 'wrist_speed' in the plan file but 'elbow_speed'"));
+                    Contains("arm.plan.json: field 'action_names[1]' is 'wrist_speed'") && Contains("calls action component 1 'elbow_speed'"));
   // Each kind's replay refuses the other kind's plan.
   PlanFile discrete = plan_file_of(arm.result, DemoOrigin::committed);
   discrete.kind = kDiscretePlan;
